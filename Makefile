@@ -1,0 +1,140 @@
+# afm — affordance maps for robots.
+#
+#   make            build the library, tools and tests into build/
+#   make test       install missing Debian packages, build, run every test
+#   make bench      run the benchmarks; results in build/bench/results.jsonl
+#   make demo       run the main job on bundled data
+#   make deps       install missing Debian packages (or print the command)
+#   make install PREFIX=/usr/local
+#   make fuzz FUZZ_SECONDS=30    run the libFuzzer harnesses (clang)
+#   SAN=1           build with AddressSanitizer + UndefinedBehaviorSanitizer
+#                   (into build/san/ so it never mixes with the normal build)
+#
+# A plain GNU Makefile: the project is one library and a handful of programs,
+# and every dependency comes from Debian with pkg-config files (or, for
+# OpenCV, whose split -dev packages ship none, fixed paths).
+
+SAN ?= 0
+ifeq ($(SAN),1)
+BUILD ?= build/san
+SANFLAGS := -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
+OPT := -O1 -g
+else
+BUILD ?= build
+SANFLAGS :=
+OPT := -O2 -g
+endif
+
+PREFIX ?= /usr/local
+CXX ?= g++
+CC ?= gcc
+FUZZ_SECONDS ?= 20
+
+PKGS := eigen3 octomap dynamicEDT3D liblzf
+PKG_CFLAGS := $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
+PKG_LIBS := $(shell pkg-config --libs $(PKGS) 2>/dev/null)
+OPENCV_CFLAGS := -I/usr/include/opencv4
+OPENCV_LIBS := -lopencv_imgcodecs -lopencv_imgproc -lopencv_core
+
+WARN := -Wall -Wextra -Werror
+CXXFLAGS_ALL := -std=c++17 $(OPT) $(WARN) $(SANFLAGS) -fPIC -pthread \
+	-Ilib/include -Ilib/src $(PKG_CFLAGS) $(OPENCV_CFLAGS) $(CXXFLAGS)
+CFLAGS_ALL := -std=c11 $(OPT) $(WARN) $(SANFLAGS) -fPIC -pthread -Ilib/include $(CFLAGS)
+LDFLAGS_ALL := $(SANFLAGS) -pthread $(LDFLAGS)
+LIBS_ALL := $(PKG_LIBS) $(OPENCV_LIBS) -lm
+
+# --- the library -----------------------------------------------------------
+LIB_SRCS := $(shell find lib/src -name '*.cpp' | sort)
+LIB_OBJS := $(LIB_SRCS:%.cpp=$(BUILD)/obj/%.o)
+LIB_A := $(BUILD)/lib/libafm.a
+LIB_SO := $(BUILD)/lib/libafm.so
+
+# --- tools: tools/<name>/*.cpp becomes build/bin/<name> ----------------------
+TOOL_DIRS := $(sort $(dir $(wildcard tools/*/main.cpp)))
+TOOLS := $(patsubst tools/%/,$(BUILD)/bin/%,$(TOOL_DIRS))
+
+# --- tests: one GoogleTest binary of unit tests -----------------------------
+TEST_SRCS := $(sort $(wildcard tests/unit/*.cpp))
+TEST_OBJS := $(TEST_SRCS:%.cpp=$(BUILD)/obj/%.o)
+TEST_BIN := $(BUILD)/tests/afm-unit
+
+# --- benchmarks: bench/bench_*.cpp, each its own program ---------------------
+BENCH_SRCS := $(sort $(wildcard bench/bench_*.cpp))
+BENCH_BINS := $(BENCH_SRCS:bench/%.cpp=$(BUILD)/bench/%)
+BENCH_COMMON := $(filter-out $(BENCH_SRCS),$(sort $(wildcard bench/*.cpp)))
+BENCH_COMMON_OBJS := $(BENCH_COMMON:%.cpp=$(BUILD)/obj/%.o)
+
+.PHONY: all lib tools tests test bench demo deps install uninstall fuzz clean
+.DEFAULT_GOAL := all
+
+all: lib tools tests
+
+lib: $(LIB_A) $(LIB_SO)
+tools: $(TOOLS)
+tests: $(TEST_BIN)
+
+$(BUILD)/obj/%.o: %.cpp
+	@mkdir -p $(dir $@)
+	$(CXX) $(CXXFLAGS_ALL) -MMD -MP -c $< -o $@
+
+$(LIB_A): $(LIB_OBJS)
+	@mkdir -p $(dir $@)
+	rm -f $@ && ar rcs $@ $^
+
+$(LIB_SO): $(LIB_OBJS)
+	@mkdir -p $(dir $@)
+	$(CXX) -shared -Wl,-soname,libafm.so.0 $(LDFLAGS_ALL) -o $@ $^ $(LIBS_ALL)
+
+# Tools link the static library so that build/bin programs run in place.
+.SECONDEXPANSION:
+$(BUILD)/bin/%: $$(patsubst %.cpp,$(BUILD)/obj/%.o,$$(wildcard tools/%/*.cpp)) $(LIB_A)
+	@mkdir -p $(dir $@)
+	$(CXX) $(LDFLAGS_ALL) -o $@ $(filter %.o,$^) $(LIB_A) $(LIBS_ALL)
+
+$(TEST_BIN): $(TEST_OBJS) $(LIB_A)
+	@mkdir -p $(dir $@)
+	$(CXX) $(LDFLAGS_ALL) -o $@ $(TEST_OBJS) $(LIB_A) $(LIBS_ALL) -lgtest -lgtest_main
+
+$(BUILD)/bench/%: $(BUILD)/obj/bench/%.o $(BENCH_COMMON_OBJS) $(LIB_A)
+	@mkdir -p $(dir $@)
+	$(CXX) $(LDFLAGS_ALL) -o $@ $< $(BENCH_COMMON_OBJS) $(LIB_A) $(LIBS_ALL) -lbenchmark
+
+deps:
+	@scripts/deps.sh
+
+# make test: set-up, build, then every suite; the last line is "N passed, N failed".
+test: deps
+	@$(MAKE) --no-print-directory all
+	@BUILD=$(BUILD) SAN=$(SAN) tests/run
+
+bench: deps
+	@$(MAKE) --no-print-directory lib tools $(BENCH_BINS)
+	@BUILD=$(BUILD) bench/run $(BENCH_BINS)
+
+fuzz: deps
+	@BUILD=$(BUILD) FUZZ_SECONDS=$(FUZZ_SECONDS) tests/fuzz/run
+
+demo: deps
+	@$(MAKE) --no-print-directory all
+	@BUILD=$(BUILD) scripts/demo.sh
+
+install: lib tools
+	install -d $(DESTDIR)$(PREFIX)/include/afm $(DESTDIR)$(PREFIX)/lib/pkgconfig $(DESTDIR)$(PREFIX)/bin
+	install -m 644 lib/include/afm/*.h $(DESTDIR)$(PREFIX)/include/afm/
+	install -m 644 $(LIB_A) $(DESTDIR)$(PREFIX)/lib/
+	install -m 755 $(LIB_SO) $(DESTDIR)$(PREFIX)/lib/libafm.so.0
+	ln -sf libafm.so.0 $(DESTDIR)$(PREFIX)/lib/libafm.so
+	$(if $(TOOLS),install -m 755 $(TOOLS) $(DESTDIR)$(PREFIX)/bin/)
+	sed -e 's|@PREFIX@|$(PREFIX)|g' -e 's|@VERSION@|$(shell scripts/version.sh)|g' \
+		lib/afm.pc.in > $(DESTDIR)$(PREFIX)/lib/pkgconfig/afm.pc
+
+uninstall:
+	rm -rf $(DESTDIR)$(PREFIX)/include/afm
+	rm -f $(DESTDIR)$(PREFIX)/lib/libafm.a $(DESTDIR)$(PREFIX)/lib/libafm.so $(DESTDIR)$(PREFIX)/lib/libafm.so.0
+	rm -f $(DESTDIR)$(PREFIX)/lib/pkgconfig/afm.pc
+	rm -f $(patsubst $(BUILD)/bin/%,$(DESTDIR)$(PREFIX)/bin/%,$(TOOLS))
+
+clean:
+	rm -rf build
+
+-include $(shell find $(BUILD)/obj -name '*.d' 2>/dev/null)
