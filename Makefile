@@ -29,10 +29,13 @@ PREFIX ?= /usr/local
 CXX ?= g++
 CC ?= gcc
 FUZZ_SECONDS ?= 20
+NPROC := $(shell nproc 2>/dev/null || echo 2)
 
-PKGS := eigen3 octomap dynamicEDT3D liblzf
+PKGS := eigen3 octomap liblzf
 PKG_CFLAGS := $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
 PKG_LIBS := $(shell pkg-config --libs $(PKGS) 2>/dev/null)
+# The peers the benchmarks compare against; never linked into afm itself.
+BENCH_LIBS := $(shell pkg-config --libs dynamicEDT3D 2>/dev/null) -lbenchmark
 OPENCV_CFLAGS := -I/usr/include/opencv4
 OPENCV_LIBS := -lopencv_imgcodecs -lopencv_imgproc -lopencv_core
 
@@ -86,10 +89,12 @@ $(LIB_SO): $(LIB_OBJS)
 	$(CXX) -shared -Wl,-soname,libafm.so.0 $(LDFLAGS_ALL) -o $@ $^ $(LIBS_ALL)
 
 # Tools link the static library so that build/bin programs run in place.
-.SECONDEXPANSION:
-$(BUILD)/bin/%: $$(patsubst %.cpp,$(BUILD)/obj/%.o,$$(wildcard tools/%/*.cpp)) $(LIB_A)
-	@mkdir -p $(dir $@)
-	$(CXX) $(LDFLAGS_ALL) -o $@ $(filter %.o,$^) $(LIB_A) $(LIBS_ALL)
+define tool_rule
+$(BUILD)/bin/$(1): $(patsubst %.cpp,$(BUILD)/obj/%.o,$(wildcard tools/$(1)/*.cpp)) $(LIB_A)
+	@mkdir -p $$(dir $$@)
+	$$(CXX) $$(LDFLAGS_ALL) -o $$@ $$(filter %.o,$$^) $$(LIB_A) $$(LIBS_ALL)
+endef
+$(foreach t,$(patsubst tools/%/,%,$(TOOL_DIRS)),$(eval $(call tool_rule,$(t))))
 
 $(TEST_BIN): $(TEST_OBJS) $(LIB_A)
 	@mkdir -p $(dir $@)
@@ -97,25 +102,25 @@ $(TEST_BIN): $(TEST_OBJS) $(LIB_A)
 
 $(BUILD)/bench/%: $(BUILD)/obj/bench/%.o $(BENCH_COMMON_OBJS) $(LIB_A)
 	@mkdir -p $(dir $@)
-	$(CXX) $(LDFLAGS_ALL) -o $@ $< $(BENCH_COMMON_OBJS) $(LIB_A) $(LIBS_ALL) -lbenchmark
+	$(CXX) $(LDFLAGS_ALL) -o $@ $< $(BENCH_COMMON_OBJS) $(LIB_A) $(LIBS_ALL) $(BENCH_LIBS)
 
 deps:
 	@scripts/deps.sh
 
 # make test: set-up, build, then every suite; the last line is "N passed, N failed".
 test: deps
-	@$(MAKE) --no-print-directory all
+	@$(MAKE) --no-print-directory -j$(NPROC) all
 	@BUILD=$(BUILD) SAN=$(SAN) tests/run
 
 bench: deps
-	@$(MAKE) --no-print-directory lib tools $(BENCH_BINS)
+	@$(MAKE) --no-print-directory -j$(NPROC) lib tools $(BENCH_BINS)
 	@BUILD=$(BUILD) bench/run $(BENCH_BINS)
 
 fuzz: deps
 	@BUILD=$(BUILD) FUZZ_SECONDS=$(FUZZ_SECONDS) tests/fuzz/run
 
 demo: deps
-	@$(MAKE) --no-print-directory all
+	@$(MAKE) --no-print-directory -j$(NPROC) all
 	@BUILD=$(BUILD) scripts/demo.sh
 
 install: lib tools

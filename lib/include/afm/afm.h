@@ -1,0 +1,18 @@
+/* afm — affordance maps for robots: the whole public C API.
+ *
+ * Start with common.h (errors, logging, conventions), then cloud.h (point
+ * clouds in), scene.h (voxels, normals, floor, distance transform), body.h
+ * (skeleton templates and poses) and features.h (pose features and the pose
+ * iterator). edt.h is the distance transform on its own.
+ */
+#ifndef AFM_AFM_H
+#define AFM_AFM_H
+
+#include "afm/common.h"
+#include "afm/cloud.h"
+#include "afm/edt.h"
+#include "afm/scene.h"
+#include "afm/body.h"
+#include "afm/features.h"
+
+#endif /* AFM_AFM_H */

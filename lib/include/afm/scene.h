@@ -1,0 +1,119 @@
+/* afm/scene.h — the voxel scene that virtual humans are tested against
+ * (thesis §3.2.6–3.2.7): occupancy OC(x), per-voxel averaged surface
+ * normals, the floor height, and the exact Euclidean distance transform
+ * DT(x) (eq. 3.22), built from a point cloud.
+ *
+ * The grid is axis-aligned in the map frame, x fastest:
+ *   index = ix + nx·(iy + ny·iz),
+ *   voxel (ix, iy, iz) spans origin + [ix, ix+1)·resolution (likewise y, z),
+ *   its centre is origin + (ix + 0.5)·resolution.
+ * It covers the points' bounding box plus `margin` on every side, so that a
+ * skeleton standing anywhere inside the bounds has all its joints inside the
+ * grid.
+ *
+ * Thread contract: a scene is immutable once created; any number of threads
+ * may read it concurrently.
+ */
+#ifndef AFM_SCENE_H
+#define AFM_SCENE_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "afm/cloud.h"
+#include "afm/common.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct afm_scene afm_scene_t;
+
+/* Tunables of scene building. */
+typedef struct {
+    /* Voxel edge length in metres. Default 0.10 (the thesis, §3.2.6).
+     * Range [0.01, 1]. */
+    double resolution;
+    /* Free space added around the points' bounding box on every side, in
+     * metres. Default 1.0 (longer than any limb's reach from the torso).
+     * Range [0, 10]. */
+    double margin;
+    /* A voxel is occupied when it holds at least this many points. Default 1.
+     * Raise it to ignore isolated noise points. */
+    int min_points;
+    /* The floor height in metres, or NaN (the default) to estimate it: the
+     * lowest horizontal upward-facing surface that holds at least
+     * floor_min_share of the largest one. */
+    double floor_z;
+    /* See floor_z. Default 0.3. Range (0, 1]. */
+    double floor_min_share;
+    /* Refuse to build grids with more voxels than this. Default 200 000 000
+     * (about 3.6 GB of scene). */
+    uint64_t max_voxels;
+    /* Threads for the distance transform; 0 uses every core. Default 0. The
+     * scene is identical for any value. */
+    int nthreads;
+} afm_scene_params_t;
+
+/* Fills p with the documented defaults. */
+AFM_API void afm_scene_params_default(afm_scene_params_t *p);
+
+/* Facts about a built scene. */
+typedef struct {
+    int nx, ny, nz;          /* grid size in voxels */
+    double origin[3];        /* min corner of voxel (0,0,0), metres */
+    double resolution;       /* voxel edge, metres */
+    double bounds_min[3];    /* the points' bounding box, metres */
+    double bounds_max[3];
+    double floor_z;          /* floor height, metres */
+    int floor_estimated;     /* 1 when floor_z was estimated, 0 when given */
+    uint64_t n_points;       /* points that went in */
+    uint64_t n_occupied;     /* occupied voxels */
+    int normals_from_cloud;  /* 1: the cloud's own normals; 0: local PCA */
+} afm_scene_info_t;
+
+/* Builds a scene from a cloud (params NULL for the defaults).
+ *
+ * Normals: when the cloud carries normals (e.g. a sampled mesh), they are
+ * averaged per voxel; otherwise each 'fine cell' (half a voxel on a side)
+ * gets the normal of a local PCA over the points of its 3×3×3 fine
+ * neighbourhood (Eigen), oriented towards the sensor when the cloud has a
+ * sensor origin, else towards the side with more free space (ties: up for
+ * near-horizontal surfaces, else towards the middle of the room); the voxel
+ * holds the point-weighted mean of its fine cells' normals, not renormalised,
+ * so its length says how much they agree (≈1 on a plane, shorter at edges).
+ *
+ * Returns a new scene, owned by the caller (free with afm_scene_destroy()),
+ * or NULL on failure: empty cloud, bad params, or a grid over max_voxels
+ * (afm_error_detail() says which). */
+AFM_API afm_scene_t *afm_scene_create(const afm_cloud_t *cloud, const afm_scene_params_t *params);
+
+/* Frees a scene. A no-op on NULL. */
+AFM_API void afm_scene_destroy(afm_scene_t *scene);
+
+/* Copies the scene's facts to *out. Returns 0 or AFM_EINVAL. */
+AFM_API int afm_scene_info(const afm_scene_t *scene, afm_scene_info_t *out);
+
+/* The occupancy grid OC: nx·ny·nz bytes, 1 = occupied, 0 = free. Owned by the
+ * scene. */
+AFM_API const uint8_t *afm_scene_occupancy(const afm_scene_t *scene);
+
+/* The voxel normals: 3 floats per voxel (map frame), zero where a voxel is
+ * free. Owned by the scene. */
+AFM_API const float *afm_scene_normals(const afm_scene_t *scene);
+
+/* The distance transform DT: one float per voxel, metres from the voxel's
+ * centre to the centre of the nearest occupied voxel (0 at occupied ones).
+ * Owned by the scene. */
+AFM_API const float *afm_scene_distance(const afm_scene_t *scene);
+
+/* Finds the voxel containing point p (metres). Writes its indices to ijk[3]
+ * and returns 0, or returns AFM_ERANGE when p lies outside the grid (ijk then
+ * holds the nearest voxel, clamped to the grid). */
+AFM_API int afm_scene_voxel_of(const afm_scene_t *scene, const double p[3], int ijk[3]);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* AFM_SCENE_H */

@@ -1,0 +1,162 @@
+// The feature vector of a pose (thesis §3.2.7.2–3): joint distances, joint
+// collisions and the normal cube, read from the scene's voxels.
+#include "features/pose_kernel.h"
+
+#include "common/internal.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace afm {
+namespace features {
+namespace {
+
+int offset(double delta, double v, double res) { return static_cast<int>(std::floor((delta + v) / res + 0.5)); }
+
+std::array<int, 3> rotated_offset(const double q[3], double c, double s, const double delta[3], double res) {
+    const double x = c * q[0] - s * q[1];
+    const double y = s * q[0] + c * q[1];
+    return {offset(delta[0], x, res), offset(delta[1], y, res), offset(delta[2], q[2], res)};
+}
+
+inline size_t clamped_index(const afm_scene &s, const int t[3], const std::array<int, 3> &o) {
+    int i = std::min(std::max(t[0] + o[0], 0), s.info.nx - 1);
+    int j = std::min(std::max(t[1] + o[1], 0), s.info.ny - 1);
+    int k = std::min(std::max(t[2] + o[2], 0), s.info.nz - 1);
+    return s.index(i, j, k);
+}
+
+} // namespace
+
+void check_layout(const afm_feature_layout_t &l) {
+    if (l.version != AFM_FEATURE_LAYOUT_VERSION)
+        fail(AFM_EMISMATCH, "feature layout version %d, this library computes version %d", l.version,
+             AFM_FEATURE_LAYOUT_VERSION);
+    if (l.n_joints != AFM_JOINT_COUNT)
+        fail(AFM_EMISMATCH, "feature layout has %d joints, skeletons have %d", l.n_joints, AFM_JOINT_COUNT);
+    if (l.cube_cells < 1 || l.cube_cells > 32 || !(l.cube_cell_size >= 0.01f && l.cube_cell_size <= 1.0f))
+        fail(AFM_EMISMATCH, "feature layout cube %d cells of %g m is outside the supported range", l.cube_cells,
+             static_cast<double>(l.cube_cell_size));
+    const int c3 = l.cube_cells * l.cube_cells * l.cube_cells;
+    if (l.offset_distance != 0 || l.offset_collision != l.n_joints || l.offset_normals != 2 * l.n_joints ||
+        l.n_features != 2 * l.n_joints + 3 * c3)
+        fail(AFM_EMISMATCH, "feature layout offsets or size are inconsistent (n_features %d)", l.n_features);
+}
+
+PoseKernel make_kernel(const afm_skeleton_t &sk, const afm_feature_layout_t &l, double theta,
+                       const double delta[3], double res) {
+    PoseKernel k;
+    const double c = std::cos(theta), s = std::sin(theta);
+    k.cos_t = static_cast<float>(c);
+    k.sin_t = static_cast<float>(s);
+    k.joints.reserve(AFM_JOINT_COUNT);
+    for (int j = 0; j < AFM_JOINT_COUNT; ++j) {
+        const double q[3] = {sk.joints[j][0], sk.joints[j][1], sk.joints[j][2]};
+        k.joints.push_back(rotated_offset(q, c, s, delta, res));
+    }
+    const int n = l.cube_cells;
+    // Cell centres on voxel centres (features.h): an axis-aligned cell is
+    // then exactly one voxel, never a rounding-dependent choice between two.
+    const double e = l.cube_cell_size;
+    const int m = (n - 1) / 2;
+    k.cells.reserve(static_cast<size_t>(n) * n * n);
+    for (int kz = 0; kz < n; ++kz)
+        for (int jy = 0; jy < n; ++jy)
+            for (int ix = 0; ix < n; ++ix) {
+                const double q[3] = {(ix - m) * e, (jy - m) * e, (kz - m) * e};
+                k.cells.push_back(rotated_offset(q, c, s, delta, res));
+            }
+    return k;
+}
+
+void gather(const afm_scene &s, const int t[3], const PoseKernel &k, const afm_feature_layout_t &l, float *out) {
+    const int nj = l.n_joints;
+    for (int j = 0; j < nj; ++j) {
+        size_t v = clamped_index(s, t, k.joints[j]);
+        out[l.offset_distance + j] = s.distance[v];
+        out[l.offset_collision + j] = s.occupancy[v] ? 1.0f : 0.0f;
+    }
+    // Normals into the skeleton frame: n_s = R_z(−θ)·n_w.
+    const float c = k.cos_t, sn = k.sin_t;
+    float *o = out + l.offset_normals;
+    for (size_t i = 0; i < k.cells.size(); ++i) {
+        const float *n = &s.normals[3 * clamped_index(s, t, k.cells[i])];
+        o[3 * i + 0] = c * n[0] + sn * n[1];
+        o[3 * i + 1] = -sn * n[0] + c * n[1];
+        o[3 * i + 2] = n[2];
+    }
+}
+
+} // namespace features
+} // namespace afm
+
+using afm::fail;
+
+extern "C" {
+
+void afm_feature_layout_default(afm_feature_layout_t *l) {
+    if (l)
+        afm_feature_layout_init(l, 10, 0.10f);
+}
+
+int afm_feature_layout_init(afm_feature_layout_t *l, int cube_cells, float cube_cell_size) {
+    return afm::guard([&] {
+        if (!l)
+            fail(AFM_EINVAL, "afm_feature_layout_init: layout is NULL");
+        if (cube_cells < 1 || cube_cells > 32)
+            fail(AFM_EINVAL, "feature layout: cube_cells %d is outside [1, 32]", cube_cells);
+        if (!(cube_cell_size >= 0.01f && cube_cell_size <= 1.0f))
+            fail(AFM_EINVAL, "feature layout: cube_cell_size %g m is outside [0.01, 1]",
+                 static_cast<double>(cube_cell_size));
+        l->version = AFM_FEATURE_LAYOUT_VERSION;
+        l->n_joints = AFM_JOINT_COUNT;
+        l->cube_cells = cube_cells;
+        l->cube_cell_size = cube_cell_size;
+        l->offset_distance = 0;
+        l->offset_collision = AFM_JOINT_COUNT;
+        l->offset_normals = 2 * AFM_JOINT_COUNT;
+        l->n_features = 2 * AFM_JOINT_COUNT + 3 * cube_cells * cube_cells * cube_cells;
+    });
+}
+
+int afm_feature_layout_check(const afm_feature_layout_t *l) {
+    return afm::guard([&] {
+        if (!l)
+            fail(AFM_EINVAL, "afm_feature_layout_check: layout is NULL");
+        afm::features::check_layout(*l);
+    });
+}
+
+int afm_features_compute(const afm_scene_t *scene, const afm_skeleton_t *skeleton,
+                         const afm_feature_layout_t *layout, const afm_pose_t *pose, float *out) {
+    return afm::guard([&] {
+        if (!scene || !skeleton || !pose || !out)
+            fail(AFM_EINVAL, "afm_features_compute: NULL argument");
+        if (!std::isfinite(pose->x) || !std::isfinite(pose->y) || !std::isfinite(pose->z) ||
+            !std::isfinite(pose->theta))
+            fail(AFM_EINVAL, "afm_features_compute: pose (%g, %g, %g, %g) is not finite", pose->x, pose->y, pose->z,
+                 pose->theta);
+        afm_feature_layout_t l;
+        afm_feature_layout_default(&l);
+        if (layout)
+            l = *layout;
+        afm::features::check_layout(l);
+        const double p[3] = {pose->x, pose->y, pose->z};
+        int t[3];
+        double delta[3];
+        for (int a = 0; a < 3; ++a) {
+            double c = std::floor((p[a] - scene->info.origin[a]) / scene->info.resolution);
+            // Voxel offsets are ints; a pose a million voxels away from the
+            // scene is a caller's bug, not a pose.
+            if (std::abs(c) > 1e6)
+                fail(AFM_EINVAL, "afm_features_compute: pose (%g, %g, %g) is far outside the scene", p[0], p[1], p[2]);
+            t[a] = static_cast<int>(c);
+            delta[a] = p[a] - scene->centre(t[a], a);
+        }
+        afm::features::PoseKernel k =
+            afm::features::make_kernel(*skeleton, l, pose->theta, delta, scene->info.resolution);
+        afm::features::gather(*scene, t, k, l, out);
+    });
+}
+
+} // extern "C"

@@ -1,0 +1,178 @@
+// The iterator over every pose (x, y, z, θ) of a scene or a region of it
+// (thesis §3.2.6), computing features on the fly: the voxel offsets of every
+// θ are computed once, so a pose costs a gather of J + C³ voxels.
+#include "features/pose_kernel.h"
+
+#include "common/internal.h"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+using afm::fail;
+
+struct afm_pose_iter {
+    const afm_scene *scene;
+    afm_skeleton_t skeleton;
+    afm_feature_layout_t layout;
+    int dims[4];  // NX, NY, NZ, NT
+    int first[3]; // scene voxel of pose 0
+    std::vector<double> theta;
+    std::vector<afm::features::PoseKernel> kernels; // one per θ, torso at a voxel centre
+    uint64_t count = 0;
+    uint64_t cursor = 0;
+};
+
+namespace {
+
+// The voxel columns whose centres lie in [lo, hi] along axis a, clipped to
+// the grid; sets n = 0 when there are none.
+void columns(const afm_scene &s, int a, double lo, double hi, int &first, int &n) {
+    const int size = a == 0 ? s.info.nx : s.info.ny;
+    const double r = s.info.resolution, o = s.info.origin[a];
+    double f = std::ceil((lo - o) / r - 0.5), l = std::floor((hi - o) / r - 0.5);
+    f = std::max(f, 0.0);
+    l = std::min(l, static_cast<double>(size - 1));
+    first = static_cast<int>(f);
+    n = l >= f ? static_cast<int>(l - f) + 1 : 0;
+}
+
+afm_pose_t pose_at(const afm_pose_iter &it, uint64_t index) {
+    const int nt = it.dims[3], nz = it.dims[2], nx = it.dims[0];
+    const int itheta = static_cast<int>(index % nt);
+    index /= nt;
+    const int iz = static_cast<int>(index % nz);
+    index /= nz;
+    const int ix = static_cast<int>(index % nx);
+    const int iy = static_cast<int>(index / nx);
+    const afm_scene &s = *it.scene;
+    return afm_pose_t{s.centre(it.first[0] + ix, 0), s.centre(it.first[1] + iy, 1), s.centre(it.first[2] + iz, 2),
+                      it.theta[itheta]};
+}
+
+void features_at(const afm_pose_iter &it, uint64_t index, float *out) {
+    const int nt = it.dims[3], nz = it.dims[2], nx = it.dims[0];
+    const int itheta = static_cast<int>(index % nt);
+    index /= nt;
+    const int t[3] = {it.first[0] + static_cast<int>((index / nz) % nx), it.first[1] + static_cast<int>(index / nz / nx),
+                      it.first[2] + static_cast<int>(index % nz)};
+    afm::features::gather(*it.scene, t, it.kernels[itheta], it.layout, out);
+}
+
+} // namespace
+
+extern "C" {
+
+void afm_pose_grid_default(afm_pose_grid_t *g) {
+    if (!g)
+        return;
+    g->theta_steps = 63;
+    g->z_levels = 1;
+    g->region_min[0] = g->region_min[1] = NAN;
+    g->region_max[0] = g->region_max[1] = NAN;
+}
+
+afm_pose_iter_t *afm_pose_iter_create(const afm_scene_t *scene, const afm_skeleton_t *skeleton,
+                                      const afm_feature_layout_t *layout, const afm_pose_grid_t *grid) {
+    return afm::guard_ptr<afm_pose_iter_t>([&]() -> afm_pose_iter_t * {
+        if (!scene || !skeleton)
+            fail(AFM_EINVAL, "afm_pose_iter_create: scene or skeleton is NULL");
+        afm_pose_grid_t g;
+        afm_pose_grid_default(&g);
+        if (grid)
+            g = *grid;
+        if (g.theta_steps < 1 || g.theta_steps > 3600)
+            fail(AFM_EINVAL, "pose grid: theta_steps %d is outside [1, 3600]", g.theta_steps);
+        if (g.z_levels < 0 || g.z_levels > 50)
+            fail(AFM_EINVAL, "pose grid: z_levels %d is outside [0, 50]", g.z_levels);
+        if (!std::isfinite(skeleton->torso_height))
+            fail(AFM_EINVAL, "pose grid: skeleton '%.*s' has a non-finite torso height", AFM_SKELETON_NAME_MAX,
+                 skeleton->name);
+        auto it = std::make_unique<afm_pose_iter>();
+        it->scene = scene;
+        it->skeleton = *skeleton;
+        afm_feature_layout_default(&it->layout);
+        if (layout)
+            it->layout = *layout;
+        afm::features::check_layout(it->layout);
+
+        const afm_scene_info_t &info = scene->info;
+        bool any_nan = false;
+        for (int a = 0; a < 2; ++a)
+            any_nan = any_nan || std::isnan(g.region_min[a]) || std::isnan(g.region_max[a]);
+        double lo[2], hi[2];
+        for (int a = 0; a < 2; ++a) {
+            lo[a] = any_nan ? info.bounds_min[a] : g.region_min[a];
+            hi[a] = any_nan ? info.bounds_max[a] : g.region_max[a];
+            if (!any_nan && (std::isinf(lo[a]) || std::isinf(hi[a])))
+                fail(AFM_EINVAL, "pose grid: region bounds must be finite or NaN");
+        }
+        columns(*scene, 0, lo[0], hi[0], it->first[0], it->dims[0]);
+        columns(*scene, 1, lo[1], hi[1], it->first[1], it->dims[1]);
+
+        // z: the voxel holding floor + torso height, ± z_levels, on the grid.
+        const double target = info.floor_z + skeleton->torso_height;
+        const int centre = scene->cell_of(target, 2);
+        const int zlo = std::max(centre - g.z_levels, 0), zhi = std::min(centre + g.z_levels, info.nz - 1);
+        it->first[2] = zlo;
+        it->dims[2] = zhi >= zlo ? zhi - zlo + 1 : 0;
+        it->dims[3] = g.theta_steps;
+
+        const double zero[3] = {0, 0, 0};
+        for (int k = 0; k < g.theta_steps; ++k) {
+            it->theta.push_back(2.0 * M_PI * k / g.theta_steps);
+            it->kernels.push_back(
+                afm::features::make_kernel(it->skeleton, it->layout, it->theta.back(), zero, info.resolution));
+        }
+        it->count = static_cast<uint64_t>(it->dims[0]) * it->dims[1] * it->dims[2] * it->dims[3];
+        return it.release();
+    });
+}
+
+void afm_pose_iter_destroy(afm_pose_iter_t *it) { delete it; }
+
+uint64_t afm_pose_iter_count(const afm_pose_iter_t *it) { return it ? it->count : 0; }
+
+void afm_pose_iter_dims(const afm_pose_iter_t *it, int dims[4], int first[3]) {
+    if (!it)
+        return;
+    if (dims)
+        std::copy(it->dims, it->dims + 4, dims);
+    if (first)
+        std::copy(it->first, it->first + 3, first);
+}
+
+const afm_feature_layout_t *afm_pose_iter_layout(const afm_pose_iter_t *it) { return it ? &it->layout : nullptr; }
+
+int afm_pose_iter_get(const afm_pose_iter_t *it, uint64_t index, afm_pose_t *pose, float *features) {
+    if (!it)
+        return AFM_EINVAL;
+    if (index >= it->count)
+        return AFM_ERANGE;
+    if (pose)
+        *pose = pose_at(*it, index);
+    if (features)
+        features_at(*it, index, features);
+    return AFM_OK;
+}
+
+size_t afm_pose_iter_next(afm_pose_iter_t *it, size_t max, afm_pose_t *poses, float *features) {
+    if (!it)
+        return 0;
+    size_t n = 0;
+    const size_t nf = static_cast<size_t>(it->layout.n_features);
+    for (; n < max && it->cursor < it->count; ++n, ++it->cursor) {
+        if (poses)
+            poses[n] = pose_at(*it, it->cursor);
+        if (features)
+            features_at(*it, it->cursor, features + n * nf);
+    }
+    return n;
+}
+
+void afm_pose_iter_reset(afm_pose_iter_t *it) {
+    if (it)
+        it->cursor = 0;
+}
+
+} // extern "C"

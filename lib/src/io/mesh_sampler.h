@@ -1,0 +1,48 @@
+// Turns a triangle mesh into points: uniform sampling by area with a fixed
+// seed, each sample carrying its face's unit normal.
+#ifndef AFM_SRC_IO_MESH_SAMPLER_H
+#define AFM_SRC_IO_MESH_SAMPLER_H
+
+#include "io/cloud_impl.h"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace afm {
+namespace io {
+
+// A small deterministic generator (splitmix64, Steele, Lea & Flood, "Fast
+// splittable pseudorandom number generators", OOPSLA 2014). Written out here
+// because the standard distributions are implementation-defined and loading
+// must give the same points on every machine.
+class SplitMix64 {
+  public:
+    explicit SplitMix64(uint64_t seed) : s_(seed) {}
+    uint64_t next() {
+        uint64_t z = (s_ += 0x9E3779B97F4A7C15ull);
+        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+        z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+        return z ^ (z >> 31);
+    }
+    // Uniform in [0, 1): the top 53 bits as a double's mantissa.
+    double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
+
+  private:
+    uint64_t s_;
+};
+
+// Samples the triangles tri (3 vertex indices each, all < vertices.size()/3)
+// of a mesh with vertices (3 doubles each; may hold non-finite values).
+// Triangle t gets floor(e) or floor(e)+1 samples, e = area / spacing^2, the
+// extra one with probability frac(e), so small triangles are sampled in
+// proportion to their area too. Faces with a non-finite vertex or zero area
+// are skipped. Throws AFM_ERANGE if more than p.max_points would result and
+// AFM_EEMPTY if no sample results. Fills out.xyz and out.normals.
+void sample_mesh(const std::vector<double> &vertices, const std::vector<uint32_t> &tri, const afm_load_params_t &p,
+                 const std::string &name, afm_cloud &out);
+
+} // namespace io
+} // namespace afm
+
+#endif

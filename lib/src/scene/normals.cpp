@@ -1,0 +1,163 @@
+// Surface normals per voxel (thesis §3.2.7.3: "surface normal values of
+// points in each grid cell are averaged").
+//
+// A cloud without normals gets one per fine cell from a local PCA over the
+// points of its 3×3×3 fine neighbourhood (a window of 1.5 voxels): the
+// eigenvector of the smallest eigenvalue of their covariance. PCA leaves the
+// sign open; it is fixed towards the sensor when the cloud has an origin,
+// otherwise towards the side of the surface with more free space, which is
+// the side a camera walking through the room saw it from.
+#include "scene/scene_impl.h"
+
+#include "common/internal.h"
+#include "io/cloud_impl.h"
+
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <unordered_map>
+
+namespace afm {
+namespace scene {
+namespace {
+
+// Points a fine cell needs in its neighbourhood for a trustworthy plane.
+constexpr uint32_t kMinPcaPoints = 5;
+// How far the free-space vote looks along each side of a surface, metres.
+constexpr double kVoteReach = 0.5;
+
+Eigen::Vector3d pca_normal(const FineCell *const *nb, int count) {
+    double n = 0, s[3] = {0, 0, 0}, q[6] = {0, 0, 0, 0, 0, 0};
+    for (int i = 0; i < count; ++i) {
+        n += nb[i]->count;
+        for (int a = 0; a < 3; ++a)
+            s[a] += nb[i]->sum[a];
+        for (int a = 0; a < 6; ++a)
+            q[a] += nb[i]->sum_sq[a];
+    }
+    if (n < kMinPcaPoints)
+        return Eigen::Vector3d::Zero();
+    Eigen::Vector3d mu(s[0] / n, s[1] / n, s[2] / n);
+    Eigen::Matrix3d c;
+    c << q[0] / n, q[1] / n, q[2] / n, //
+        q[1] / n, q[3] / n, q[4] / n,  //
+        q[2] / n, q[4] / n, q[5] / n;
+    c -= mu * mu.transpose();
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+    es.computeDirect(c);
+    Eigen::Vector3d v = es.eigenvectors().col(0); // eigenvalues ascending
+    if (!v.allFinite() || v.norm() < 0.5)
+        return Eigen::Vector3d::Zero();
+    return v.normalized();
+}
+
+// Free voxels met walking from c along dir, one voxel at a time up to
+// kVoteReach, stopping at an occupied voxel or on leaving the points' bounds
+// sideways or downwards: nothing was observed beyond the walls or under the
+// floor. Above the highest point counts as free: cameras look down on tables
+// and seats, and scans often miss the ceiling.
+int free_run(const afm_scene &s, const Eigen::Vector3d &c, const Eigen::Vector3d &dir) {
+    const double res = s.info.resolution;
+    const int steps = static_cast<int>(std::ceil(kVoteReach / res));
+    int run = 0;
+    for (int k = 1; k <= steps; ++k) {
+        Eigen::Vector3d q = c + dir * (k * res);
+        for (int a = 0; a < 2; ++a)
+            if (q[a] < s.info.bounds_min[a] - res / 2 || q[a] > s.info.bounds_max[a] + res / 2)
+                return run;
+        if (q[2] < s.info.bounds_min[2] - res / 2)
+            return run;
+        int i = s.cell_of(q[0], 0), j = s.cell_of(q[1], 1), l = s.cell_of(q[2], 2);
+        if (!s.inside(i, j, l) || s.occupancy[s.index(i, j, l)])
+            return run;
+        ++run;
+    }
+    return run;
+}
+
+// Returns +1 to keep n, -1 to flip it, choosing the freer side.
+int free_space_sign(const afm_scene &s, const Eigen::Vector3d &c, const Eigen::Vector3d &n) {
+    int fwd = free_run(s, c, n), back = free_run(s, c, -n);
+    if (fwd != back)
+        return fwd > back ? 1 : -1;
+    if (std::abs(n.z()) >= 0.5)
+        return n.z() >= 0 ? 1 : -1;
+    Eigen::Vector3d mid((s.info.bounds_min[0] + s.info.bounds_max[0]) / 2,
+                        (s.info.bounds_min[1] + s.info.bounds_max[1]) / 2, c.z());
+    return n.dot(mid - c) >= 0 ? 1 : -1;
+}
+
+} // namespace
+
+void compute_normals(const afm_cloud &cloud, std::vector<FineCell> &cells, afm_scene &s) {
+    const FineGrid g = fine_grid_of(s);
+    const bool given = !cloud.normals.empty();
+    const Eigen::Vector3d origin(cloud.origin[0], cloud.origin[1], cloud.origin[2]);
+
+    if (!given) {
+        std::unordered_map<uint64_t, uint32_t> slot;
+        slot.reserve(cells.size() * 2);
+        for (size_t i = 0; i < cells.size(); ++i)
+            slot.emplace(cells[i].key, static_cast<uint32_t>(i));
+        std::vector<Eigen::Vector3d> pca(cells.size());
+        for (size_t i = 0; i < cells.size(); ++i) {
+            int ijk[3];
+            g.unkey(cells[i].key, ijk);
+            const FineCell *nb[27];
+            int m = 0;
+            for (int dk = -1; dk <= 1; ++dk)
+                for (int dj = -1; dj <= 1; ++dj)
+                    for (int di = -1; di <= 1; ++di) {
+                        int a = ijk[0] + di, b = ijk[1] + dj, c = ijk[2] + dk;
+                        if (a < 0 || b < 0 || c < 0 || a >= g.n[0] || b >= g.n[1] || c >= g.n[2])
+                            continue;
+                        auto it = slot.find(g.key(a, b, c));
+                        if (it != slot.end())
+                            nb[m++] = &cells[it->second];
+                    }
+            pca[i] = pca_normal(nb, m);
+        }
+        // Orient only after every PCA is done: the vote reads occupancy only.
+        for (size_t i = 0; i < cells.size(); ++i) {
+            Eigen::Vector3d n = pca[i];
+            FineCell &c = cells[i];
+            if (n.squaredNorm() > 0) {
+                Eigen::Vector3d centroid(c.sum[0] / c.count, c.sum[1] / c.count, c.sum[2] / c.count);
+                int sign = cloud.has_origin ? (n.dot(origin - centroid) >= 0 ? 1 : -1)
+                                            : free_space_sign(s, centroid, n);
+                n *= sign * static_cast<double>(c.count);
+            }
+            for (int a = 0; a < 3; ++a)
+                c.nsum[a] = n[a];
+        }
+    } else if (cloud.has_origin) {
+        for (FineCell &c : cells) {
+            Eigen::Vector3d centroid(c.sum[0] / c.count, c.sum[1] / c.count, c.sum[2] / c.count);
+            Eigen::Vector3d n(c.nsum[0], c.nsum[1], c.nsum[2]);
+            if (n.dot(origin - centroid) < 0)
+                for (int a = 0; a < 3; ++a)
+                    c.nsum[a] = -c.nsum[a];
+        }
+    }
+
+    // Voxel normal = point-weighted mean of its fine cells' normals.
+    const size_t nvox = s.occupancy.size();
+    s.normals.assign(3 * nvox, 0.0f);
+    std::vector<double> acc(3 * nvox, 0.0);
+    std::vector<uint32_t> count(nvox, 0);
+    for (const FineCell &c : cells) {
+        int ijk[3];
+        g.unkey(c.key, ijk);
+        size_t v = s.index(ijk[0] / 2, ijk[1] / 2, ijk[2] / 2);
+        for (int a = 0; a < 3; ++a)
+            acc[3 * v + a] += c.nsum[a];
+        count[v] += c.count;
+    }
+    for (size_t v = 0; v < nvox; ++v)
+        if (s.occupancy[v] && count[v] > 0)
+            for (int a = 0; a < 3; ++a)
+                s.normals[3 * v + a] = static_cast<float>(acc[3 * v + a] / count[v]);
+}
+
+} // namespace scene
+} // namespace afm

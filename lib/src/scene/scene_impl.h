@@ -1,0 +1,84 @@
+// The scene's internal representation and the steps that build it.
+#ifndef AFM_SRC_SCENE_SCENE_IMPL_H
+#define AFM_SRC_SCENE_SCENE_IMPL_H
+
+#include "afm/scene.h"
+
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+struct afm_scene {
+    afm_scene_info_t info{};
+    std::vector<uint8_t> occupancy; // nx·ny·nz
+    std::vector<float> normals;     // 3·nx·ny·nz, map frame
+    std::vector<float> distance;    // nx·ny·nz, metres
+
+    size_t index(int ix, int iy, int iz) const {
+        return static_cast<size_t>(ix) +
+               static_cast<size_t>(info.nx) * (static_cast<size_t>(iy) + static_cast<size_t>(info.ny) * iz);
+    }
+    bool inside(int ix, int iy, int iz) const {
+        return ix >= 0 && iy >= 0 && iz >= 0 && ix < info.nx && iy < info.ny && iz < info.nz;
+    }
+    // The voxel containing coordinate v along axis a (not clamped).
+    int cell_of(double v, int a) const {
+        return static_cast<int>(std::floor((v - info.origin[a]) / info.resolution));
+    }
+    double centre(int i, int a) const { return info.origin[a] + (i + 0.5) * info.resolution; }
+};
+
+namespace afm {
+namespace scene {
+
+// One occupied 'fine cell' (half a voxel per side): the moments of its
+// points, from which local PCA normals are computed (normals.cpp).
+struct FineCell {
+    uint64_t key;       // linear index in the fine grid
+    uint32_t count;
+    double sum[3];      // Σ p
+    double sum_sq[6];   // Σ p pᵀ: xx xy xz yy yz zz
+    double nsum[3];     // Σ of its points' oriented normals (zero if undetermined)
+};
+
+// Sizes the grid from the points' bounds (voxelize.cpp); fills info.
+void size_grid(const afm_cloud &cloud, const afm_scene_params_t &p, afm_scene &s);
+
+// Builds the fine cells of the cloud, sorted by key; when the cloud has
+// normals, nsum holds their sums (voxelize.cpp).
+std::vector<FineCell> build_fine_cells(const afm_cloud &cloud, const afm_scene &s);
+
+// Fills occupancy from the fine cells' point counts (voxelize.cpp).
+void fill_occupancy(const std::vector<FineCell> &cells, int min_points, afm_scene &s);
+
+// Without cloud normals: a local PCA normal per fine cell, oriented
+// (normals.cpp). Either way, orients towards the sensor when the cloud has
+// one, then stores the point-weighted mean per voxel in s.normals.
+void compute_normals(const afm_cloud &cloud, std::vector<FineCell> &cells, afm_scene &s);
+
+// Fine-grid geometry shared by the steps above.
+struct FineGrid {
+    int n[3];
+    double origin[3];
+    double res;
+    uint64_t key(int i, int j, int k) const {
+        return static_cast<uint64_t>(i) + static_cast<uint64_t>(n[0]) * (static_cast<uint64_t>(j) + static_cast<uint64_t>(n[1]) * k);
+    }
+    void unkey(uint64_t key, int ijk[3]) const {
+        ijk[0] = static_cast<int>(key % n[0]);
+        key /= n[0];
+        ijk[1] = static_cast<int>(key % n[1]);
+        ijk[2] = static_cast<int>(key / n[1]);
+    }
+};
+FineGrid fine_grid_of(const afm_scene &s);
+
+// Estimates the floor height from upward-facing fine cells or voxels
+// (floor.cpp).
+double estimate_floor(const afm_cloud &cloud, const std::vector<FineCell> &cells, const afm_scene &s,
+                      double min_share);
+
+} // namespace scene
+} // namespace afm
+
+#endif
