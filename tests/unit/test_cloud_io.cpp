@@ -429,10 +429,15 @@ TEST(Ply, TruncationAtEveryLengthIsAnError) {
     afm_load_params_default(&p);
     p.mesh_sample_spacing = 0.1;
     const std::string f = quad_ply("uchar", "int", 4);
+    const size_t body = f.find("end_header\n") + 11;
     for (size_t len = 0; len < f.size(); ++len) {
         Cloud c;
         int rc = load(f.substr(0, len), "cut.ply", c, AFM_FORMAT_PLY_BINARY_LE, &p);
-        ASSERT_EQ(rc, AFM_EFORMAT) << len;
+        // A header cut mid-word may read as an unsupported version instead.
+        if (len < body)
+            ASSERT_TRUE(rc == AFM_EFORMAT || rc == AFM_EUNSUPPORTED) << len << ": " << rc;
+        else
+            ASSERT_EQ(rc, AFM_EFORMAT) << len;
         ASSERT_NE(std::string(afm_error_detail()).find("cut.ply"), std::string::npos) << afm_error_detail();
     }
     Cloud c;
@@ -529,10 +534,15 @@ TEST(Pcd, TruncationAtEveryLengthIsAnError) {
         std::string path = tmp_path("trunc.pcd");
         ASSERT_EQ(afm_cloud_save(c.get(), path.c_str(), fmt), 0);
         std::string f = read_all(path);
+        const size_t body = f.find("DATA ") + (fmt == AFM_FORMAT_PCD_BINARY ? 12 : 23);
+        ASSERT_EQ(f[body - 1], '\n');
         for (size_t len = 0; len < f.size(); ++len) {
             Cloud d;
             int rc = load(f.substr(0, len), "cut.pcd", d, fmt);
-            ASSERT_EQ(rc, AFM_EFORMAT) << fmt << " " << len;
+            if (len < body) // "DATA binary_compr" is an unsupported DATA kind
+                ASSERT_TRUE(rc == AFM_EFORMAT || rc == AFM_EUNSUPPORTED) << len << ": " << rc;
+            else
+                ASSERT_EQ(rc, AFM_EFORMAT) << fmt << " " << len;
             ASSERT_NE(std::string(afm_error_detail()).find("cut.pcd"), std::string::npos);
         }
     }
@@ -775,8 +785,10 @@ TEST(CloudIo, LoadsTheScanNetMesh) {
     ASSERT_EQ(afm_cloud_load(path.c_str(), AFM_FORMAT_AUTO, nullptr, &raw), 0) << afm_error_detail();
     Cloud c(raw);
     const size_t n = afm_cloud_size(c.get());
-    EXPECT_GT(n, 60000u);
-    EXPECT_LT(n, 400000u);
+    // The mesh's faces add up to 23.08 m^2 (summed independently), so
+    // 57 700 +- a few hundred samples at the default 0.02 m.
+    EXPECT_GT(n, 56500u);
+    EXPECT_LT(n, 59000u);
     ASSERT_NE(afm_cloud_normals(c.get()), nullptr);
     std::vector<float> p = points(c.get());
     float lo[3] = {1e9f, 1e9f, 1e9f}, hi[3] = {-1e9f, -1e9f, -1e9f};
@@ -787,9 +799,10 @@ TEST(CloudIo, LoadsTheScanNetMesh) {
         EXPECT_GT(hi[k] - lo[k], 2.0f) << k;
         EXPECT_LT(hi[k] - lo[k], 15.0f) << k;
     }
-    // z up, metres: floor to ceiling or top of the scan, 1-4 m.
+    // z up, metres: the scan rises 1.37 m above the floor at z = 0.
     EXPECT_GT(hi[2] - lo[2], 1.0f);
     EXPECT_LT(hi[2] - lo[2], 4.0f);
+    EXPECT_NEAR(lo[2], 0.0f, 0.1f);
 }
 
 } // namespace

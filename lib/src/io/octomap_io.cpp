@@ -17,7 +17,6 @@
 #include <octomap/OcTreeStamped.h>
 
 #include <cmath>
-#include <locale>
 #include <memory>
 #include <streambuf>
 
@@ -65,9 +64,9 @@ struct OmHeader {
 const char kBtMagic[] = "# Octomap OcTree binary file";
 const char kOtMagic[] = "# Octomap OcTree file";
 
-// Accepts a strict subset of what AbstractOcTree::readHeader accepts, so
-// both agree on where the node data starts: lines "id X", "size N",
-// "res R", "# comments", blank lines, then "data".
+// Accepts a strict subset of what AbstractOcTree::readHeader accepts (so
+// every file afm reads, OctoMap reads the same way): lines "id X",
+// "size N", "res R", "# comments", blank lines, then "data".
 OmHeader parse_header(const Source &src) {
     const char *name = src.name.c_str();
     OmHeader h;
@@ -251,20 +250,26 @@ void read_octomap(const Source &src, afm_format_t fmt, const afm_load_params_t &
         fail(AFM_EFORMAT, "%s: the header says %llu nodes but the data holds %llu", name,
              static_cast<unsigned long long>(h.size), static_cast<unsigned long long>(nodes));
 
-    MemBuf buf(src.data, check.end()); // OctoMap sees only the checked bytes
+    // OctoMap reads only the checked node bytes. The header was parsed
+    // above, so its readData entry points are used rather than readBinary
+    // and AbstractOcTree::read, which also print progress to stderr.
+    MemBuf buf(src.data + h.data_offset, check.end() - h.data_offset);
     std::istream in(&buf);
-    in.imbue(std::locale::classic()); // "res 0.05" must not depend on the global locale
     afm_cloud tmp;
     try {
         if (h.kind == Kind::bt) {
-            octomap::OcTree tree(0.1);
-            if (!tree.readBinary(in))
+            octomap::OcTree tree(h.res);
+            tree.readBinaryData(in);
+            if (!in || tree.size() != h.size)
                 fail(AFM_EFORMAT, "%s: OctoMap could not read the .bt data", name);
             collect(tree, [](const octomap::OcTree &t, const octomap::OcTreeNode &n) { return t.isNodeOccupied(n); },
                     src, p, tmp);
         } else {
-            std::unique_ptr<octomap::AbstractOcTree> tree(octomap::AbstractOcTree::read(in));
+            std::unique_ptr<octomap::AbstractOcTree> tree(octomap::AbstractOcTree::createTree(h.id, h.res));
             if (!tree)
+                fail(AFM_EUNSUPPORTED, "%s: OctoMap cannot create an OcTree of type '%s'", name, h.id.c_str());
+            tree->readData(in);
+            if (!in || tree->size() != h.size)
                 fail(AFM_EFORMAT, "%s: OctoMap could not read the .ot data", name);
             auto occ = [](const auto &t, const auto &n) { return t.isNodeOccupied(n); };
             if (auto *t = dynamic_cast<octomap::OcTree *>(tree.get()))

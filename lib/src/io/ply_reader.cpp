@@ -310,7 +310,7 @@ class AsciiDecoder {
 size_t min_instance_bytes(const PlyElement &e, bool ascii) {
     size_t n = 0;
     for (const auto &p : e.props)
-        n += ascii ? 2 : ply_type_size(p.is_list ? p.count_type : p.type);
+        n += ascii ? 1 : ply_type_size(p.is_list ? p.count_type : p.type); // ascii: a digit at least
     return n;
 }
 

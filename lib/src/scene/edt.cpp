@@ -65,7 +65,7 @@ constexpr int kMaxAxis = 65536;
 // One parabola of a lower envelope: apex v with value f, h = f + v² (the
 // constant of its intersection formula), and its left breakpoint z as the
 // fraction zn/zd. Kept together so that the envelope is one array: 10%
-// faster than separate arrays on the room grids.
+// faster than separate arrays on a 240×240×60 room-like grid.
 struct Parabola {
     int64_t h, zn, zd;
     int32_t v;

@@ -1,0 +1,56 @@
+/* afm/render.h — pictures of scenes for people (PNG, drawn with OpenCV).
+ *
+ * Plan views look down the z axis with +x to the right and +y up, one
+ * voxel column per `pixels_per_voxel`² block of pixels, with a 1 m scale
+ * bar and a colour legend.
+ *
+ * Thread contract: reentrant.
+ */
+#ifndef AFM_RENDER_H
+#define AFM_RENDER_H
+
+#include "afm/common.h"
+#include "afm/scene.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum {
+    /* Height above the floor of the highest occupied voxel of each column
+     * (up to max_height, so that a ceiling does not hide the room). */
+    AFM_VIEW_HEIGHT = 0,
+    /* The distance transform DT on the horizontal slice at `height` above
+     * the floor, up to 1 m; occupied voxels black. */
+    AFM_VIEW_DISTANCE = 1,
+    /* The normal of the highest occupied voxel of each column (up to
+     * max_height) as a colour: red = +x, green = +y, blue = +z. */
+    AFM_VIEW_NORMALS = 2
+} afm_scene_view_t;
+
+typedef struct {
+    /* Pixels per voxel side. Default 6. Range [1, 64]. */
+    int pixels_per_voxel;
+    /* AFM_VIEW_DISTANCE: the slice's height above the floor, metres.
+     * Default 0.6 (a seated person's torso). */
+    double height;
+    /* AFM_VIEW_HEIGHT and _NORMALS: ignore voxels higher than this above the
+     * floor, metres. Default 2.0. */
+    double max_height;
+} afm_render_params_t;
+
+/* Fills p with the documented defaults. */
+AFM_API void afm_render_params_default(afm_render_params_t *p);
+
+/* Draws a plan view of the scene and writes it as a PNG file (atomically:
+ * a temporary file renamed into place). params NULL means the defaults.
+ * Returns 0, AFM_EINVAL (bad argument or parameter), AFM_ERANGE (the picture
+ * would exceed 16384 pixels a side) or AFM_EIO (cannot write path). */
+AFM_API int afm_render_scene_png(const afm_scene_t *scene, afm_scene_view_t view, const afm_render_params_t *params,
+                                 const char *path);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* AFM_RENDER_H */

@@ -1,0 +1,72 @@
+// Colour maps, the picture frame and PNG output shared by every plan view.
+#include "render/canvas.h"
+
+#include "common/internal.h"
+#include "io/cloud_impl.h"
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace afm {
+namespace render {
+namespace {
+
+constexpr int kLimit = 16384; // pixels a side; PNG and viewers cope up to here
+const cv::Scalar kInk(40, 40, 40);
+
+} // namespace
+
+cv::Vec3b colormap(double t, int cmap) {
+    if (!std::isfinite(t))
+        t = 1;
+    cv::Mat one(1, 1, CV_8UC1, cv::Scalar(std::lround(std::min(std::max(t, 0.0), 1.0) * 255)));
+    cv::Mat out;
+    cv::applyColorMap(one, out, cmap);
+    return out.at<cv::Vec3b>(0, 0);
+}
+
+cv::Mat frame(const cv::Mat &plan, const afm_scene &s, int ppv, const Legend &legend) {
+    const int w = plan.cols * ppv, h = plan.rows * ppv;
+    const int top = 28, bottom = legend.cmap >= 0 ? 64 : 40, side = 12;
+    if (w + 2 * side > kLimit || h + top + bottom > kLimit)
+        fail(AFM_ERANGE, "render: a %d x %d picture exceeds %d pixels a side; lower pixels_per_voxel", w, h, kLimit);
+    cv::Mat img(h + top + bottom, std::max(w + 2 * side, 360), CV_8UC3, cv::Scalar(255, 255, 255));
+    cv::Mat scaled;
+    cv::resize(plan, scaled, cv::Size(w, h), 0, 0, cv::INTER_NEAREST);
+    scaled.copyTo(img(cv::Rect(side, top, w, h)));
+    cv::rectangle(img, cv::Rect(side - 1, top - 1, w + 2, h + 2), kInk, 1);
+    const int font = cv::FONT_HERSHEY_SIMPLEX;
+    cv::putText(img, legend.title, cv::Point(side, 19), font, 0.5, kInk, 1, cv::LINE_AA);
+
+    // Scale bar: 1 m, with the axes' directions beside it.
+    const int px_per_m = static_cast<int>(std::lround(ppv / s.info.resolution));
+    const int y0 = top + h + 16;
+    cv::line(img, cv::Point(side, y0), cv::Point(side + px_per_m, y0), kInk, 2);
+    cv::putText(img, "1 m", cv::Point(side + px_per_m + 6, y0 + 5), font, 0.45, kInk, 1, cv::LINE_AA);
+    cv::putText(img, format("x right, y up; origin (%.2f, %.2f)", s.info.origin[0], s.info.origin[1]),
+                cv::Point(side + px_per_m + 40, y0 + 5), font, 0.4, kInk, 1, cv::LINE_AA);
+
+    if (legend.cmap >= 0) {
+        const int bw = std::min(240, img.cols - 2 * side - 120), by = y0 + 14;
+        for (int x = 0; x < bw; ++x)
+            cv::line(img, cv::Point(side + x, by), cv::Point(side + x, by + 12),
+                     cv::Scalar(colormap(static_cast<double>(x) / (bw - 1), legend.cmap)), 1);
+        cv::putText(img, format("%g", legend.lo), cv::Point(side, by + 26), font, 0.4, kInk, 1, cv::LINE_AA);
+        cv::putText(img, format("%g %s", legend.hi, legend.unit.c_str()), cv::Point(side + bw + 6, by + 11), font,
+                    0.4, kInk, 1, cv::LINE_AA);
+    }
+    return img;
+}
+
+void write_png(const cv::Mat &img, const std::string &path) {
+    std::vector<uchar> buf;
+    if (!cv::imencode(".png", img, buf))
+        fail(AFM_EIO, "%s: PNG encoding failed", path.c_str());
+    io::write_file_atomic(path, std::string(buf.begin(), buf.end()));
+}
+
+} // namespace render
+} // namespace afm

@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# afm-scene: --help, bad usage, a bad file, a generated scan round trip
+# (PLY written by the library), and the real ScanNet scan when present.
+set -eu
+bin=${AFM_BUILD:-build}/bin/afm-scene
+data=${AFM_SHARED_DATA:-$(cd "$(dirname "$0")/../../.." && pwd)/shared/data}
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+
+"$bin" --help | grep -q "usage: afm-scene"
+set +e
+"$bin" >/dev/null 2>&1; [ $? -eq 2 ] || { echo "no SCAN should exit 2"; exit 1; }
+"$bin" --resolution abc x.ply >/dev/null 2>&1; [ $? -eq 2 ] || { echo "bad number should exit 2"; exit 1; }
+printf 'ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nend_header\n1\n' > "$tmp/bad.ply"
+msg=$("$bin" "$tmp/bad.ply" 2>&1); rc=$?
+set -e
+[ $rc -eq 1 ] || { echo "bad file should exit 1, got $rc"; exit 1; }
+echo "$msg" | grep -q "bad.ply" || { echo "error should name the file: $msg"; exit 1; }
+
+# A small room as ASCII PCD: floor at 0.02 and one box; floor must be found.
+{
+  echo "VERSION 0.7"; echo "FIELDS x y z"; echo "SIZE 4 4 4"; echo "TYPE F F F"; echo "COUNT 1 1 1"
+  n=0; pts=""
+  for i in $(seq 0 59); do for j in $(seq 0 49); do pts+="$(awk -v i=$i -v j=$j 'BEGIN{printf "%.3f %.3f 0.02", 0.01+i*0.05, 0.01+j*0.05}')"$'\n'; n=$((n+1)); done; done
+  echo "WIDTH $n"; echo "HEIGHT 1"; echo "VIEWPOINT 0 0 0 1 0 0 0"; echo "POINTS $n"; echo "DATA ascii"; printf '%s' "$pts"
+} > "$tmp/floor.pcd"
+"$bin" --json -o "$tmp/out" "$tmp/floor.pcd" > "$tmp/floor.json"
+grep -q '"points": 3000' "$tmp/floor.json"
+grep -Eq '"floor_z": 0\.0[12]' "$tmp/floor.json" || { echo "floor not at 0.02: $(cat "$tmp/floor.json")"; exit 1; }
+for f in height distance normals; do [ -s "$tmp/out/$f.png" ] || { echo "missing $f.png"; exit 1; }; done
+
+scan=$data/scannet-scene0470_00/scene0470_00_vh_clean_2.ply
+if [ -f "$scan" ]; then
+  "$bin" --json "$scan" > "$tmp/scannet.json"
+  grep -q '"normals": "cloud"' "$tmp/scannet.json"
+  grep -Eq '"floor_z": 0\.0[0-9]' "$tmp/scannet.json" || { echo "ScanNet floor off: $(cat "$tmp/scannet.json")"; exit 1; }
+else
+  echo "ScanNet scan absent at $scan: checked the synthetic scan only"
+fi

@@ -1,0 +1,37 @@
+// libFuzzer harness for the point-cloud readers: every input goes through
+// format detection (AFM_FORMAT_AUTO) and then each reader explicitly, so a
+// seed of one format also exercises the others' rejection paths. Any return
+// code is fine; crashes, sanitizer reports and leaks are not.
+#include "afm/cloud.h"
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
+    afm_load_params_t p;
+    afm_load_params_default(&p);
+    p.max_points = 200000; // keeps each run fast; the limit path is exercised too
+    static const afm_format_t formats[] = {AFM_FORMAT_AUTO, AFM_FORMAT_PLY_BINARY_LE, AFM_FORMAT_PCD_BINARY,
+                                           AFM_FORMAT_OCTOMAP_BT};
+    for (afm_format_t f : formats) {
+        afm_cloud_t *c = nullptr;
+        int rc = afm_cloud_load_buffer(data, size, "fuzz", f, &p, &c);
+        if (rc == 0) {
+            // A successful load must honour the cloud contract.
+            size_t n = afm_cloud_size(c);
+            const float *xyz = afm_cloud_points(c);
+            const float *nrm = afm_cloud_normals(c);
+            if (n == 0 || n > p.max_points || !xyz)
+                std::abort();
+            for (size_t i = 0; i < 3 * n; ++i)
+                if (!std::isfinite(xyz[i]) || (nrm && !std::isfinite(nrm[i])))
+                    std::abort();
+            afm_cloud_destroy(c);
+        } else if (c != nullptr || rc > 0 || rc == AFM_EINTERNAL) {
+            std::abort(); // outputs must stay untouched; EINTERNAL means a bug
+        }
+    }
+    return 0;
+}

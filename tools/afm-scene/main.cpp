@@ -1,0 +1,201 @@
+// afm-scene: load a scan, build afm's voxel scene, say what was found and,
+// with --out, draw it. The first thing to run on a new scan: it shows whether
+// the floor, the normals and the extent came out as they should before any
+// learning or mapping is trusted.
+#include "afm/afm.h"
+#include "afm/render.h"
+
+#include <cerrno>
+#include <getopt.h>
+#include <sys/stat.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+
+namespace {
+
+const char kUsage[] =
+    "usage: afm-scene [options] SCAN\n"
+    "\n"
+    "Loads a point cloud or mesh (PLY, PCD, OctoMap .bt/.ot), builds afm's voxel\n"
+    "scene (occupancy, normals, floor, distance transform) and prints what it found:\n"
+    "extent, grid, floor height, and how many poses each built-in skeleton has.\n"
+    "\n"
+    "options:\n"
+    "  -r, --resolution M   voxel edge in metres (default 0.10)\n"
+    "      --margin M       free space added around the points, metres (default 1.0)\n"
+    "      --min-points N   points a voxel needs to be occupied (default 1)\n"
+    "      --floor Z        floor height in metres, instead of estimating it\n"
+    "      --sensor X,Y,Z   sensor position: orient normals towards it\n"
+    "      --spacing M      spacing of points sampled on mesh faces (default 0.02)\n"
+    "  -o, --out DIR        write plan views: height.png, distance.png, normals.png\n"
+    "      --slice H        height above the floor of distance.png (default 0.6)\n"
+    "      --json           print the summary as one JSON object\n"
+    "  -h, --help           show this help\n"
+    "\n"
+    "exit status: 0 on success, 1 when the scan cannot be used, 2 on bad usage.\n";
+
+[[noreturn]] void usage_error(const char *fmt, const char *arg) {
+    std::fprintf(stderr, "afm-scene: ");
+    std::fprintf(stderr, fmt, arg);
+    std::fprintf(stderr, "\nTry 'afm-scene --help'.\n");
+    std::exit(2);
+}
+
+double parse_double(const char *s, const char *what) {
+    char *end = nullptr;
+    double v = std::strtod(s, &end);
+    if (end == s || *end != '\0' || !std::isfinite(v))
+        usage_error("%s needs a number", what);
+    return v;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+} // namespace
+
+int main(int argc, char **argv) {
+    afm_scene_params_t sp;
+    afm_scene_params_default(&sp);
+    afm_load_params_t lp;
+    afm_load_params_default(&lp);
+    afm_render_params_t rp;
+    afm_render_params_default(&rp);
+    const char *out_dir = nullptr;
+    bool json = false, have_sensor = false;
+    double sensor[3] = {0, 0, 0};
+
+    enum { kMargin = 256, kMinPoints, kFloor, kSensor, kSpacing, kSlice, kJson };
+    static const option opts[] = {{"resolution", required_argument, nullptr, 'r'},
+                                  {"margin", required_argument, nullptr, kMargin},
+                                  {"min-points", required_argument, nullptr, kMinPoints},
+                                  {"floor", required_argument, nullptr, kFloor},
+                                  {"sensor", required_argument, nullptr, kSensor},
+                                  {"spacing", required_argument, nullptr, kSpacing},
+                                  {"out", required_argument, nullptr, 'o'},
+                                  {"slice", required_argument, nullptr, kSlice},
+                                  {"json", no_argument, nullptr, kJson},
+                                  {"help", no_argument, nullptr, 'h'},
+                                  {nullptr, 0, nullptr, 0}};
+    int c;
+    while ((c = getopt_long(argc, argv, "r:o:h", opts, nullptr)) != -1) {
+        switch (c) {
+        case 'r': sp.resolution = parse_double(optarg, "--resolution"); break;
+        case kMargin: sp.margin = parse_double(optarg, "--margin"); break;
+        case kMinPoints: sp.min_points = static_cast<int>(parse_double(optarg, "--min-points")); break;
+        case kFloor: sp.floor_z = parse_double(optarg, "--floor"); break;
+        case kSensor:
+            if (std::sscanf(optarg, "%lf,%lf,%lf", &sensor[0], &sensor[1], &sensor[2]) != 3)
+                usage_error("--sensor needs X,Y,Z, got '%s'", optarg);
+            have_sensor = true;
+            break;
+        case kSpacing: lp.mesh_sample_spacing = parse_double(optarg, "--spacing"); break;
+        case 'o': out_dir = optarg; break;
+        case kSlice: rp.height = parse_double(optarg, "--slice"); break;
+        case kJson: json = true; break;
+        case 'h': std::fputs(kUsage, stdout); return 0;
+        default: std::fputs("Try 'afm-scene --help'.\n", stderr); return 2;
+        }
+    }
+    if (optind != argc - 1)
+        usage_error("%s", optind >= argc ? "expected one SCAN file" : "expected exactly one SCAN file");
+    const char *path = argv[optind];
+
+    auto t0 = std::chrono::steady_clock::now();
+    afm_cloud_t *cloud = nullptr;
+    int rc = afm_cloud_load(path, AFM_FORMAT_AUTO, &lp, &cloud);
+    if (rc != AFM_OK) {
+        std::fprintf(stderr, "afm-scene: %s\n", afm_error_detail());
+        return 1;
+    }
+    const double t_load = seconds_since(t0);
+    if (have_sensor && afm_cloud_set_sensor_origin(cloud, sensor) != AFM_OK) {
+        std::fprintf(stderr, "afm-scene: bad --sensor\n");
+        return 2;
+    }
+    t0 = std::chrono::steady_clock::now();
+    afm_scene_t *scene = afm_scene_create(cloud, &sp);
+    if (!scene) {
+        std::fprintf(stderr, "afm-scene: %s: %s\n", path, afm_error_detail());
+        afm_cloud_destroy(cloud);
+        return 1;
+    }
+    const double t_scene = seconds_since(t0);
+    afm_scene_info_t in;
+    afm_scene_info(scene, &in);
+
+    // Poses per built-in skeleton at the thesis's defaults (§3.2.6).
+    const int nb = afm_skeleton_builtin_count();
+    std::string poses_text, poses_json;
+    for (int i = 0; i < nb; ++i) {
+        afm_skeleton_t sk;
+        afm_skeleton_builtin(i, &sk);
+        afm_pose_iter_t *it = afm_pose_iter_create(scene, &sk, nullptr, nullptr);
+        unsigned long long n = it ? static_cast<unsigned long long>(afm_pose_iter_count(it)) : 0;
+        afm_pose_iter_destroy(it);
+        char line[160];
+        std::snprintf(line, sizeof line, "  %-18s torso %.2f m above floor: %llu poses\n", sk.name,
+                      static_cast<double>(sk.torso_height), n);
+        poses_text += line;
+        std::snprintf(line, sizeof line, "%s\"%s\": %llu", i ? ", " : "", sk.name, n);
+        poses_json += line;
+    }
+
+    if (json) {
+        std::printf("{\"file\": \"%s\", \"points\": %llu, \"normals\": \"%s\", "
+                    "\"bounds_min\": [%.4f, %.4f, %.4f], \"bounds_max\": [%.4f, %.4f, %.4f], "
+                    "\"resolution\": %.4f, \"grid\": [%d, %d, %d], \"origin\": [%.4f, %.4f, %.4f], "
+                    "\"occupied\": %llu, \"floor_z\": %.4f, \"floor_estimated\": %s, "
+                    "\"load_s\": %.4f, \"scene_s\": %.4f, \"poses\": {%s}}\n",
+                    path, static_cast<unsigned long long>(in.n_points), in.normals_from_cloud ? "cloud" : "pca",
+                    in.bounds_min[0], in.bounds_min[1], in.bounds_min[2], in.bounds_max[0], in.bounds_max[1],
+                    in.bounds_max[2], in.resolution, in.nx, in.ny, in.nz, in.origin[0], in.origin[1], in.origin[2],
+                    static_cast<unsigned long long>(in.n_occupied), in.floor_z, in.floor_estimated ? "true" : "false",
+                    t_load, t_scene, poses_json.c_str());
+    } else {
+        std::printf("%s\n", path);
+        std::printf("  points     %llu (normals from %s), loaded in %.3f s\n",
+                    static_cast<unsigned long long>(in.n_points),
+                    in.normals_from_cloud ? "the file" : "local PCA", t_load);
+        std::printf("  extent     x %.2f..%.2f  y %.2f..%.2f  z %.2f..%.2f m\n", in.bounds_min[0], in.bounds_max[0],
+                    in.bounds_min[1], in.bounds_max[1], in.bounds_min[2], in.bounds_max[2]);
+        std::printf("  grid       %d x %d x %d voxels of %.3f m, origin (%.2f, %.2f, %.2f), %llu occupied\n", in.nx,
+                    in.ny, in.nz, in.resolution, in.origin[0], in.origin[1], in.origin[2],
+                    static_cast<unsigned long long>(in.n_occupied));
+        std::printf("  floor      z = %.3f m (%s)\n", in.floor_z, in.floor_estimated ? "estimated" : "given");
+        std::printf("  built in   %.3f s (voxels, normals, floor, distance transform)\n", t_scene);
+        std::printf("  poses per affordance (63 headings, 3 torso heights):\n%s", poses_text.c_str());
+    }
+
+    int status = 0;
+    if (out_dir) {
+        if (mkdir(out_dir, 0777) != 0 && errno != EEXIST) {
+            std::fprintf(stderr, "afm-scene: cannot create %s: %s\n", out_dir, std::strerror(errno));
+            status = 1;
+        }
+        const struct {
+            afm_scene_view_t view;
+            const char *name;
+        } views[] = {{AFM_VIEW_HEIGHT, "height.png"}, {AFM_VIEW_DISTANCE, "distance.png"}, {AFM_VIEW_NORMALS, "normals.png"}};
+        for (const auto &v : views) {
+            if (status)
+                break;
+            std::string file = std::string(out_dir) + "/" + v.name;
+            if (afm_render_scene_png(scene, v.view, &rp, file.c_str()) != AFM_OK) {
+                std::fprintf(stderr, "afm-scene: %s\n", afm_error_detail());
+                status = 1;
+            } else if (!json) {
+                std::printf("  wrote      %s\n", file.c_str());
+            }
+        }
+    }
+    afm_scene_destroy(scene);
+    afm_cloud_destroy(cloud);
+    return status;
+}
