@@ -61,13 +61,16 @@ TEST_SRCS := $(sort $(wildcard tests/unit/*.cpp))
 TEST_OBJS := $(TEST_SRCS:%.cpp=$(BUILD)/obj/%.o)
 TEST_BIN := $(BUILD)/tests/afm-unit
 
-# --- benchmarks: bench/bench_*.cpp, each its own program ---------------------
-BENCH_SRCS := $(sort $(wildcard bench/bench_*.cpp))
+# --- benchmarks: bench/bench_*.cpp, each its own program, sharing the other
+# bench/*.cpp files (bench_main.cpp holds main() and the JSON reporter) ------
+BENCH_SRCS := $(filter-out bench/bench_main.cpp,$(sort $(wildcard bench/bench_*.cpp)))
 BENCH_BINS := $(BENCH_SRCS:bench/%.cpp=$(BUILD)/bench/%)
 BENCH_COMMON := $(filter-out $(BENCH_SRCS),$(sort $(wildcard bench/*.cpp)))
 BENCH_COMMON_OBJS := $(BENCH_COMMON:%.cpp=$(BUILD)/obj/%.o)
 
 .PHONY: all lib tools tests test bench demo deps install uninstall fuzz clean
+# Keep every object: pattern-rule intermediates are otherwise deleted.
+.SECONDARY:
 .DEFAULT_GOAL := all
 
 all: lib tools tests

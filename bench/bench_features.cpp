@@ -77,16 +77,21 @@ double score_range(const afm_pose_iter_t *it, const std::vector<float> &w, uint6
     double acc = 0;
     for (uint64_t i = begin; i < end; ++i) {
         afm_pose_iter_get(it, i, nullptr, f.data());
-        float s = 0;
-        for (size_t k = 0; k < f.size(); ++k)
-            s += w[k] * f[k];
-        acc += s;
+        // Eight partial sums: one chain of 3030 dependent adds would measure
+        // the adder's latency, not the features.
+        float s[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+        size_t k = 0;
+        for (; k + 8 <= f.size(); k += 8)
+            for (int u = 0; u < 8; ++u)
+                s[u] += w[k + u] * f[k + u];
+        for (; k < f.size(); ++k)
+            s[0] += w[k] * f[k];
+        acc += ((s[0] + s[1]) + (s[2] + s[3])) + ((s[4] + s[5]) + (s[6] + s[7]));
     }
     return acc;
 }
 
-void BM_features_dot(benchmark::State &state) {
-    const int nthreads = static_cast<int>(state.range(0));
+void features_dot(benchmark::State &state, int nthreads) {
     afm_skeleton_t sk;
     if (afm_skeleton_builtin(0, &sk) != AFM_OK)
         afm_bench::die("no built-in skeleton: %s", afm_error_detail());
@@ -110,11 +115,17 @@ void BM_features_dot(benchmark::State &state) {
         benchmark::DoNotOptimize(part);
     }
     afm_bench::rate(state, "poses/s", static_cast<double>(n));
-    state.counters["poses"] = static_cast<double>(n);
     afm_pose_iter_destroy(it);
 }
 
 } // namespace
 
-BENCHMARK(BM_features_dot)->Name("features+dot/afm_1thread/office6x5")->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
-BENCHMARK(BM_features_dot)->Name("features+dot/afm_2threads/office6x5")->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+static const bool registered = [] {
+    for (int nthreads : {1, 2})
+        benchmark::RegisterBenchmark(nthreads == 1 ? "features+dot/afm_1thread/office6x5" : "features+dot/afm_2threads/office6x5",
+                                     features_dot, nthreads)
+            ->Unit(benchmark::kMillisecond)
+            ->UseRealTime()
+            ->Iterations(1);
+    return true;
+}();

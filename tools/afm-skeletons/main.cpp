@@ -148,9 +148,9 @@ std::string c_float(float v) {
 }
 
 std::string command_line(const Options &o) {
+    // The data's location is not part of the result (the comment names the
+    // recordings), so the table reads the same wherever the data was.
     std::string s = "build/bin/afm-skeletons";
-    if (o.data != "../shared/data/cad60")
-        s += " --data " + o.data;
     if (o.k != 3)
         s += " --k " + std::to_string(o.k);
     if (o.seed != 1)

@@ -44,7 +44,8 @@ void check_layout(const afm_feature_layout_t &l) {
 }
 
 PoseKernel make_kernel(const afm_skeleton_t &sk, const afm_feature_layout_t &l, double theta,
-                       const double delta[3], double res) {
+                       const double delta[3], const afm_scene &scene) {
+    const double res = scene.info.resolution;
     PoseKernel k;
     const double c = std::cos(theta), s = std::sin(theta);
     k.cos_t = static_cast<float>(c);
@@ -66,24 +67,63 @@ PoseKernel make_kernel(const afm_skeleton_t &sk, const afm_feature_layout_t &l, 
                 const double q[3] = {(ix - m) * e, (jy - m) * e, (kz - m) * e};
                 k.cells.push_back(rotated_offset(q, c, s, delta, res));
             }
+    for (int a = 0; a < 3; ++a) {
+        k.lo[a] = 0;
+        k.hi[a] = 0;
+    }
+    const long nx = scene.info.nx, nxy = nx * scene.info.ny;
+    auto steps = [&](const std::vector<std::array<int, 3>> &offs, std::vector<long> &out) {
+        out.reserve(offs.size());
+        for (const auto &o : offs) {
+            for (int a = 0; a < 3; ++a) {
+                k.lo[a] = std::min(k.lo[a], o[a]);
+                k.hi[a] = std::max(k.hi[a], o[a]);
+            }
+            out.push_back(o[0] + nx * o[1] + nxy * o[2]);
+        }
+    };
+    steps(k.joints, k.joint_steps);
+    steps(k.cells, k.cell_steps);
     return k;
 }
 
-void gather(const afm_scene &s, const int t[3], const PoseKernel &k, const afm_feature_layout_t &l, float *out) {
+// Writes the features, finding voxel i of the kernel with index(i).
+template <typename JointIndex, typename CellIndex>
+inline void gather_with(const afm_scene &s, const PoseKernel &k, const afm_feature_layout_t &l, JointIndex joint,
+                        CellIndex cell, float *out) {
     const int nj = l.n_joints;
     for (int j = 0; j < nj; ++j) {
-        size_t v = clamped_index(s, t, k.joints[j]);
+        size_t v = joint(j);
         out[l.offset_distance + j] = s.distance[v];
         out[l.offset_collision + j] = s.occupancy[v] ? 1.0f : 0.0f;
     }
     // Normals into the skeleton frame: n_s = R_z(−θ)·n_w.
     const float c = k.cos_t, sn = k.sin_t;
+    const float *normals = s.normals.data();
     float *o = out + l.offset_normals;
-    for (size_t i = 0; i < k.cells.size(); ++i) {
-        const float *n = &s.normals[3 * clamped_index(s, t, k.cells[i])];
+    const size_t nc = k.cells.size();
+    for (size_t i = 0; i < nc; ++i) {
+        const float *n = normals + 3 * cell(i);
         o[3 * i + 0] = c * n[0] + sn * n[1];
         o[3 * i + 1] = -sn * n[0] + c * n[1];
         o[3 * i + 2] = n[2];
+    }
+}
+
+void gather(const afm_scene &s, const int t[3], const PoseKernel &k, const afm_feature_layout_t &l, float *out) {
+    const int n[3] = {s.info.nx, s.info.ny, s.info.nz};
+    bool inside = true;
+    for (int a = 0; a < 3; ++a)
+        inside = inside && t[a] + k.lo[a] >= 0 && t[a] + k.hi[a] < n[a];
+    if (inside) {
+        const long base = static_cast<long>(s.index(t[0], t[1], t[2]));
+        gather_with(
+            s, k, l, [&](int j) { return static_cast<size_t>(base + k.joint_steps[j]); },
+            [&](size_t i) { return static_cast<size_t>(base + k.cell_steps[i]); }, out);
+    } else {
+        gather_with(
+            s, k, l, [&](int j) { return clamped_index(s, t, k.joints[j]); },
+            [&](size_t i) { return clamped_index(s, t, k.cells[i]); }, out);
     }
 }
 
@@ -154,7 +194,7 @@ int afm_features_compute(const afm_scene_t *scene, const afm_skeleton_t *skeleto
             delta[a] = p[a] - scene->centre(t[a], a);
         }
         afm::features::PoseKernel k =
-            afm::features::make_kernel(*skeleton, l, pose->theta, delta, scene->info.resolution);
+            afm::features::make_kernel(*skeleton, l, pose->theta, delta, *scene);
         afm::features::gather(*scene, t, k, l, out);
     });
 }

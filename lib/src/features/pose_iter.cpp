@@ -122,7 +122,7 @@ afm_pose_iter_t *afm_pose_iter_create(const afm_scene_t *scene, const afm_skelet
         for (int k = 0; k < g.theta_steps; ++k) {
             it->theta.push_back(2.0 * M_PI * k / g.theta_steps);
             it->kernels.push_back(
-                afm::features::make_kernel(it->skeleton, it->layout, it->theta.back(), zero, info.resolution));
+                afm::features::make_kernel(it->skeleton, it->layout, it->theta.back(), zero, *scene));
         }
         it->count = static_cast<uint64_t>(it->dims[0]) * it->dims[1] * it->dims[2] * it->dims[3];
         return it.release();
