@@ -40,7 +40,9 @@ OPENCV_CFLAGS := -I/usr/include/opencv4
 OPENCV_LIBS := -lopencv_imgcodecs -lopencv_imgproc -lopencv_core
 
 WARN := -Wall -Wextra -Werror
-CXXFLAGS_ALL := -std=c++17 $(OPT) $(WARN) $(SANFLAGS) -fPIC -pthread \
+# No fused multiply-adds behind our back: generated rooms and sampled meshes
+# must come out bit-identical on every machine.
+CXXFLAGS_ALL := -std=c++17 $(OPT) $(WARN) $(SANFLAGS) -ffp-contract=off -fPIC -pthread \
 	-Ilib/include -Ilib/src $(PKG_CFLAGS) $(OPENCV_CFLAGS) $(CXXFLAGS)
 CFLAGS_ALL := -std=c11 $(OPT) $(WARN) $(SANFLAGS) -fPIC -pthread -Ilib/include $(CFLAGS)
 LDFLAGS_ALL := $(SANFLAGS) -pthread $(LDFLAGS)

@@ -3,7 +3,8 @@
  * Start with common.h (errors, logging, conventions), then cloud.h (point
  * clouds in), scene.h (voxels, normals, floor, distance transform), body.h
  * (skeleton templates and poses) and features.h (pose features and the pose
- * iterator). edt.h is the distance transform on its own.
+ * iterator), labels.h (ground truth from marked regions) and render.h
+ * (pictures). edt.h is the distance transform on its own.
  */
 #ifndef AFM_AFM_H
 #define AFM_AFM_H
@@ -14,5 +15,7 @@
 #include "afm/scene.h"
 #include "afm/body.h"
 #include "afm/features.h"
+#include "afm/labels.h"
+#include "afm/render.h"
 
 #endif /* AFM_AFM_H */

@@ -90,8 +90,9 @@ AFM_API const float *afm_cloud_points(const afm_cloud_t *cloud);
 /* The normals as 3 floats each, or NULL if the cloud has none. */
 AFM_API const float *afm_cloud_normals(const afm_cloud_t *cloud);
 
-/* Sets the position of the sensor that saw the points (metres, map frame);
- * normals are then oriented towards it. Returns AFM_EINVAL if not finite. */
+/* Sets the position of the sensor that saw the points (metres, map frame).
+ * Scenes built from the cloud orient their normals towards it; the cloud's
+ * own normals are stored as given. Returns AFM_EINVAL if not finite. */
 AFM_API int afm_cloud_set_sensor_origin(afm_cloud_t *cloud, const double origin[3]);
 
 /* Copies the sensor origin to origin[3]; returns AFM_ENOTFOUND if the cloud
