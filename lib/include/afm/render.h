@@ -10,6 +10,7 @@
 #define AFM_RENDER_H
 
 #include "afm/common.h"
+#include "afm/labels.h"
 #include "afm/scene.h"
 
 #ifdef __cplusplus
@@ -48,6 +49,16 @@ AFM_API void afm_render_params_default(afm_render_params_t *p);
  * would exceed 16384 pixels a side) or AFM_EIO (cannot write path). */
 AFM_API int afm_render_scene_png(const afm_scene_t *scene, afm_scene_view_t view, const afm_render_params_t *params,
                                  const char *path);
+
+/* Draws labels over a plan view of the scene (the thesis's Fig. 3.8b): the
+ * height view in greys; each region label's hips region (thick outline), feet
+ * region (thin) and work surface (dashed) in its affordance's colour; and
+ * every expanded positive pose as a circle at the torso with a stroke along
+ * its heading (poses differing only in z are drawn once). Colours:
+ * sitting-relaxing blue, sitting-working red, standing-working green, other
+ * affordances from a fixed palette. Same returns as afm_render_scene_png. */
+AFM_API int afm_render_labels_png(const afm_scene_t *scene, const afm_labels_t *labels,
+                                  const afm_render_params_t *params, const char *path);
 
 #ifdef __cplusplus
 }

@@ -28,9 +28,30 @@ cv::Vec3b colormap(double t, int cmap) {
     return out.at<cv::Vec3b>(0, 0);
 }
 
+cv::Mat height_plan(const afm_scene &s, double max_height, int cmap) {
+    const int max_iz = std::min(s.cell_of(s.info.floor_z + max_height, 2), s.info.nz - 1);
+    cv::Mat img(s.info.ny, s.info.nx, CV_8UC3, cv::Scalar(255, 255, 255));
+    for (int j = 0; j < s.info.ny; ++j)
+        for (int i = 0; i < s.info.nx; ++i) {
+            int k = max_iz;
+            while (k >= 0 && !s.occupancy[s.index(i, j, k)])
+                --k;
+            if (k < 0)
+                continue;
+            const double t = (s.centre(k, 2) - s.info.floor_z) / max_height;
+            if (cmap >= 0) {
+                img.at<cv::Vec3b>(plan_row(s, j), i) = colormap(t, cmap);
+            } else {
+                const uint8_t g = static_cast<uint8_t>(235 - 110 * std::min(std::max(t, 0.0), 1.0));
+                img.at<cv::Vec3b>(plan_row(s, j), i) = cv::Vec3b(g, g, g);
+            }
+        }
+    return img;
+}
+
 cv::Mat frame(const cv::Mat &plan, const afm_scene &s, int ppv, const Legend &legend) {
     const int w = plan.cols * ppv, h = plan.rows * ppv;
-    const int top = 28, bottom = legend.cmap >= 0 ? 64 : 40, side = 12;
+    const int top = PlanTransform::kFrameTop, bottom = legend.cmap >= 0 ? 64 : 40, side = PlanTransform::kFrameLeft;
     if (w + 2 * side > kLimit || h + top + bottom > kLimit)
         fail(AFM_ERANGE, "render: a %d x %d picture exceeds %d pixels a side; lower pixels_per_voxel", w, h, kLimit);
     cv::Mat img(h + top + bottom, std::max(w + 2 * side, 360), CV_8UC3, cv::Scalar(255, 255, 255));

@@ -4,6 +4,7 @@
 #ifndef AFM_SRC_RENDER_CANVAS_H
 #define AFM_SRC_RENDER_CANVAS_H
 
+#include "afm/labels.h"
 #include "scene/scene_impl.h"
 
 #include <opencv2/core.hpp>
@@ -31,6 +32,34 @@ inline int plan_row(const afm_scene &s, int j) { return s.info.ny - 1 - j; }
 // Scales a one-pixel-per-voxel plan by ppv (nearest neighbour) and frames it:
 // a title line, a 1 m scale bar, the axes' directions and the legend.
 cv::Mat frame(const cv::Mat &plan, const afm_scene &s, int ppv, const Legend &legend);
+
+// Where map-frame points land in a picture made by frame(), for drawing
+// overlays (regions, skeletons, paths) in metres.
+struct PlanTransform {
+    double ox, oy, res;
+    int ppv, ny;
+    cv::Point2d px(double x, double y) const {
+        return {kFrameLeft + (x - ox) / res * ppv, kFrameTop + (ny - (y - oy) / res) * ppv};
+    }
+    double px_per_m() const { return ppv / res; }
+    static constexpr int kFrameLeft = 12, kFrameTop = 28;
+};
+inline PlanTransform plan_transform(const afm_scene &s, int ppv) {
+    return PlanTransform{s.info.origin[0], s.info.origin[1], s.info.resolution, ppv, s.info.ny};
+}
+
+// The colour of an affordance in every picture (BGR): by name for the
+// thesis's three, else from a palette by index.
+cv::Scalar affordance_colour(const std::string &name, size_t index);
+
+// Draws labels (regions, then ground-truth torsos with headings) and a
+// legend of affordance colours onto a framed picture.
+void draw_labels(cv::Mat &img, const PlanTransform &t, const afm_labels_t *labels);
+
+// One pixel per voxel column: the height above the floor of the highest
+// occupied voxel up to max_height, in colour map cmap, or in light greys
+// when cmap < 0 (a quiet background for overlays); free columns white.
+cv::Mat height_plan(const afm_scene &s, double max_height, int cmap);
 
 // Encodes img as PNG and writes it atomically. Throws Error(AFM_EIO).
 void write_png(const cv::Mat &img, const std::string &path);

@@ -26,18 +26,8 @@ int top_voxel(const afm_scene &s, int i, int j, int max_iz) {
 }
 
 cv::Mat height_view(const afm_scene &s, const afm_render_params_t &p, Legend &legend) {
-    const int max_iz = s.cell_of(s.info.floor_z + p.max_height, 2);
-    cv::Mat img(s.info.ny, s.info.nx, CV_8UC3, cv::Scalar(255, 255, 255));
-    for (int j = 0; j < s.info.ny; ++j)
-        for (int i = 0; i < s.info.nx; ++i) {
-            int k = top_voxel(s, i, j, max_iz);
-            if (k < 0)
-                continue;
-            double h = s.centre(k, 2) - s.info.floor_z;
-            img.at<cv::Vec3b>(plan_row(s, j), i) = colormap(h / p.max_height, cv::COLORMAP_VIRIDIS);
-        }
     legend = Legend{"height above floor", 0, p.max_height, "m", cv::COLORMAP_VIRIDIS};
-    return img;
+    return height_plan(s, p.max_height, cv::COLORMAP_VIRIDIS);
 }
 
 cv::Mat distance_view(const afm_scene &s, const afm_render_params_t &p, Legend &legend) {
