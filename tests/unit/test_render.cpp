@@ -69,7 +69,7 @@ TEST(Render, RefusesBadArguments) {
     afm_render_params_t p;
     afm_render_params_default(&p);
     EXPECT_EQ(afm_render_scene_png(nullptr, AFM_VIEW_HEIGHT, &p, "/tmp/x.png"), AFM_EINVAL);
-    EXPECT_EQ(afm_render_scene_png(s.get(), static_cast<afm_scene_view_t>(99), &p, "/tmp/x.png"), AFM_EINVAL);
+    EXPECT_EQ(afm_render_scene_png(s.get(), 99, &p, "/tmp/x.png"), AFM_EINVAL);
     p.pixels_per_voxel = 0;
     EXPECT_EQ(afm_render_scene_png(s.get(), AFM_VIEW_HEIGHT, &p, "/tmp/x.png"), AFM_EINVAL);
     afm_render_params_default(&p);

@@ -44,10 +44,12 @@ typedef struct {
 AFM_API void afm_render_params_default(afm_render_params_t *p);
 
 /* Draws a plan view of the scene and writes it as a PNG file (atomically:
- * a temporary file renamed into place). params NULL means the defaults.
+ * a temporary file renamed into place). view is an afm_scene_view_t (an int
+ * so that a bad value from C is an error, not undefined behaviour in C++).
+ * params NULL means the defaults.
  * Returns 0, AFM_EINVAL (bad argument or parameter), AFM_ERANGE (the picture
  * would exceed 16384 pixels a side) or AFM_EIO (cannot write path). */
-AFM_API int afm_render_scene_png(const afm_scene_t *scene, afm_scene_view_t view, const afm_render_params_t *params,
+AFM_API int afm_render_scene_png(const afm_scene_t *scene, int view, const afm_render_params_t *params,
                                  const char *path);
 
 /* Draws labels over a plan view of the scene (the thesis's Fig. 3.8b): the

@@ -75,7 +75,7 @@ void afm_render_params_default(afm_render_params_t *p) {
     p->max_height = 2.0;
 }
 
-int afm_render_scene_png(const afm_scene_t *scene, afm_scene_view_t view, const afm_render_params_t *params,
+int afm_render_scene_png(const afm_scene_t *scene, int view, const afm_render_params_t *params,
                          const char *path) {
     return afm::guard([&] {
         if (!scene || !path)
@@ -94,7 +94,7 @@ int afm_render_scene_png(const afm_scene_t *scene, afm_scene_view_t view, const 
         case AFM_VIEW_HEIGHT: plan = afm::render::height_view(*scene, p, legend); break;
         case AFM_VIEW_DISTANCE: plan = afm::render::distance_view(*scene, p, legend); break;
         case AFM_VIEW_NORMALS: plan = afm::render::normals_view(*scene, p, legend); break;
-        default: fail(AFM_EINVAL, "render: unknown view %d", static_cast<int>(view));
+        default: fail(AFM_EINVAL, "render: unknown view %d", view);
         }
         afm::render::write_png(afm::render::frame(plan, *scene, p.pixels_per_voxel, legend), path);
     });
