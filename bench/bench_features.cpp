@@ -1,6 +1,7 @@
 // Pose features plus a dot product with a weight vector, per pose: the inner
 // loop of training and of naive inference (thesis §3.2.5), over every pose of
 // a furnished synthetic room. No peer: the thesis's code is not public.
+#include "rooms.h"
 #include "bench_util.h"
 
 #include "afm/body.h"
@@ -15,58 +16,8 @@
 
 namespace {
 
-void plane(std::vector<float> &xyz, int axis, double at, double u0, double v0, double u1, double v1, double step) {
-    const int u = axis == 0 ? 1 : 0, v = axis == 2 ? 1 : 2;
-    for (double a = u0; a <= u1; a += step)
-        for (double b = v0; b <= v1; b += step) {
-            float p[3];
-            p[axis] = static_cast<float>(at);
-            p[u] = static_cast<float>(a);
-            p[v] = static_cast<float>(b);
-            xyz.insert(xyz.end(), p, p + 3);
-        }
-}
-
-void box(std::vector<float> &xyz, double x0, double y0, double z0, double x1, double y1, double z1) {
-    const double s = 0.02;
-    plane(xyz, 2, z1, x0, y0, x1, y1, s);
-    plane(xyz, 0, x0, y0, z0, y1, z1, s);
-    plane(xyz, 0, x1, y0, z0, y1, z1, s);
-    plane(xyz, 1, y0, x0, z0, x1, z1, s);
-    plane(xyz, 1, y1, x0, z0, x1, z1, s);
-}
-
-// A 6 m × 5 m office: floor, walls, two desks, four chair seats, a cabinet.
-struct Room {
-    afm_cloud_t *cloud = nullptr;
-    afm_scene_t *scene = nullptr;
-    Room() {
-        std::vector<float> xyz;
-        plane(xyz, 2, 0.01, 0.01, 0.01, 5.99, 4.99, 0.02);
-        plane(xyz, 0, 0.01, 0.01, 0.01, 4.99, 2.6, 0.02);
-        plane(xyz, 0, 5.99, 0.01, 0.01, 4.99, 2.6, 0.02);
-        plane(xyz, 1, 0.01, 0.01, 0.01, 5.99, 2.6, 0.02);
-        plane(xyz, 1, 4.99, 0.01, 0.01, 5.99, 2.6, 0.02);
-        box(xyz, 0.5, 0.3, 0.70, 2.1, 1.1, 0.74);
-        box(xyz, 3.5, 0.3, 0.70, 5.1, 1.1, 0.74);
-        for (double x : {0.9, 1.6, 3.9, 4.6})
-            box(xyz, x, 1.4, 0.42, x + 0.45, 1.85, 0.46);
-        box(xyz, 0.3, 4.2, 0.01, 1.5, 4.8, 1.2);
-        cloud = afm_cloud_create(xyz.data(), nullptr, xyz.size() / 3);
-        if (!cloud)
-            afm_bench::die("cloud: %s", afm_error_detail());
-        scene = afm_scene_create(cloud, nullptr);
-        if (!scene)
-            afm_bench::die("scene: %s", afm_error_detail());
-    }
-    ~Room() {
-        afm_scene_destroy(scene);
-        afm_cloud_destroy(cloud);
-    }
-};
-
-Room &room() {
-    static Room r;
+afm_bench::Room &room() {
+    static afm_bench::Room r(6, 5);
     return r;
 }
 

@@ -1,7 +1,7 @@
 // The iterator over every pose (x, y, z, θ) of a scene or a region of it
 // (thesis §3.2.6), computing features on the fly: the voxel offsets of every
 // θ are computed once, so a pose costs a gather of J + C³ voxels.
-#include "features/pose_kernel.h"
+#include "features/pose_iter_impl.h"
 
 #include "common/internal.h"
 
@@ -10,18 +10,6 @@
 #include <memory>
 
 using afm::fail;
-
-struct afm_pose_iter {
-    const afm_scene *scene;
-    afm_skeleton_t skeleton;
-    afm_feature_layout_t layout;
-    int dims[4];  // NX, NY, NZ, NT
-    int first[3]; // scene voxel of pose 0
-    std::vector<double> theta;
-    std::vector<afm::features::PoseKernel> kernels; // one per θ, torso at a voxel centre
-    uint64_t count = 0;
-    uint64_t cursor = 0;
-};
 
 namespace {
 

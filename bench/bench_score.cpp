@@ -1,0 +1,117 @@
+// Scoring every pose of a 10 m × 10 m room for the three built-in
+// affordances (the thesis's 1.89 M poses each, §3.2.6) with afm_score_poses,
+// beside a dense reference kernel that does the same number of fused
+// multiply-adds on data already in cache: their ratio says how close the
+// scorer comes to the machine's multiply-add throughput (1.0 = as fast as
+// arithmetic alone allows).
+#include "rooms.h"
+#include "bench_util.h"
+
+#include "afm/body.h"
+#include "afm/features.h"
+#include "afm/score.h"
+
+#include <immintrin.h>
+
+#include <cstdint>
+#include <thread>
+#include <vector>
+
+namespace {
+
+afm_bench::Room &room() {
+    static afm_bench::Room r(10, 10);
+    return r;
+}
+
+struct Job {
+    std::vector<afm_pose_iter_t *> its;
+    std::vector<std::vector<float>> w;
+    std::vector<std::vector<float>> out;
+    uint64_t poses = 0, macs = 0;
+    Job() {
+        for (int k = 0; k < afm_skeleton_builtin_count(); ++k) {
+            afm_skeleton_t sk;
+            afm_skeleton_builtin(k, &sk);
+            afm_pose_iter_t *it = afm_pose_iter_create(room().scene, &sk, nullptr, nullptr);
+            if (!it)
+                afm_bench::die("iterator: %s", afm_error_detail());
+            const int nf = afm_pose_iter_layout(it)->n_features;
+            std::vector<float> wk(nf);
+            for (int i = 0; i < nf; ++i)
+                wk[i] = static_cast<float>((i * 2654435761u) % 1000) / 1000.0f - 0.5f;
+            its.push_back(it);
+            w.push_back(wk);
+            out.emplace_back(afm_pose_iter_count(it));
+            poses += afm_pose_iter_count(it);
+            macs += afm_pose_iter_count(it) * static_cast<uint64_t>(nf);
+        }
+    }
+    ~Job() {
+        for (afm_pose_iter_t *it : its)
+            afm_pose_iter_destroy(it);
+    }
+};
+
+Job &job() {
+    static Job j;
+    return j;
+}
+
+void score_room(benchmark::State &state, int nthreads) {
+    Job &j = job();
+    for (auto _ : state)
+        for (size_t k = 0; k < j.its.size(); ++k)
+            if (afm_score_poses(j.its[k], j.w[k].data(), 0.0f, nthreads, j.out[k].data()) != AFM_OK)
+                afm_bench::die("score: %s", afm_error_detail());
+    afm_bench::rate(state, "poses/s", static_cast<double>(j.poses));
+    state.SetLabel(afm_score_engine());
+}
+
+// The same number of fused multiply-adds as scoring the room, 8 independent
+// 8-wide chains per thread over 4 KiB of data that stays in L1.
+__attribute__((target("avx2,fma"), noinline)) float dense_fma(uint64_t macs, const float *x) {
+    __m256 acc[8];
+    for (auto &a : acc)
+        a = _mm256_setzero_ps();
+    const __m256 w = _mm256_set1_ps(0.999f);
+    const uint64_t rounds = macs / (8 * 8 * 128);
+    for (uint64_t r = 0; r < rounds; ++r)
+        for (int i = 0; i < 128 * 8; i += 64)
+            for (int a = 0; a < 8; ++a)
+                acc[a] = _mm256_fmadd_ps(w, _mm256_loadu_ps(x + i + 8 * a), acc[a]);
+    __m256 s = acc[0];
+    for (int a = 1; a < 8; ++a)
+        s = _mm256_add_ps(s, acc[a]);
+    alignas(32) float lanes[8];
+    _mm256_store_ps(lanes, s);
+    return lanes[0];
+}
+
+void dense_reference(benchmark::State &state) {
+    const uint64_t macs = job().macs;
+    const int nthreads = static_cast<int>(std::thread::hardware_concurrency());
+    std::vector<float> x(128 * 8, 0.5f);
+    for (auto _ : state) {
+        std::vector<std::thread> pool;
+        std::vector<float> sink(nthreads);
+        for (int t = 0; t < nthreads; ++t)
+            pool.emplace_back([&, t] { sink[t] = dense_fma(macs / nthreads, x.data()); });
+        for (auto &th : pool)
+            th.join();
+        benchmark::DoNotOptimize(sink);
+    }
+}
+
+const bool registered = [] {
+    benchmark::RegisterBenchmark("score/afm_1thread/room10x10", score_room, 1)
+        ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+    benchmark::RegisterBenchmark("score/afm_allthreads/room10x10", score_room, 0)
+        ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+    benchmark::RegisterBenchmark("score/dense_fma_reference/room10x10", dense_reference)
+        ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
+    afm_bench::peer("score/afm_allthreads/room10x10", "score/dense_fma_reference/room10x10");
+    return true;
+}();
+
+} // namespace
