@@ -1,0 +1,79 @@
+// The sort-based exact argmax over contingency tables (f1_argmax.h).
+#include "learn/f1_argmax.h"
+
+#include <algorithm>
+#include <numeric>
+
+namespace afm {
+namespace learn {
+namespace {
+
+// Indices of v sorted by descending score, ties by ascending index (so the
+// result is deterministic).
+std::vector<uint32_t> order_desc(const float *v, std::vector<uint32_t> idx) {
+    std::sort(idx.begin(), idx.end(), [v](uint32_t a, uint32_t b) { return v[a] != v[b] ? v[a] > v[b] : a < b; });
+    return idx;
+}
+
+} // namespace
+
+double f1_of(size_t a, size_t b, size_t p) {
+    if (p == 0)
+        return b == 0 ? 1.0 : 0.0;
+    if (a == 0)
+        return 0.0;
+    return 2.0 * static_cast<double>(a) / static_cast<double>(p + a + b);
+}
+
+F1Argmax f1_argmax(const float *pos, size_t p, const float *neg, size_t n) {
+    // Which negatives can ever be labelled +1: adding the b-th changes H by
+    // [F1(a, b−1) − F1(a, b)] + 2·s_b, and the F1 drop is at most
+    // 2a/((P+a)(P+a+1)) ≤ 1, so a negative scoring ≤ −½ never pays. Sorting
+    // only the others keeps a million negatives at a few milliseconds once
+    // the classifier separates them.
+    std::vector<uint32_t> cand;
+    for (size_t i = 0; i < n; ++i)
+        if (neg[i] > -0.5f)
+            cand.push_back(static_cast<uint32_t>(i));
+    cand = order_desc(neg, std::move(cand));
+    std::vector<uint32_t> pidx(p);
+    std::iota(pidx.begin(), pidx.end(), 0u);
+    pidx = order_desc(pos, std::move(pidx));
+
+    // Prefix sums of sorted scores, in double.
+    std::vector<double> sp(p + 1, 0.0), sn(cand.size() + 1, 0.0);
+    for (size_t i = 0; i < p; ++i)
+        sp[i + 1] = sp[i] + pos[pidx[i]];
+    for (size_t i = 0; i < cand.size(); ++i)
+        sn[i + 1] = sn[i] + neg[cand[i]];
+
+    auto h = [&](size_t a, size_t b) { return (1.0 - f1_of(a, b, p)) - 2.0 * (sp[p] - sp[a]) + 2.0 * sn[b]; };
+    F1Argmax best;
+    best.value = -1e300;
+    for (size_t a = 0; a <= p; ++a) {
+        // Largest b whose increment H(a, b) − H(a, b − 1) is positive; the
+        // increments decrease in b, so binary search.
+        size_t lo = 0, hi = cand.size();
+        while (lo < hi) {
+            size_t mid = lo + (hi - lo + 1) / 2;
+            double inc = (f1_of(a, mid - 1, p) - f1_of(a, mid, p)) + 2.0 * neg[cand[mid - 1]];
+            if (inc > 0)
+                lo = mid;
+            else
+                hi = mid - 1;
+        }
+        const double v = h(a, lo);
+        if (v > best.value) {
+            best.value = v;
+            best.tp = a;
+            best.fp = lo;
+        }
+    }
+    best.loss = 1.0 - f1_of(best.tp, best.fp, p);
+    best.missed.assign(pidx.begin() + static_cast<long>(best.tp), pidx.end());
+    best.chosen.assign(cand.begin(), cand.begin() + static_cast<long>(best.fp));
+    return best;
+}
+
+} // namespace learn
+} // namespace afm
