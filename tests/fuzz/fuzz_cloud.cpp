@@ -28,6 +28,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
             for (size_t i = 0; i < 3 * n; ++i)
                 if (!std::isfinite(xyz[i]) || (nrm && !std::isfinite(nrm[i])))
                     std::abort();
+            // Labels, when present, are one per point: reading all n lets
+            // ASan catch a labels array shorter than the points.
+            if (const uint32_t *lab = afm_cloud_labels(c)) {
+                volatile uint32_t sum = 0;
+                for (size_t i = 0; i < n; ++i)
+                    sum = sum + lab[i];
+            }
             afm_cloud_destroy(c);
         } else if (c != nullptr || rc > 0 || rc == AFM_EINTERNAL) {
             std::abort(); // outputs must stay untouched; EINTERNAL means a bug

@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <set>
 #include <sstream>
@@ -773,6 +774,220 @@ TEST(CloudIo, AsciiErrorsNameTheLine) {
     EXPECT_NE(std::string(afm_error_detail()).find("room.ply: line 10"), std::string::npos) << afm_error_detail();
 }
 
+// --- per-point labels -----------------------------------------------------
+
+std::vector<uint32_t> labels(const afm_cloud_t *c) {
+    const uint32_t *l = afm_cloud_labels(c);
+    return l ? std::vector<uint32_t>(l, l + afm_cloud_size(c)) : std::vector<uint32_t>();
+}
+
+TEST(CloudIo, SetLabels) {
+    float xyz[6] = {1, 2, 3, 4, 5, 6};
+    Cloud c(afm_cloud_create(xyz, nullptr, 2));
+    ASSERT_TRUE(c);
+    EXPECT_EQ(afm_cloud_labels(c.get()), nullptr); // create gives none
+    uint32_t l[3] = {7, 4294967295u, 1};
+    EXPECT_EQ(afm_cloud_set_labels(c.get(), l, 3), AFM_EINVAL); // n != size
+    EXPECT_EQ(afm_cloud_set_labels(c.get(), nullptr, 2), AFM_EINVAL);
+    EXPECT_EQ(afm_cloud_set_labels(nullptr, l, 2), AFM_EINVAL);
+    EXPECT_EQ(afm_cloud_labels(c.get()), nullptr); // failures leave it unchanged
+    ASSERT_EQ(afm_cloud_set_labels(c.get(), l, 2), 0);
+    l[0] = 0; // copied
+    EXPECT_EQ(labels(c.get()), (std::vector<uint32_t>{7, 4294967295u}));
+    ASSERT_EQ(afm_cloud_set_labels(c.get(), nullptr, 0), 0);
+    EXPECT_EQ(afm_cloud_labels(c.get()), nullptr);
+}
+
+class CloudIoLabelRoundTrip : public ::testing::TestWithParam<std::tuple<afm_format_t, bool>> {};
+
+TEST_P(CloudIoLabelRoundTrip, LabelsSurviveSaveAndLoad) {
+    const afm_format_t fmt = std::get<0>(GetParam());
+    const bool with_normals = std::get<1>(GetParam());
+    std::vector<float> xyz = {0.1f, -2.5e-7f, 1e30f, 3.14159274f, -0.0f, 123456.789f, 1.0f / 3, 2, -7};
+    std::vector<float> n = {0, 0, 1, 0.6f, 0.8f, 0, -1, 0, 0};
+    // 0, the largest uint32 and one above 2^24 (a float could not hold it).
+    const std::vector<uint32_t> lab = {0, 4294967295u, 16777217u};
+    Cloud c(afm_cloud_create(xyz.data(), with_normals ? n.data() : nullptr, 3));
+    ASSERT_TRUE(c);
+    ASSERT_EQ(afm_cloud_set_labels(c.get(), lab.data(), lab.size()), 0);
+    const bool pcd = fmt >= AFM_FORMAT_PCD_ASCII;
+    std::string path = tmp_path(pcd ? "lab.pcd" : "lab.ply");
+    ASSERT_EQ(afm_cloud_save(c.get(), path.c_str(), fmt), 0) << afm_error_detail();
+    afm_cloud_t *raw = nullptr;
+    ASSERT_EQ(afm_cloud_load(path.c_str(), AFM_FORMAT_AUTO, nullptr, &raw), 0) << afm_error_detail();
+    Cloud back(raw);
+    EXPECT_EQ(points(back.get()), xyz);
+    EXPECT_EQ(normals(back.get()), with_normals ? n : std::vector<float>());
+    EXPECT_EQ(labels(back.get()), lab);
+    // A cloud without labels writes none and reads back without.
+    ASSERT_EQ(afm_cloud_set_labels(c.get(), nullptr, 0), 0);
+    ASSERT_EQ(afm_cloud_save(c.get(), path.c_str(), fmt), 0) << afm_error_detail();
+    Cloud plain;
+    ASSERT_EQ(load(read_all(path), "plain", plain), 0) << afm_error_detail();
+    EXPECT_EQ(afm_cloud_labels(plain.get()), nullptr);
+}
+
+INSTANTIATE_TEST_SUITE_P(CloudIo, CloudIoLabelRoundTrip,
+                         ::testing::Combine(::testing::Values(AFM_FORMAT_PLY_ASCII, AFM_FORMAT_PLY_BINARY_LE,
+                                                              AFM_FORMAT_PLY_BINARY_BE, AFM_FORMAT_PCD_ASCII,
+                                                              AFM_FORMAT_PCD_BINARY,
+                                                              AFM_FORMAT_PCD_BINARY_COMPRESSED),
+                                            ::testing::Bool()));
+
+TEST(Ply, LabelsOfEveryIntegerTypeFollowTheirPoints) {
+    // Binary big-endian: labels as short, a skipped NaN point, a zero normal
+    // (dropped in the builder's compaction) — labels stay with their points.
+    std::string f = "ply\nformat binary_big_endian 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+                    "property float z\nproperty short label\nproperty float nx\nproperty float ny\n"
+                    "property float nz\nend_header\n";
+    const float v[4][3] = {{1, 2, 3}, {NAN, 0, 0}, {4, 5, 6}, {7, 8, 9}};
+    const int16_t l[4] = {5, 6, 7, 32767};
+    const float nz[4] = {1, 1, 0, 1}; // point 2 has a zero normal
+    for (int i = 0; i < 4; ++i) {
+        for (float x : v[i])
+            put<float>(f, x, true);
+        put<int16_t>(f, l[i], true);
+        put<float>(f, 0, true), put<float>(f, 0, true), put<float>(f, nz[i], true);
+    }
+    Cloud c;
+    ASSERT_EQ(load(f, "be.ply", c), 0) << afm_error_detail();
+    EXPECT_EQ(points(c.get()), (std::vector<float>{1, 2, 3, 7, 8, 9}));
+    EXPECT_EQ(labels(c.get()), (std::vector<uint32_t>{5, 32767}));
+
+    const char *types[] = {"char", "uchar", "int16", "ushort", "int", "uint32", "float", "double"};
+    for (const char *t : types) {
+        std::string a = std::string("ply\nformat ascii 1.0\nelement vertex 2\nproperty ") + t +
+                        " label\nproperty float x\nproperty float y\nproperty float z\n"
+                        "property list uchar int label_list\nend_header\n3 1 2 3 0\n100 4 5 6 2 7 8\n";
+        ASSERT_EQ(load(a, "types.ply", c), 0) << t << ": " << afm_error_detail();
+        EXPECT_EQ(labels(c.get()), (std::vector<uint32_t>{3, 100})) << t;
+    }
+}
+
+TEST(Ply, BadLabelsAreRefusedNamingTheVertex) {
+    const std::string head = "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
+                             "property float z\nproperty ";
+    const struct {
+        const char *type, *second;
+        int rc;
+    } cases[] = {{"int", "-1", AFM_EUNSUPPORTED}, // labels are unsigned
+                 {"float", "2.5", AFM_EFORMAT},   // not an integer
+                 {"double", "nan", AFM_EFORMAT},
+                 {"int", "x", AFM_EFORMAT}};
+    for (const auto &k : cases) {
+        Cloud c;
+        const std::string f = head + k.type + " label\nend_header\n0 0 0 1\n1 1 1 " + k.second + "\n";
+        EXPECT_EQ(load(f, "bad.ply", c), k.rc) << k.type << " " << k.second;
+        EXPECT_EQ(c, nullptr);
+        const std::string msg = afm_error_detail();
+        EXPECT_NE(msg.find("bad.ply"), std::string::npos) << msg;
+    }
+    Cloud c;
+    ASSERT_EQ(load(head + "int label\nend_header\n0 0 0 1\n1 1 1 -1\n", "neg.ply", c), AFM_EUNSUPPORTED);
+    EXPECT_NE(std::string(afm_error_detail()).find("vertex 1"), std::string::npos) << afm_error_detail();
+}
+
+// A labelled ASCII mesh of four faces side by side along x, so each sample's
+// face is known from its x: (5,5,7) -> 5 by majority; (1,2,3) -> 1, the
+// first vertex's; (3,4,4) -> 4 by majority; the quad (9,8,8,9), a tie, -> 9,
+// the label met first. The face element comes first to show the faces'
+// labels wait for the vertices.
+std::string labelled_mesh_ply() {
+    std::ostringstream o;
+    o << "ply\nformat ascii 1.0\nelement face 4\nproperty list uchar int vertex_indices\n"
+         "element vertex 13\nproperty float x\nproperty float y\nproperty float z\nproperty uchar label\n"
+         "end_header\n3 0 1 2\n3 3 4 5\n3 6 7 8\n4 9 10 11 12\n";
+    const int tri_labels[3][3] = {{5, 5, 7}, {1, 2, 3}, {3, 4, 4}};
+    for (int t = 0; t < 3; ++t) {
+        const double x0 = 2.0 * t;
+        o << x0 << " 0 0 " << tri_labels[t][0] << '\n'
+          << x0 + 1 << " 0 0 " << tri_labels[t][1] << '\n'
+          << x0 << " 1 0 " << tri_labels[t][2] << '\n';
+    }
+    o << "6 0 0 9\n7 0 0 8\n7 1 0 8\n6 1 0 9\n";
+    return o.str();
+}
+
+TEST(Ply, MeshSamplesTakeTheirFacesMajorityLabel) {
+    afm_load_params_t p;
+    afm_load_params_default(&p);
+    p.mesh_sample_spacing = 0.05; // 200 samples per triangle, 400 on the quad
+    Cloud c;
+    ASSERT_EQ(load(labelled_mesh_ply(), "faces.ply", c, AFM_FORMAT_AUTO, &p), 0) << afm_error_detail();
+    const size_t n = afm_cloud_size(c.get());
+    ASSERT_GT(n, 900u);
+    const std::vector<float> xyz = points(c.get());
+    const std::vector<uint32_t> lab = labels(c.get());
+    ASSERT_EQ(lab.size(), n);
+    const uint32_t expect[4] = {5, 1, 4, 9};
+    size_t seen[4] = {0, 0, 0, 0};
+    for (size_t i = 0; i < n; ++i) {
+        const int face = std::min(3, static_cast<int>(xyz[3 * i] / 2));
+        ASSERT_EQ(lab[i], expect[face]) << "sample " << i << " at x = " << xyz[3 * i];
+        ++seen[face];
+    }
+    for (int f = 0; f < 4; ++f)
+        EXPECT_GT(seen[f], 100u) << f;
+    // The same mesh without labels gives the same points and no labels.
+    std::string plain = labelled_mesh_ply();
+    plain.replace(plain.find("property uchar label\n"), 21, "property uchar other\n");
+    Cloud d;
+    ASSERT_EQ(load(plain, "faces.ply", d, AFM_FORMAT_AUTO, &p), 0) << afm_error_detail();
+    EXPECT_EQ(points(d.get()), xyz);
+    EXPECT_EQ(afm_cloud_labels(d.get()), nullptr);
+}
+
+TEST(Pcd, LabelFieldsOfEveryKind) {
+    // ASCII with an F label holding integers and a NaN point in between.
+    const std::string a = "VERSION 0.7\nFIELDS x y z label\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\n"
+                          "WIDTH 3\nHEIGHT 1\nPOINTS 3\nDATA ascii\n1 2 3 7\nnan 0 0 8\n4 5 6 16777216\n";
+    Cloud c;
+    ASSERT_EQ(load(a, "f.pcd", c), 0) << afm_error_detail();
+    EXPECT_EQ(labels(c.get()), (std::vector<uint32_t>{7, 16777216}));
+    std::string half = a;
+    half.replace(half.find(" 7\n"), 3, " 7.5\n");
+    EXPECT_EQ(load(half, "half.pcd", c), AFM_EFORMAT);
+    EXPECT_NE(std::string(afm_error_detail()).find("half.pcd: line 10: point 0"), std::string::npos)
+        << afm_error_detail();
+
+    // Binary: I 2 label before the coordinates; a negative one is refused.
+    std::string b = "VERSION 0.7\nFIELDS label x y z\nSIZE 2 4 4 4\nTYPE I F F F\nCOUNT 1 1 1 1\nWIDTH 2\n"
+                    "POINTS 2\nDATA binary\n";
+    put<int16_t>(b, 5), put<float>(b, 1), put<float>(b, 2), put<float>(b, 3);
+    put<int16_t>(b, 30000), put<float>(b, 4), put<float>(b, 5), put<float>(b, 6);
+    ASSERT_EQ(load(b, "i.pcd", c), 0) << afm_error_detail();
+    EXPECT_EQ(points(c.get()), (std::vector<float>{1, 2, 3, 4, 5, 6}));
+    EXPECT_EQ(labels(c.get()), (std::vector<uint32_t>{5, 30000}));
+    b[b.find("DATA binary\n") + 12] = static_cast<char>(0xff), b[b.find("DATA binary\n") + 13] = static_cast<char>(0xff);
+    EXPECT_EQ(load(b, "i.pcd", c), AFM_EUNSUPPORTED); // label -1
+
+    // A counted "label" (a descriptor, not one label per point) is skipped.
+    const std::string counted = "VERSION 0.7\nFIELDS x y z label\nCOUNT 1 1 1 2\nWIDTH 1\nPOINTS 1\nDATA ascii\n"
+                                "1 2 3 4 5\n";
+    ASSERT_EQ(load(counted, "counted.pcd", c), 0) << afm_error_detail();
+    EXPECT_EQ(afm_cloud_labels(c.get()), nullptr);
+
+    // binary_compressed with a U 4 label, as PCL writes PointXYZL.
+    std::string soa;
+    for (float x : {1.f, 4.f})
+        put<float>(soa, x);
+    for (float y : {2.f, 5.f})
+        put<float>(soa, y);
+    for (float z : {3.f, 6.f})
+        put<float>(soa, z);
+    for (uint32_t l : {4000000000u, 0u})
+        put<uint32_t>(soa, l);
+    std::vector<char> lz(soa.size() * 2 + 16);
+    unsigned cs = lzf_compress(soa.data(), static_cast<unsigned>(soa.size()), lz.data(), static_cast<unsigned>(lz.size()));
+    ASSERT_GT(cs, 0u);
+    std::string z = "VERSION 0.7\nFIELDS x y z label\nSIZE 4 4 4 4\nTYPE F F F U\nCOUNT 1 1 1 1\nWIDTH 2\n"
+                    "POINTS 2\nDATA binary_compressed\n";
+    put<uint32_t>(z, cs), put<uint32_t>(z, static_cast<uint32_t>(soa.size()));
+    z.append(lz.data(), cs);
+    ASSERT_EQ(load(z, "z.pcd", c), 0) << afm_error_detail();
+    EXPECT_EQ(labels(c.get()), (std::vector<uint32_t>{4000000000u, 0}));
+}
+
 // --- real data ------------------------------------------------------------
 
 TEST(CloudIo, LoadsTheScanNetMesh) {
@@ -803,6 +1018,41 @@ TEST(CloudIo, LoadsTheScanNetMesh) {
     EXPECT_GT(hi[2] - lo[2], 1.0f);
     EXPECT_LT(hi[2] - lo[2], 4.0f);
     EXPECT_NEAR(lo[2], 0.0f, 0.1f);
+}
+
+// The NYU40 labels of the ScanNet mesh (1 wall, 2 floor, 5 chair, 7 table)
+// reach the samples: floor samples lie at the floor, chair and table samples
+// above it at furniture heights.
+TEST(CloudIo, LoadsTheScanNetLabels) {
+    const char *env = std::getenv("AFM_SHARED_DATA");
+    std::string dir = env && *env ? env : "../shared/data";
+    std::string path = dir + "/scannet-scene0470_00/scene0470_00_vh_clean_2.labels.ply";
+    if (access(path.c_str(), R_OK) != 0)
+        GTEST_SKIP() << path << " is absent (set AFM_SHARED_DATA to the shared data directory)";
+    afm_cloud_t *raw = nullptr;
+    ASSERT_EQ(afm_cloud_load(path.c_str(), AFM_FORMAT_AUTO, nullptr, &raw), 0) << afm_error_detail();
+    Cloud c(raw);
+    const size_t n = afm_cloud_size(c.get());
+    EXPECT_GT(n, 56500u);
+    const std::vector<uint32_t> lab = labels(c.get());
+    ASSERT_EQ(lab.size(), n);
+    const std::vector<float> p = points(c.get());
+    std::map<uint32_t, size_t> count;
+    std::map<uint32_t, double> zsum, zmax;
+    for (size_t i = 0; i < n; ++i) {
+        ++count[lab[i]];
+        zsum[lab[i]] += p[3 * i + 2];
+        zmax[lab[i]] = std::max(zmax[lab[i]], static_cast<double>(p[3 * i + 2]));
+    }
+    for (uint32_t l : {1u, 2u, 5u, 7u})
+        ASSERT_GT(count[l], 500u) << "label " << l;
+    EXPECT_NEAR(zsum[2] / count[2], 0.07, 0.05); // the floor, a few cm above z = 0
+    EXPECT_LT(zmax[2], 0.25);
+    EXPECT_GT(zsum[5] / count[5], 0.25);          // chairs: seats and backs
+    EXPECT_LT(zmax[5], 1.3);
+    EXPECT_GT(zsum[7] / count[7], 0.3);           // the table (top and legs)
+    EXPECT_LT(zmax[7], 1.0);
+    EXPECT_GT(zmax[1], 1.0);                      // walls rise above the furniture
 }
 
 } // namespace

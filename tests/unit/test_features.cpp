@@ -272,3 +272,29 @@ TEST(PoseIter, RegionOutsideTheSceneIsEmptyAndBadGridsAreRefused) {
     EXPECT_EQ(afm_pose_iter_create(nullptr, &sk, nullptr, nullptr), nullptr);
     afm_pose_iter_destroy(nullptr);
 }
+
+TEST(PoseIter, IndexOfInvertsGet) {
+    auto cloud = make_cloud(fixtures::small_room());
+    auto s = make_scene(cloud.get());
+    afm_skeleton_t sk = ruler_skeleton(0.62f);
+    afm_pose_iter_t *it = afm_pose_iter_create(s.get(), &sk, nullptr, nullptr);
+    ASSERT_NE(it, nullptr);
+    for (uint64_t i = 0; i < afm_pose_iter_count(it); i += 977) {
+        afm_pose_t p;
+        ASSERT_EQ(afm_pose_iter_get(it, i, &p, nullptr), AFM_OK);
+        uint64_t j = 0;
+        ASSERT_EQ(afm_pose_iter_index_of(it, &p, &j), AFM_OK);
+        EXPECT_EQ(i, j);
+        p.theta -= 2 * M_PI; // the same heading
+        ASSERT_EQ(afm_pose_iter_index_of(it, &p, &j), AFM_OK);
+        EXPECT_EQ(i, j);
+    }
+    afm_pose_t off = {1.0, 1.05, 0.65, 0}; // x on a voxel boundary
+    uint64_t j;
+    EXPECT_EQ(afm_pose_iter_index_of(it, &off, &j), AFM_ENOTFOUND);
+    afm_pose_t between = {1.05, 1.05, 0.65, 0.05};
+    EXPECT_EQ(afm_pose_iter_index_of(it, &between, &j), AFM_ENOTFOUND);
+    afm_pose_t outside = {-5.05, 1.05, 0.65, 0};
+    EXPECT_EQ(afm_pose_iter_index_of(it, &outside, &j), AFM_ENOTFOUND);
+    afm_pose_iter_destroy(it);
+}

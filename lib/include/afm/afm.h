@@ -3,7 +3,8 @@
  * Start with common.h (errors, logging, conventions), then cloud.h (point
  * clouds in), scene.h (voxels, normals, floor, distance transform), body.h
  * (skeleton templates and poses) and features.h (pose features and the pose
- * iterator), labels.h (ground truth from marked regions) and render.h
+ * iterator), labels.h (ground truth from marked regions), score.h (linear
+ * scores of every pose), synth.h (synthetic labelled rooms) and render.h
  * (pictures). edt.h is the distance transform on its own.
  */
 #ifndef AFM_AFM_H
@@ -17,5 +18,7 @@
 #include "afm/features.h"
 #include "afm/labels.h"
 #include "afm/render.h"
+#include "afm/score.h"
+#include "afm/synth.h"
 
 #endif /* AFM_AFM_H */

@@ -2,8 +2,10 @@
  * clouds from arrays in memory, saving PCD and PLY.
  *
  * A cloud is points in metres, in the map frame (z up), with optional
- * per-point surface normals and an optional sensor origin. Meshes are sampled
- * to points on load, each sample keeping its face's normal.
+ * per-point surface normals, optional per-point integer labels (e.g. the
+ * NYU40 class ids of a ScanNet mesh) and an optional sensor origin. Meshes
+ * are sampled to points on load, each sample keeping its face's normal and
+ * label.
  *
  * Thread contract: an afm_cloud_t is not thread-safe; a cloud that is no
  * longer modified may be read from many threads.
@@ -90,6 +92,20 @@ AFM_API const float *afm_cloud_points(const afm_cloud_t *cloud);
 /* The normals as 3 floats each, or NULL if the cloud has none. */
 AFM_API const float *afm_cloud_normals(const afm_cloud_t *cloud);
 
+/* The per-point labels, one each, owned by the cloud; NULL if the cloud has
+ * none. Loading fills them from a PLY vertex property "label" or a PCD field
+ * "label" (COUNT 1): any integer type, or a floating-point type holding an
+ * integer; a negative or non-integer label refuses the file. A mesh's
+ * samples take their face's label: the most common label among its
+ * vertices, ties going to the label met first in the face's vertex order.
+ * docs/clouds.md has the details. */
+AFM_API const uint32_t *afm_cloud_labels(const afm_cloud_t *cloud);
+
+/* Sets the per-point labels: labels[n] is copied and n must equal
+ * afm_cloud_size(cloud). labels NULL with n 0 removes the cloud's labels.
+ * Returns 0 or AFM_EINVAL (the cloud is then unchanged). */
+AFM_API int afm_cloud_set_labels(afm_cloud_t *cloud, const uint32_t *labels, size_t n);
+
 /* Sets the position of the sensor that saw the points (metres, map frame).
  * Scenes built from the cloud orient their normals towards it; the cloud's
  * own normals are stored as given. Returns AFM_EINVAL if not finite. */
@@ -100,7 +116,8 @@ AFM_API int afm_cloud_set_sensor_origin(afm_cloud_t *cloud, const double origin[
 AFM_API int afm_cloud_sensor_origin(const afm_cloud_t *cloud, double origin[3]);
 
 /* Saves the cloud as PLY or PCD (format must be one of the PLY or PCD
- * values; normals are written when present). Writes to a temporary file and
+ * values; normals and labels are written when present: PLY "property uint
+ * label", PCD field "label" of SIZE 4, TYPE U). Writes to a temporary file and
  * renames it, so a crash never leaves a torn file at path. Returns 0,
  * AFM_EINVAL, AFM_EUNSUPPORTED or AFM_EIO. */
 AFM_API int afm_cloud_save(const afm_cloud_t *cloud, const char *path, afm_format_t format);

@@ -134,6 +134,12 @@ AFM_API const afm_feature_layout_t *afm_pose_iter_layout(const afm_pose_iter_t *
  * Returns 0 or AFM_ERANGE (index >= count) or AFM_EINVAL. */
 AFM_API int afm_pose_iter_get(const afm_pose_iter_t *it, uint64_t index, afm_pose_t *pose, float *features);
 
+/* The index of a pose of the grid: stores it in *index and returns 0, or
+ * returns AFM_ENOTFOUND when the pose is not one of the grid's (x, y, z a
+ * voxel centre of the grid within 1 mm, θ one of its headings within 1e-6
+ * rad, modulo 2π), or AFM_EINVAL. */
+AFM_API int afm_pose_iter_index_of(const afm_pose_iter_t *it, const afm_pose_t *pose, uint64_t *index);
+
 /* Sequential access: writes up to max poses (poses may be NULL) and their
  * features (features[n · n_features], may be NULL) from the cursor on, and
  * advances it. Returns the number written, 0 once every pose was visited. */

@@ -78,7 +78,7 @@ typedef struct {
      * views_per_stop directions spread over a full turn (default 6). */
     double view_spacing;
     int views_per_stop;
-    /* Depth range of the sensor, metres. Defaults 0.5 and 4.5. */
+    /* Depth range of the sensor, metres. Defaults 0.5 and 4.0. */
     double range_min, range_max;
     /* Depth noise σ(d) = noise_a + noise_b·(d − 0.4)² metres along the ray
      * (Nguyen, Izadi & Lovell 2012, for the Kinect). Defaults 0.0012 and
@@ -96,6 +96,10 @@ typedef struct {
      * edge, metres, like a reconstruction's resolution. Default 0.02. Range
      * [0.005, 0.2]. */
     double voxel;
+    /* A voxel keeps its point only when at least this many returns fell in
+     * it, as a reconstruction drops surfaces seen once (mostly far-range
+     * noise). Default 2. Range [1, 1000]. */
+    int min_returns;
 } afm_synth_params_t;
 
 /* Fills p with the documented defaults. */

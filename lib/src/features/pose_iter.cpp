@@ -144,6 +144,32 @@ int afm_pose_iter_get(const afm_pose_iter_t *it, uint64_t index, afm_pose_t *pos
     return AFM_OK;
 }
 
+int afm_pose_iter_index_of(const afm_pose_iter_t *it, const afm_pose_t *pose, uint64_t *index) {
+    if (!it || !pose || !index)
+        return AFM_EINVAL;
+    const afm_scene &s = *it->scene;
+    const double r = s.info.resolution, p[3] = {pose->x, pose->y, pose->z};
+    int cell[3];
+    for (int a = 0; a < 3; ++a) {
+        if (!std::isfinite(p[a]))
+            return AFM_EINVAL;
+        const double c = std::round((p[a] - s.info.origin[a]) / r - 0.5);
+        if (std::abs(p[a] - (s.info.origin[a] + (c + 0.5) * r)) > 1e-3 || c - it->first[a] < 0 ||
+            c - it->first[a] >= it->dims[a])
+            return AFM_ENOTFOUND;
+        cell[a] = static_cast<int>(c) - it->first[a];
+    }
+    if (!std::isfinite(pose->theta))
+        return AFM_EINVAL;
+    const int nt = it->dims[3];
+    const double k = std::round(pose->theta / (2.0 * M_PI) * nt);
+    if (std::abs(pose->theta - 2.0 * M_PI * k / nt) > 1e-6)
+        return AFM_ENOTFOUND;
+    const int t = static_cast<int>(((static_cast<long long>(k) % nt) + nt) % nt);
+    *index = ((static_cast<uint64_t>(cell[1]) * it->dims[0] + cell[0]) * it->dims[2] + cell[2]) * nt + t;
+    return AFM_OK;
+}
+
 size_t afm_pose_iter_next(afm_pose_iter_t *it, size_t max, afm_pose_t *poses, float *features) {
     if (!it)
         return 0;

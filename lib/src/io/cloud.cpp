@@ -148,6 +148,26 @@ const float *afm_cloud_normals(const afm_cloud_t *cloud) {
     return cloud && !cloud->normals.empty() ? cloud->normals.data() : nullptr;
 }
 
+const uint32_t *afm_cloud_labels(const afm_cloud_t *cloud) {
+    return cloud && !cloud->labels.empty() ? cloud->labels.data() : nullptr;
+}
+
+int afm_cloud_set_labels(afm_cloud_t *cloud, const uint32_t *labels, size_t n) {
+    return afm::guard([&] {
+        if (!cloud)
+            fail(AFM_EINVAL, "afm_cloud_set_labels: cloud is NULL");
+        if (!labels && n == 0) {
+            std::vector<uint32_t>().swap(cloud->labels);
+            return;
+        }
+        if (!labels)
+            fail(AFM_EINVAL, "afm_cloud_set_labels: labels is NULL but n = %zu", n);
+        if (n != cloud->xyz.size() / 3)
+            fail(AFM_EINVAL, "afm_cloud_set_labels: %zu labels for %zu points", n, cloud->xyz.size() / 3);
+        cloud->labels.assign(labels, labels + n);
+    });
+}
+
 int afm_cloud_set_sensor_origin(afm_cloud_t *cloud, const double origin[3]) {
     return afm::guard([&] {
         if (!cloud || !origin)

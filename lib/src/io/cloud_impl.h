@@ -11,6 +11,7 @@
 struct afm_cloud {
     std::vector<float> xyz;     // 3 per point, metres
     std::vector<float> normals; // empty, or 3 per point (unit length)
+    std::vector<uint32_t> labels; // empty, or 1 per point
     bool has_origin = false;
     double origin[3] = {0, 0, 0};
 };

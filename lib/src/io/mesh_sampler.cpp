@@ -3,6 +3,7 @@
 
 #include "common/internal.h"
 
+#include <algorithm>
 #include <cfloat>
 #include <cmath>
 
@@ -44,8 +45,39 @@ bool make_tri(const std::vector<double> &v, const uint32_t *idx, Tri &t) {
 
 } // namespace
 
+uint32_t face_label(const std::vector<uint32_t> &vlabels, const int64_t *idx, size_t n) {
+    const uint32_t a = vlabels[static_cast<size_t>(idx[0])];
+    if (n < 3)
+        return a;
+    const uint32_t b = vlabels[static_cast<size_t>(idx[1])], c = vlabels[static_cast<size_t>(idx[2])];
+    if (n == 3) // the common case, without allocating
+        return a == b || a == c ? a : b == c ? b : a;
+    // Polygons: count by sorting a copy (a hostile face may list thousands
+    // of vertices, so no quadratic scan), then take the first vertex whose
+    // label has the top count.
+    std::vector<uint32_t> sorted(n);
+    for (size_t i = 0; i < n; ++i)
+        sorted[i] = vlabels[static_cast<size_t>(idx[i])];
+    std::sort(sorted.begin(), sorted.end());
+    size_t best = 0;
+    for (size_t i = 0; i < n;) {
+        size_t j = i;
+        while (j < n && sorted[j] == sorted[i])
+            ++j;
+        best = std::max(best, j - i);
+        i = j;
+    }
+    for (size_t i = 0; i < n; ++i) {
+        const uint32_t l = vlabels[static_cast<size_t>(idx[i])];
+        auto range = std::equal_range(sorted.begin(), sorted.end(), l);
+        if (static_cast<size_t>(range.second - range.first) == best)
+            return l;
+    }
+    return a; // not reached: some label has the top count
+}
+
 void sample_mesh(const std::vector<double> &v, const std::vector<uint32_t> &tri, const afm_load_params_t &p,
-                 const std::string &name, afm_cloud &out) {
+                 const std::string &name, afm_cloud &out, const std::vector<uint32_t> &tri_labels) {
     const double inv_s2 = 1.0 / (p.mesh_sample_spacing * p.mesh_sample_spacing);
     const size_t ntri = tri.size() / 3;
 
@@ -64,9 +96,13 @@ void sample_mesh(const std::vector<double> &v, const std::vector<uint32_t> &tri,
     size_t cap = static_cast<size_t>(expected * 1.01) + 64;
     if (cap > p.max_points)
         cap = static_cast<size_t>(p.max_points);
+    const bool labelled = !tri_labels.empty();
     std::vector<float> xyz, nrm;
+    std::vector<uint32_t> lab;
     xyz.reserve(3 * cap);
     nrm.reserve(3 * cap);
+    if (labelled)
+        lab.reserve(cap);
 
     SplitMix64 rng(p.seed);
     size_t skipped = 0;
@@ -90,6 +126,8 @@ void sample_mesh(const std::vector<double> &v, const std::vector<uint32_t> &tri,
                 xyz.push_back(static_cast<float>(t.a[j] + u * t.e1[j] + w * t.e2[j]));
                 nrm.push_back(static_cast<float>(t.n[j]));
             }
+            if (labelled)
+                lab.push_back(tri_labels[k]);
         }
     }
     if (xyz.empty())
@@ -99,6 +137,7 @@ void sample_mesh(const std::vector<double> &v, const std::vector<uint32_t> &tri,
         log(AFM_LOG_DEBUG, "%s: skipped %zu degenerate or non-finite faces", name.c_str(), skipped);
     out.xyz.swap(xyz);
     out.normals.swap(nrm);
+    out.labels.swap(lab);
 }
 
 } // namespace io

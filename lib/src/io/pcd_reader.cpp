@@ -171,11 +171,52 @@ double value_at(const uint8_t *p, const PcdField &f) {
     return 0;
 }
 
-// Field indices of x, y, z and (all three or none) the normal.
+// A "label" field's value at p (binary data). Integer fields of any size
+// are read as such; F fields must hold an integer exactly (some writers
+// store every field as float).
+uint32_t label_at(const uint8_t *p, const PcdField &f, const std::string &name, uint64_t i) {
+    const std::string where = format("point %llu", static_cast<unsigned long long>(i));
+    if (f.type == 'F')
+        return label_from_real(value_at(p, f), name, where.c_str());
+    if (f.type == 'U') {
+        uint64_t u = f.size == 1   ? load_scalar<uint8_t>(p, Endian::little)
+                     : f.size == 2 ? load_scalar<uint16_t>(p, Endian::little)
+                     : f.size == 4 ? load_scalar<uint32_t>(p, Endian::little)
+                                   : load_scalar<uint64_t>(p, Endian::little);
+        if (u > UINT32_MAX)
+            fail(AFM_EUNSUPPORTED, "%s: %s: label %llu is outside [0, 2^32 - 1]", name.c_str(), where.c_str(),
+                 static_cast<unsigned long long>(u));
+        return static_cast<uint32_t>(u);
+    }
+    int64_t v = f.size == 1   ? load_scalar<int8_t>(p, Endian::little)
+                : f.size == 2 ? load_scalar<int16_t>(p, Endian::little)
+                : f.size == 4 ? load_scalar<int32_t>(p, Endian::little)
+                              : load_scalar<int64_t>(p, Endian::little);
+    return label_from_int(v, name, where.c_str());
+}
+
+// The same for an ASCII token.
+uint32_t label_of(std::string_view t, const PcdField &f, const std::string &name, uint64_t i, size_t line) {
+    const std::string where = format("line %zu: point %llu", line, static_cast<unsigned long long>(i));
+    if (f.type == 'F') {
+        double d;
+        if (!parse_double(t, d))
+            fail(AFM_EFORMAT, "%s: %s: label '%s' is not a number", name.c_str(), where.c_str(), excerpt(t).c_str());
+        return label_from_real(d, name, where.c_str());
+    }
+    int64_t v;
+    if (!parse_int(t, v))
+        fail(AFM_EFORMAT, "%s: %s: label '%s' is not an integer", name.c_str(), where.c_str(), excerpt(t).c_str());
+    return label_from_int(v, name, where.c_str());
+}
+
+// Field indices of x, y, z, (all three or none) the normal, and the label.
 struct Roles {
     int xyz[3] = {-1, -1, -1};
     int nrm[3] = {-1, -1, -1};
+    int label = -1;
     bool normals() const { return nrm[0] >= 0; }
+    bool labels() const { return label >= 0; }
 };
 
 Roles roles(const PcdHeader &h, const Source &src) {
@@ -201,6 +242,11 @@ Roles roles(const PcdHeader &h, const Source &src) {
         ok = ok && r.nrm[k] >= 0 && h.fields[r.nrm[k]].type == 'F' && h.fields[r.nrm[k]].count == 1;
     if (!ok)
         r.nrm[0] = r.nrm[1] = r.nrm[2] = -1;
+    // A counted "label" is not one label per point: skipped like any other
+    // field, as normals of the wrong shape are.
+    for (size_t i = 0; i < h.fields.size() && r.label < 0; ++i)
+        if (h.fields[i].name == "label" && h.fields[i].count == 1)
+            r.label = static_cast<int>(i);
     return r;
 }
 
@@ -237,7 +283,9 @@ void read_ascii(const Source &src, const PcdHeader &h, const Roles &r, PointBuil
                 fail(AFM_EFORMAT, "%s: line %zu: point %llu: '%s' is not a number", src.name.c_str(),
                      h.lines + lr.line_no(), static_cast<unsigned long long>(i), excerpt(t).c_str());
         }
-        pts.add(v[0], v[1], v[2], v[3], v[4], v[5]);
+        const uint32_t label =
+            r.labels() ? label_of(tok[first[r.label]], h.fields[r.label], src.name, i, h.lines + lr.line_no()) : 0;
+        pts.add(v[0], v[1], v[2], v[3], v[4], v[5], label);
         ++i;
     }
 }
@@ -259,7 +307,9 @@ void read_binary(const Source &src, const PcdHeader &h, const Roles &r, PointBui
         double v[6] = {0, 0, 0, 0, 0, 0};
         for (int k = 0; k < nwant; ++k)
             v[k] = value_at(pt + h.fields[want[k]].offset, h.fields[want[k]]);
-        pts.add(v[0], v[1], v[2], v[3], v[4], v[5]);
+        const uint32_t label =
+            r.labels() ? label_at(pt + h.fields[r.label].offset, h.fields[r.label], src.name, i) : 0;
+        pts.add(v[0], v[1], v[2], v[3], v[4], v[5], label);
     }
 }
 
@@ -316,7 +366,12 @@ void read_compressed(const Source &src, const PcdHeader &h, const Roles &r, Poin
             const PcdField &f = h.fields[want[k]];
             v[k] = value_at(buf.data() + block[want[k]] + i * f.size, f);
         }
-        pts.add(v[0], v[1], v[2], v[3], v[4], v[5]);
+        uint32_t label = 0;
+        if (r.labels()) {
+            const PcdField &f = h.fields[r.label];
+            label = label_at(buf.data() + block[r.label] + i * f.size, f, src.name, i);
+        }
+        pts.add(v[0], v[1], v[2], v[3], v[4], v[5], label);
     }
 }
 
@@ -325,7 +380,7 @@ void read_compressed(const Source &src, const PcdHeader &h, const Roles &r, Poin
 void read_pcd(const Source &src, const afm_load_params_t &p, afm_cloud &out) {
     PcdHeader h = parse_header(src, p);
     Roles r = roles(h, src);
-    PointBuilder pts(src.name, p, r.normals());
+    PointBuilder pts(src.name, p, r.normals(), r.labels());
     switch (h.data) {
     case PcdData::ascii: read_ascii(src, h, r, pts); break;
     case PcdData::binary: read_binary(src, h, r, pts); break;
@@ -338,6 +393,7 @@ void read_pcd(const Source &src, const afm_load_params_t &p, afm_cloud &out) {
     const double *t = h.viewpoint;
     out.xyz.swap(tmp.xyz);
     out.normals.swap(tmp.normals);
+    out.labels.swap(tmp.labels);
     if (t[0] != 0 || t[1] != 0 || t[2] != 0) {
         out.has_origin = true;
         for (int k = 0; k < 3; ++k)

@@ -1,6 +1,7 @@
 // PLY reader: ascii, binary_little_endian and binary_big_endian; point
-// clouds (vertex x, y, z and optional nx, ny, nz) and polygon meshes (a face
-// element with a vertex_indices list), the latter sampled to points.
+// clouds (vertex x, y, z and optional nx, ny, nz and label) and polygon
+// meshes (a face element with a vertex_indices list), the latter sampled to
+// points, each sample labelled with its face's majority vertex label.
 // Format: Greg Turk, "The PLY Polygon File Format" (1994).
 #include "io/cursor.h"
 #include "io/mesh_sampler.h"
@@ -117,6 +118,7 @@ struct Plan {
     int vertex = -1, face = -1; // element indices
     int xyz[3] = {-1, -1, -1};  // property indices in the vertex element
     int nrm[3] = {-1, -1, -1};  // all -1 unless all three are usable
+    int label = -1;             // the vertex's scalar "label", if any
     int indices = -1;           // the face's vertex_indices list
     bool mesh = false;
 };
@@ -158,6 +160,11 @@ Plan make_plan(const PlyHeader &h, const Source &src, const afm_load_params_t &p
                   ply_type_is_float(v.props[plan.nrm[k]].type);
     if (!normals)
         plan.nrm[0] = plan.nrm[1] = plan.nrm[2] = -1;
+    // A list named "label" is not a per-point label: skipped like any
+    // unknown property.
+    for (size_t i = 0; i < v.props.size() && plan.label < 0; ++i)
+        if (v.props[i].name == "label" && !v.props[i].is_list)
+            plan.label = static_cast<int>(i);
 
     if (plan.face >= 0) {
         const PlyElement &f = h.elements[plan.face];
@@ -323,7 +330,7 @@ template <typename Dec> class BodyReader {
         const bool ascii = h_.encoding == PlyEncoding::ascii;
         const PlyElement &v = h_.elements[plan_.vertex];
         const bool normals = plan_.nrm[0] >= 0;
-        PointBuilder pts(src_.name, p_, normals);
+        PointBuilder pts(src_.name, p_, normals, plan_.label >= 0);
         for (size_t ei = 0; ei < h_.elements.size(); ++ei) {
             const PlyElement &e = h_.elements[ei];
             if (e.props.empty() || e.count == 0)
@@ -337,9 +344,11 @@ template <typename Dec> class BodyReader {
                      src_.name.c_str(), static_cast<unsigned long long>(e.count), e.name.c_str(), min_bytes,
                      dec_.remaining(), dec_.where().c_str());
             if (static_cast<int>(ei) == plan_.vertex) {
-                if (plan_.mesh)
+                if (plan_.mesh) {
                     verts_.reserve(static_cast<size_t>(v.count) * 3);
-                else
+                    if (plan_.label >= 0)
+                        vlabels_.reserve(static_cast<size_t>(v.count));
+                } else
                     pts.reserve(v.count);
                 read_vertices(e, pts);
             } else if (static_cast<int>(ei) == plan_.face && plan_.mesh) {
@@ -357,7 +366,8 @@ template <typename Dec> class BodyReader {
             }
         }
         if (plan_.mesh) {
-            sample_mesh(verts_, tri_, p_, src_.name, out);
+            label_triangles();
+            sample_mesh(verts_, tri_, p_, src_.name, out, tri_labels_);
         } else {
             pts.finish(out);
         }
@@ -376,6 +386,20 @@ template <typename Dec> class BodyReader {
         } else {
             (void)e, (void)stride;
             return false;
+        }
+    }
+
+    // Every triangle of a polygon takes the polygon's label (face_label);
+    // a polygon of n vertices gave n - 2 consecutive triangles.
+    void label_triangles() {
+        if (plan_.label < 0)
+            return;
+        tri_labels_.reserve(tri_.size() / 3);
+        size_t at = 0;
+        for (size_t n : poly_size_) {
+            const uint32_t l = face_label(vlabels_, poly_idx_.data() + at, n);
+            tri_labels_.insert(tri_labels_.end(), n - 2, l);
+            at += n;
         }
     }
 
@@ -411,20 +435,34 @@ template <typename Dec> class BodyReader {
         }
         for (uint64_t i = 0; i < e.count; ++i) {
             dec_.begin(e, i);
+            uint32_t label = 0;
             for (size_t j = 0; j < e.props.size(); ++j) {
                 const PlyProperty &pr = e.props[j];
                 if (r[j] >= 0)
                     val[r[j]] = dec_.real(pr.type);
+                else if (static_cast<int>(j) == plan_.label)
+                    label = read_label(pr, i);
                 else
                     skip_property(pr);
             }
             dec_.end(e, i);
             if (plan_.mesh) {
                 verts_.insert(verts_.end(), val, val + 3);
+                if (plan_.label >= 0)
+                    vlabels_.push_back(label);
             } else {
-                pts.add(val[0], val[1], val[2], val[3], val[4], val[5]);
+                pts.add(val[0], val[1], val[2], val[3], val[4], val[5], label);
             }
         }
+    }
+
+    uint32_t read_label(const PlyProperty &pr, uint64_t i) {
+        const std::string where = format("vertex %llu", static_cast<unsigned long long>(i));
+        if (ply_type_is_float(pr.type))
+            return label_from_real(dec_.real(pr.type), src_.name, where.c_str());
+        int64_t v;
+        dec_.integer(pr.type, v);
+        return label_from_int(v, src_.name, where.c_str());
     }
 
     void read_faces(const PlyElement &e) {
@@ -456,6 +494,12 @@ template <typename Dec> class BodyReader {
                     tri_.push_back(static_cast<uint32_t>(idx[k]));
                     tri_.push_back(static_cast<uint32_t>(idx[k + 1]));
                 }
+                // The face's label needs the vertices' labels, which may come
+                // after the faces in the file: keep the polygon for later.
+                if (plan_.label >= 0 && idx.size() >= 3) {
+                    poly_idx_.insert(poly_idx_.end(), idx.begin(), idx.end());
+                    poly_size_.push_back(idx.size());
+                }
             }
             dec_.end(e, i);
         }
@@ -468,6 +512,11 @@ template <typename Dec> class BodyReader {
     const afm_load_params_t &p_;
     std::vector<double> verts_;
     std::vector<uint32_t> tri_;
+    // Labelled meshes: a label per vertex, the polygons' vertex indices one
+    // after another with each polygon's size, and a label per triangle.
+    std::vector<uint32_t> vlabels_, tri_labels_;
+    std::vector<int64_t> poly_idx_;
+    std::vector<size_t> poly_size_;
 };
 
 } // namespace
@@ -485,6 +534,7 @@ void read_ply(const Source &src, const afm_load_params_t &p, afm_cloud &out) {
     }
     out.xyz.swap(tmp.xyz);
     out.normals.swap(tmp.normals);
+    out.labels.swap(tmp.labels);
 }
 
 } // namespace io

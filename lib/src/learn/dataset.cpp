@@ -1,0 +1,80 @@
+// Streaming training data (dataset.h).
+#include "learn/dataset.h"
+
+#include "afm/score.h"
+#include "common/internal.h"
+
+#include <cstring>
+
+namespace afm {
+namespace learn {
+
+Dataset::Dataset(const afm_skeleton_t &sk, const afm_pose_grid_t *g, const afm_feature_layout_t *l) : sk_(sk) {
+    afm_pose_grid_default(&grid_);
+    if (g)
+        grid_ = *g;
+    afm_feature_layout_default(&layout_);
+    if (l)
+        layout_ = *l;
+}
+
+void Dataset::add(const afm_scene_t *scene, const afm_labels_t *labels, const std::string &name) {
+    auto d = std::make_shared<SceneData>();
+    d->name = name;
+    d->scene = scene;
+    d->it.reset(afm_pose_iter_create(scene, &sk_, &layout_, &grid_));
+    if (!d->it)
+        fail(AFM_EINVAL, "%s: %s", name.c_str(), afm_error_detail());
+    d->positive.assign(afm_pose_iter_count(d->it.get()), 0);
+    const afm_pose_t *p = nullptr;
+    size_t n = 0;
+    if (labels)
+        afm_labels_poses(labels, sk_.name, &p, &n);
+    for (size_t i = 0; i < n; ++i) {
+        uint64_t idx;
+        if (afm_pose_iter_index_of(d->it.get(), &p[i], &idx) != AFM_OK)
+            fail(AFM_EMISMATCH,
+                 "%s: labelled pose (%.3f, %.3f, %.3f, %.4f) of %s is not on this pose grid (labels expanded "
+                 "with another resolution, heading count or floor?)",
+                 name.c_str(), p[i].x, p[i].y, p[i].z, p[i].theta, sk_.name);
+        d->positive[idx] = 1;
+    }
+    for (uint64_t i = 0; i < d->positive.size(); ++i)
+        if (d->positive[i])
+            d->positives.push_back(static_cast<uint32_t>(i));
+    scenes_.push_back(std::move(d));
+}
+
+uint64_t Dataset::poses() const {
+    uint64_t n = 0;
+    for (const auto &s : scenes_)
+        n += s->count();
+    return n;
+}
+
+uint64_t Dataset::positives() const {
+    uint64_t n = 0;
+    for (const auto &s : scenes_)
+        n += s->positives.size();
+    return n;
+}
+
+void Dataset::features(size_t s, uint64_t i, float *out) const {
+    if (afm_pose_iter_get(scenes_[s]->it.get(), i, nullptr, out) != AFM_OK)
+        fail(AFM_EINTERNAL, "dataset: pose %llu of scene %zu out of range", static_cast<unsigned long long>(i), s);
+}
+
+void Dataset::score(size_t s, const float *w, float b, float *out, int nthreads) const {
+    if (afm_score_poses(scenes_[s]->it.get(), w, b, nthreads, out) != AFM_OK)
+        fail(AFM_EINTERNAL, "dataset: scoring failed: %s", afm_error_detail());
+}
+
+Dataset Dataset::subset(const std::vector<size_t> &which) const {
+    Dataset d(sk_, &grid_, &layout_);
+    for (size_t i : which)
+        d.scenes_.push_back(scenes_.at(i));
+    return d;
+}
+
+} // namespace learn
+} // namespace afm

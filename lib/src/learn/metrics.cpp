@@ -1,0 +1,63 @@
+// The thesis's matching rule (metrics.h).
+#include "learn/metrics.h"
+
+#include <cmath>
+
+namespace afm {
+namespace learn {
+
+Counts &Counts::operator+=(const Counts &o) {
+    predicted += o.predicted;
+    tp += o.tp;
+    truth += o.truth;
+    found += o.found;
+    cells += o.cells;
+    tn += o.tn;
+    return *this;
+}
+
+Counts evaluate(const int dims[4], const float *scores, const uint8_t *positive, float threshold,
+                double tolerance) {
+    const int nx = dims[0], ny = dims[1], nz = dims[2], nt = dims[3];
+    // Headings within the tolerance of each other, as a step count.
+    const int reach = static_cast<int>(std::floor(tolerance / (2 * M_PI / nt) + 1e-9));
+    Counts c;
+    std::vector<uint8_t> pred(nt), truth(nt);
+    for (int iy = 0; iy < ny; ++iy)
+        for (int ix = 0; ix < nx; ++ix) {
+            const uint64_t base = (static_cast<uint64_t>(iy) * nx + ix) * nz * nt;
+            for (int t = 0; t < nt; ++t) {
+                float best = -INFINITY;
+                uint8_t any = 0;
+                for (int iz = 0; iz < nz; ++iz) {
+                    const uint64_t i = base + static_cast<uint64_t>(iz) * nt + t;
+                    best = std::fmax(best, scores[i]);
+                    any |= positive[i];
+                }
+                pred[t] = best > threshold;
+                truth[t] = any;
+            }
+            for (int t = 0; t < nt; ++t) {
+                bool near_truth = false, near_pred = false;
+                for (int d = -reach; d <= reach && !(near_truth && near_pred); ++d) {
+                    const int u = ((t + d) % nt + nt) % nt;
+                    near_truth = near_truth || truth[u];
+                    near_pred = near_pred || pred[u];
+                }
+                c.cells++;
+                if (pred[t]) {
+                    c.predicted++;
+                    c.tp += near_truth;
+                }
+                if (truth[t]) {
+                    c.truth++;
+                    c.found += near_pred;
+                }
+                c.tn += !pred[t] && !truth[t];
+            }
+        }
+    return c;
+}
+
+} // namespace learn
+} // namespace afm

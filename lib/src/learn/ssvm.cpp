@@ -1,0 +1,175 @@
+// The 1-slack cutting-plane S-SVM for F1 (ssvm.h).
+#include "learn/ssvm.h"
+
+#include "learn/f1_argmax.h"
+#include "learn/qp.h"
+
+#include <chrono>
+#include <cmath>
+
+namespace afm {
+namespace learn {
+namespace {
+
+// ψ(x, y) − ψ(x, ȳ) of one scene in standardised space, from the most
+// violated labelling: +2κ x' for each missed positive, −2κ x' for each chosen
+// negative.
+void add_constraint(const Dataset &d, size_t s, const F1Argmax &r, double kappa, const Standardizer &z,
+                    std::vector<double> &g) {
+    const SceneData &sd = d.scene(s);
+    const int n = d.dims();
+    std::vector<float> x(n);
+    std::vector<double> sum_missed(n, 0.0), sum_chosen(n, 0.0);
+    for (uint32_t m : r.missed) {
+        d.features(s, sd.positives[m], x.data());
+        for (int k = 0; k < n; ++k)
+            sum_missed[k] += x[k];
+    }
+    for (uint32_t c : r.chosen) {
+        d.features(s, c, x.data());
+        for (int k = 0; k < n; ++k)
+            sum_chosen[k] += x[k];
+    }
+    const double nm = static_cast<double>(r.missed.size()), nc = static_cast<double>(r.chosen.size());
+    for (int k = 0; k < n; ++k)
+        g[k] += 2 * kappa *
+                (((sum_missed[k] - nm * z.mu[k]) - (sum_chosen[k] - nc * z.mu[k])) / z.sigma[k]);
+    g[n] += 2 * kappa * (nm - nc);
+}
+
+} // namespace
+
+Counts evaluate_linear(const Dataset &d, const LinearModel &m, float threshold, double tolerance, int nthreads) {
+    Counts total;
+    std::vector<float> scores;
+    for (size_t s = 0; s < d.size(); ++s) {
+        const SceneData &sd = d.scene(s);
+        scores.resize(sd.count());
+        d.score(s, m.w.data(), m.b, scores.data(), nthreads);
+        int dims[4];
+        afm_pose_iter_dims(sd.it.get(), dims, nullptr);
+        total += evaluate(dims, scores.data(), sd.positive.data(), threshold, tolerance);
+    }
+    return total;
+}
+
+SsvmResult train_ssvm(const Dataset &train, const Dataset &valid, const SsvmParams &p,
+                      const std::function<void(const SsvmIteration &)> &progress) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const int n = train.dims();
+    const Standardizer z = Standardizer::fit(train);
+    std::vector<double> ws(n + 1, 0.0); // standardised weights, bias last
+    std::vector<std::vector<double>> planes;
+    std::vector<double> losses;
+    Eigen::VectorXd alpha;
+    SsvmResult result;
+    std::vector<float> scores, pos, neg;
+    std::vector<uint32_t> neg_index;
+
+    for (int iter = 0; iter < p.max_iterations; ++iter) {
+        SsvmIteration it;
+        it.iteration = iter;
+        it.model = z.to_raw(ws);
+        std::vector<double> g(n + 1, 0.0);
+        double loss = 0;
+        for (size_t s = 0; s < train.size(); ++s) {
+            const SceneData &sd = train.scene(s);
+            scores.resize(sd.count());
+            train.score(s, it.model.w.data(), it.model.b, scores.data(), p.nthreads);
+            int dims[4];
+            afm_pose_iter_dims(sd.it.get(), dims, nullptr);
+            it.train += evaluate(dims, scores.data(), sd.positive.data(), 0.0f, p.tolerance);
+            // Scaled scores κ·s, split into positives and negatives.
+            const double kappa = 1.0 / std::max<size_t>(1, sd.positives.size());
+            pos.clear();
+            neg.clear();
+            neg_index.clear();
+            for (uint64_t i = 0; i < sd.count(); ++i) {
+                const float v = static_cast<float>(kappa * scores[i]);
+                if (sd.positive[i]) {
+                    pos.push_back(v);
+                } else {
+                    neg.push_back(v);
+                    neg_index.push_back(static_cast<uint32_t>(i));
+                }
+            }
+            F1Argmax r = f1_argmax(pos.data(), pos.size(), neg.data(), neg.size());
+            for (uint32_t &c : r.chosen)
+                c = neg_index[c]; // back to pose indices
+            add_constraint(train, s, r, kappa, z, g);
+            loss += r.loss;
+        }
+        const double scale = 1.0 / std::max<size_t>(1, train.size());
+        for (double &v : g)
+            v *= scale;
+        loss *= scale;
+        double wg = 0;
+        for (int k = 0; k <= n; ++k)
+            wg += ws[k] * g[k];
+        it.violation = loss - wg;
+        it.loss = loss;
+        double slack = 0;
+        for (size_t k = 0; k < planes.size(); ++k) {
+            double v = losses[k];
+            for (int j = 0; j <= n; ++j)
+                v -= ws[j] * planes[k][j];
+            slack = std::max(slack, v);
+        }
+        if (valid.size() > 0)
+            it.valid = evaluate_linear(valid, it.model, 0.0f, p.tolerance, p.nthreads);
+        const bool done = it.violation <= slack + p.epsilon;
+
+        if (!done) {
+            planes.push_back(g);
+            losses.push_back(loss);
+            const int k = static_cast<int>(planes.size());
+            Eigen::MatrixXd gram(k, k);
+            for (int a = 0; a < k; ++a)
+                for (int b = 0; b <= a; ++b) {
+                    double v = 0;
+                    for (int j = 0; j <= n; ++j)
+                        v += planes[a][j] * planes[b][j];
+                    gram(a, b) = gram(b, a) = v;
+                }
+            Eigen::VectorXd delta = Eigen::Map<Eigen::VectorXd>(losses.data(), k);
+            alpha.conservativeResize(k);
+            alpha[k - 1] = 0;
+            solve_dual(gram, delta, p.c, alpha);
+            std::fill(ws.begin(), ws.end(), 0.0);
+            for (int a = 0; a < k; ++a)
+                for (int j = 0; j <= n; ++j)
+                    ws[j] += alpha[a] * planes[a][j];
+            slack = 0;
+            for (int a = 0; a < k; ++a) {
+                double v = losses[a];
+                for (int j = 0; j <= n; ++j)
+                    v -= ws[j] * planes[a][j];
+                slack = std::max(slack, v);
+            }
+        }
+        double ww = 0;
+        for (double v : ws)
+            ww += v * v;
+        it.slack = slack;
+        it.objective = 0.5 * ww + p.c * slack;
+        it.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        result.history.push_back(it);
+        if (progress)
+            progress(result.history.back());
+        if (done) {
+            result.converged = true;
+            break;
+        }
+    }
+    // Model selection (§5.3): the iteration with the best validation F1.
+    for (size_t i = 0; i < result.history.size(); ++i) {
+        const Counts &a = valid.size() ? result.history[i].valid : result.history[i].train;
+        const Counts &b = valid.size() ? result.history[result.best].valid : result.history[result.best].train;
+        if (a.f1() > b.f1())
+            result.best = i;
+    }
+    return result;
+}
+
+} // namespace learn
+} // namespace afm
