@@ -5,6 +5,7 @@
 
 #include <getopt.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -145,7 +146,13 @@ int main(int argc, char **argv) {
         std::fprintf(stderr, "afm-label: %s\n", afm_error_detail());
         status = 1;
     }
-    if (plan_path && afm_render_labels_png(scene, labels, nullptr, plan_path) != AFM_OK) {
+    // At least ~600 pixels across, so that small scans stay legible.
+    afm_scene_info_t info;
+    afm_scene_info(scene, &info);
+    afm_render_params_t rp;
+    afm_render_params_default(&rp);
+    rp.pixels_per_voxel = std::max(rp.pixels_per_voxel, std::min(64, 600 / std::max(1, info.nx)));
+    if (plan_path && afm_render_labels_png(scene, labels, &rp, plan_path) != AFM_OK) {
         std::fprintf(stderr, "afm-label: %s\n", afm_error_detail());
         status = 1;
     }

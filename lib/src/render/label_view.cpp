@@ -119,8 +119,7 @@ int afm_render_labels_png(const afm_scene_t *scene, const afm_labels_t *labels, 
             p = *params;
         if (p.pixels_per_voxel < 1 || p.pixels_per_voxel > 64 || !(p.max_height > 0))
             fail(AFM_EINVAL, "render: pixels_per_voxel must be in [1, 64] and max_height > 0");
-        afm::render::Legend legend{"labels: hips (thick), feet (thin), work surface (dashed); torso and heading", 0,
-                                   0, "", -1};
+        afm::render::Legend legend{"labels: hips thick, feet thin, desk dashed", 0, 0, "", -1};
         cv::Mat img = afm::render::frame(afm::render::height_plan(*scene, p.max_height, -1), *scene,
                                          p.pixels_per_voxel, legend);
         afm::render::draw_labels(img, afm::render::plan_transform(*scene, p.pixels_per_voxel), labels);

@@ -34,15 +34,8 @@ cv::Scalar kind_colour(int kind) {
     return kind >= 0 && kind < AFM_ITEM_KIND_COUNT ? c[kind] : cv::Scalar(200, 200, 200);
 }
 
-cv::Scalar affordance_colour(const char *name) {
-    if (std::strcmp(name, "sitting-relaxing") == 0)
-        return {40, 160, 40};
-    if (std::strcmp(name, "sitting-working") == 0)
-        return {200, 80, 20};
-    if (std::strcmp(name, "standing-working") == 0)
-        return {40, 40, 220};
-    return {160, 40, 160};
-}
+// The same colour per affordance as every other afm picture (canvas.h).
+cv::Scalar affordance_colour(const char *name) { return afm::render::affordance_colour(name, 0); }
 
 struct View {
     double ppm, sy;
