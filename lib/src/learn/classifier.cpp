@@ -1,0 +1,108 @@
+// Classifiers, samples and threshold tuning (classifier.h).
+#include "learn/classifier.h"
+
+#include "afm/score.h"
+#include "learn/metrics.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace afm {
+namespace learn {
+
+void Classifier::score_scene(const Dataset &d, size_t s, float *out, int nthreads) const {
+    LinearModel m;
+    if (linear(&m)) {
+        d.score(s, m.w.data(), m.b, out, nthreads);
+        return;
+    }
+    std::vector<float> x(d.dims());
+    for (uint64_t i = 0; i < d.scene(s).count(); ++i) {
+        d.features(s, i, x.data());
+        out[i] = score(x.data());
+    }
+}
+
+float LinearClassifier::score(const float *x) const {
+    return afm_score_features(m_.w.data(), m_.b, x, static_cast<int>(m_.w.size()));
+}
+
+Sample draw_sample(const Dataset &d, size_t max_negatives, uint64_t seed) {
+    Sample out;
+    out.dims = d.dims();
+    // Negatives: a uniform sample without replacement by selection sampling
+    // (Knuth's Algorithm S), deterministic for the seed, in pose order.
+    const uint64_t total_neg = d.poses() - d.positives();
+    out.negatives_total = static_cast<double>(total_neg);
+    uint64_t need = std::min<uint64_t>(max_negatives, total_neg), left = total_neg;
+    uint64_t state = seed * 0x9E3779B97F4A7C15ull + 1;
+    auto uniform = [&state] {
+        state += 0x9E3779B97F4A7C15ull;
+        uint64_t z = state;
+        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+        z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+        z ^= z >> 31;
+        return static_cast<double>(z >> 11) * (1.0 / 9007199254740992.0);
+    };
+    std::vector<float> row(out.dims);
+    for (size_t s = 0; s < d.size(); ++s) {
+        const SceneData &sd = d.scene(s);
+        for (uint64_t i = 0; i < sd.count(); ++i) {
+            bool take;
+            if (sd.positive[i]) {
+                take = true;
+            } else {
+                take = need > 0 && uniform() * static_cast<double>(left) < static_cast<double>(need);
+                --left;
+                need -= take;
+            }
+            if (!take)
+                continue;
+            d.features(s, i, row.data());
+            out.x.insert(out.x.end(), row.begin(), row.end());
+            out.y.push_back(sd.positive[i] ? 1 : -1);
+        }
+    }
+    return out;
+}
+
+float tune_threshold(const Classifier &c, const Dataset &d, double tolerance, double *f1, int nthreads) {
+    std::vector<std::vector<float>> scores(d.size());
+    std::vector<float> pool;
+    for (size_t s = 0; s < d.size(); ++s) {
+        scores[s].resize(d.scene(s).count());
+        c.score_scene(d, s, scores[s].data(), nthreads);
+        // Candidate thresholds come from the high end of the scores: every
+        // positive's score and the top of the negatives.
+        for (uint32_t i : d.scene(s).positives)
+            pool.push_back(scores[s][i]);
+    }
+    if (pool.empty()) {
+        *f1 = 0;
+        return c.threshold;
+    }
+    std::sort(pool.begin(), pool.end());
+    std::vector<float> cand;
+    const size_t steps = std::min<size_t>(pool.size(), 64);
+    for (size_t k = 0; k < steps; ++k)
+        cand.push_back(std::nextafter(pool[k * (pool.size() - 1) / std::max<size_t>(1, steps - 1)], -INFINITY));
+    float best_t = cand.front();
+    double best = -1;
+    for (float t : cand) {
+        Counts total;
+        for (size_t s = 0; s < d.size(); ++s) {
+            int dims[4];
+            afm_pose_iter_dims(d.scene(s).it.get(), dims, nullptr);
+            total += evaluate(dims, scores[s].data(), d.scene(s).positive.data(), t, tolerance);
+        }
+        if (total.f1() > best) {
+            best = total.f1();
+            best_t = t;
+        }
+    }
+    *f1 = best;
+    return best_t;
+}
+
+} // namespace learn
+} // namespace afm
