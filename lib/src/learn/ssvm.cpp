@@ -53,105 +53,121 @@ Counts evaluate_linear(const Dataset &d, const LinearModel &m, float threshold, 
     return total;
 }
 
+namespace {
+
+struct Plane {
+    std::vector<double> g; // ψ(y) − ψ(ȳ), averaged over scenes, standardised space
+    double loss = 0;       // mean Δ
+};
+
+// The most violated 1-slack constraint at raw model m, and the evaluation of
+// m on the training scenes (threshold 0) as a by-product of scoring them.
+Plane most_violated(const Dataset &train, const Standardizer &z, const LinearModel &m, const SsvmParams &p,
+                    Counts *eval) {
+    const int n = train.dims();
+    Plane pl;
+    pl.g.assign(n + 1, 0.0);
+    std::vector<float> scores, pos, neg;
+    std::vector<uint32_t> neg_index;
+    for (size_t s = 0; s < train.size(); ++s) {
+        const SceneData &sd = train.scene(s);
+        scores.resize(sd.count());
+        train.score(s, m.w.data(), m.b, scores.data(), p.nthreads);
+        if (eval) {
+            int dims[4];
+            afm_pose_iter_dims(sd.it.get(), dims, nullptr);
+            *eval += evaluate(dims, scores.data(), sd.positive.data(), 0.0f, p.tolerance);
+        }
+        // Scaled scores κ·s, split into positives and negatives.
+        const double kappa = 1.0 / std::max<size_t>(1, sd.positives.size());
+        pos.clear();
+        neg.clear();
+        neg_index.clear();
+        for (uint64_t i = 0; i < sd.count(); ++i) {
+            const float v = static_cast<float>(kappa * scores[i]);
+            if (sd.positive[i]) {
+                pos.push_back(v);
+            } else {
+                neg.push_back(v);
+                neg_index.push_back(static_cast<uint32_t>(i));
+            }
+        }
+        F1Argmax r = f1_argmax(pos.data(), pos.size(), neg.data(), neg.size());
+        for (uint32_t &c : r.chosen)
+            c = neg_index[c]; // back to pose indices
+        add_constraint(train, s, r, kappa, z, pl.g);
+        pl.loss += r.loss;
+    }
+    const double scale = 1.0 / std::max<size_t>(1, train.size());
+    for (double &v : pl.g)
+        v *= scale;
+    pl.loss *= scale;
+    return pl;
+}
+
+double dot(const std::vector<double> &a, const std::vector<double> &b) {
+    double v = 0;
+    for (size_t i = 0; i < a.size(); ++i)
+        v += a[i] * b[i];
+    return v;
+}
+
+} // namespace
+
 SsvmResult train_ssvm(const Dataset &train, const Dataset &valid, const SsvmParams &p,
                       const std::function<void(const SsvmIteration &)> &progress) {
     const auto t0 = std::chrono::steady_clock::now();
     const int n = train.dims();
     const Standardizer z = Standardizer::fit(train);
     std::vector<double> ws(n + 1, 0.0); // standardised weights, bias last
-    std::vector<std::vector<double>> planes;
-    std::vector<double> losses;
+    std::vector<Plane> planes;
     Eigen::VectorXd alpha;
     SsvmResult result;
-    std::vector<float> scores, pos, neg;
-    std::vector<uint32_t> neg_index;
+
+    auto slack_of = [&] {
+        double xi = 0;
+        for (const Plane &pl : planes)
+            xi = std::max(xi, pl.loss - dot(ws, pl.g));
+        return xi;
+    };
+    auto solve = [&] {
+        const int k = static_cast<int>(planes.size());
+        Eigen::MatrixXd gram(k, k);
+        for (int a = 0; a < k; ++a)
+            for (int b = 0; b <= a; ++b)
+                gram(a, b) = gram(b, a) = dot(planes[a].g, planes[b].g);
+        Eigen::VectorXd delta(k);
+        for (int a = 0; a < k; ++a)
+            delta[a] = planes[a].loss;
+        const int old = static_cast<int>(alpha.size());
+        alpha.conservativeResize(k);
+        for (int a = old; a < k; ++a)
+            alpha[a] = 0;
+        solve_dual(gram, delta, p.c, alpha);
+        std::fill(ws.begin(), ws.end(), 0.0);
+        for (int a = 0; a < k; ++a)
+            for (int j = 0; j <= n; ++j)
+                ws[j] += alpha[a] * planes[a].g[j];
+    };
 
     for (int iter = 0; iter < p.max_iterations; ++iter) {
         SsvmIteration it;
         it.iteration = iter;
         it.model = z.to_raw(ws);
-        std::vector<double> g(n + 1, 0.0);
-        double loss = 0;
-        for (size_t s = 0; s < train.size(); ++s) {
-            const SceneData &sd = train.scene(s);
-            scores.resize(sd.count());
-            train.score(s, it.model.w.data(), it.model.b, scores.data(), p.nthreads);
-            int dims[4];
-            afm_pose_iter_dims(sd.it.get(), dims, nullptr);
-            it.train += evaluate(dims, scores.data(), sd.positive.data(), 0.0f, p.tolerance);
-            // Scaled scores κ·s, split into positives and negatives.
-            const double kappa = 1.0 / std::max<size_t>(1, sd.positives.size());
-            pos.clear();
-            neg.clear();
-            neg_index.clear();
-            for (uint64_t i = 0; i < sd.count(); ++i) {
-                const float v = static_cast<float>(kappa * scores[i]);
-                if (sd.positive[i]) {
-                    pos.push_back(v);
-                } else {
-                    neg.push_back(v);
-                    neg_index.push_back(static_cast<uint32_t>(i));
-                }
-            }
-            F1Argmax r = f1_argmax(pos.data(), pos.size(), neg.data(), neg.size());
-            for (uint32_t &c : r.chosen)
-                c = neg_index[c]; // back to pose indices
-            add_constraint(train, s, r, kappa, z, g);
-            loss += r.loss;
-        }
-        const double scale = 1.0 / std::max<size_t>(1, train.size());
-        for (double &v : g)
-            v *= scale;
-        loss *= scale;
-        double wg = 0;
-        for (int k = 0; k <= n; ++k)
-            wg += ws[k] * g[k];
-        it.violation = loss - wg;
-        it.loss = loss;
-        double slack = 0;
-        for (size_t k = 0; k < planes.size(); ++k) {
-            double v = losses[k];
-            for (int j = 0; j <= n; ++j)
-                v -= ws[j] * planes[k][j];
-            slack = std::max(slack, v);
-        }
+        Plane pl = most_violated(train, z, it.model, p, &it.train);
+        it.violation = pl.loss - dot(ws, pl.g);
+        it.loss = pl.loss;
+        double slack = slack_of();
         if (valid.size() > 0)
             it.valid = evaluate_linear(valid, it.model, 0.0f, p.tolerance, p.nthreads);
         const bool done = it.violation <= slack + p.epsilon;
-
         if (!done) {
-            planes.push_back(g);
-            losses.push_back(loss);
-            const int k = static_cast<int>(planes.size());
-            Eigen::MatrixXd gram(k, k);
-            for (int a = 0; a < k; ++a)
-                for (int b = 0; b <= a; ++b) {
-                    double v = 0;
-                    for (int j = 0; j <= n; ++j)
-                        v += planes[a][j] * planes[b][j];
-                    gram(a, b) = gram(b, a) = v;
-                }
-            Eigen::VectorXd delta = Eigen::Map<Eigen::VectorXd>(losses.data(), k);
-            alpha.conservativeResize(k);
-            alpha[k - 1] = 0;
-            solve_dual(gram, delta, p.c, alpha);
-            std::fill(ws.begin(), ws.end(), 0.0);
-            for (int a = 0; a < k; ++a)
-                for (int j = 0; j <= n; ++j)
-                    ws[j] += alpha[a] * planes[a][j];
-            slack = 0;
-            for (int a = 0; a < k; ++a) {
-                double v = losses[a];
-                for (int j = 0; j <= n; ++j)
-                    v -= ws[j] * planes[a][j];
-                slack = std::max(slack, v);
-            }
+            planes.push_back(std::move(pl));
+            solve();
+            slack = slack_of();
         }
-        double ww = 0;
-        for (double v : ws)
-            ww += v * v;
         it.slack = slack;
-        it.objective = 0.5 * ww + p.c * slack;
+        it.objective = 0.5 * dot(ws, ws) + p.c * slack;
         it.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         result.history.push_back(it);
         if (progress)
