@@ -55,7 +55,11 @@ TEST(Score, AllPosesEqualTheFeaturePathBitForBit) {
             afm_skeleton_t sk = builtin(k);
             afm_pose_grid_t g;
             afm_pose_grid_default(&g);
-            g.theta_steps = 9; // keeps the test fast; all code paths are per θ
+            g.theta_steps = 5; // keeps the test fast (it runs under ASan too); all code paths are per θ
+            g.region_min[0] = 0.0; // 20 columns: a vector block of 16, the shifted last block, the border
+            g.region_min[1] = 0.0;
+            g.region_max[0] = 2.0;
+            g.region_max[1] = 3.0;
             afm_pose_iter_t *it = afm_pose_iter_create(s.get(), &sk, nullptr, &g);
             ASSERT_NE(it, nullptr);
             const int nf = afm_pose_iter_layout(it)->n_features;
