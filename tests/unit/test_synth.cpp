@@ -103,7 +103,7 @@ TEST(SynthParams, DefaultsAndChecks) {
     EXPECT_EQ(afm_synth_room_create(&p), nullptr);
     EXPECT_NE(std::string(afm_error_detail()).find("room_min"), std::string::npos);
     afm_synth_params_default(&p);
-    p.kind = static_cast<afm_room_kind_t>(9);
+    p.kind = 9;
     EXPECT_EQ(afm_synth_room_create(&p), nullptr);
     afm_room_kind_t k;
     EXPECT_EQ(afm_room_kind_from_name("workshop", &k), AFM_OK);

@@ -49,8 +49,9 @@ AFM_API int afm_room_kind_from_name(const char *name, afm_room_kind_t *kind);
 
 /* Tunables of a synthetic room and its scan. */
 typedef struct {
-    /* What to furnish. Default AFM_ROOM_OFFICE. */
-    afm_room_kind_t kind;
+    /* What to furnish: an afm_room_kind_t. Default AFM_ROOM_OFFICE. An int, so
+     * that a bad value from C is an error, not undefined behaviour in C++. */
+    int kind;
     /* Seed of every random choice. Default 1. */
     uint64_t seed;
     /* Interior side lengths are drawn uniformly in [room_min, room_max],

@@ -366,7 +366,7 @@ void name_items(afm_synth_room &r) {
 
 void layout_room(afm_synth_room &room, Rng &rng) {
     const afm_synth_params_t &p = room.params;
-    room.info.kind = p.kind;
+    room.info.kind = static_cast<afm_room_kind_t>(p.kind); // checked by check_params
     room.info.seed = p.seed;
     room.info.size_x = rng.uniform(p.room_min, p.room_max);
     room.info.size_y = rng.uniform(p.room_min, p.room_max);

@@ -31,7 +31,7 @@ void range(double v, double lo, double hi, const char *name) {
 } // namespace
 
 void check_params(const afm_synth_params_t &p) {
-    const int kind = static_cast<int>(p.kind); // as int: a C caller may store any value
+    const int kind = p.kind;
     if (kind < 0 || kind >= AFM_ROOM_KIND_COUNT)
         fail(AFM_EINVAL, "afm_synth_params_t.kind = %d is not a room kind", kind);
     range(p.room_min, 3, 10, "room_min");
