@@ -42,11 +42,11 @@ Standardizer Standardizer::fit(const Dataset &d, size_t max_negatives) {
     return z;
 }
 
-LinearModel Standardizer::to_raw(const std::vector<double> &ws) const {
+LinearModel Standardizer::to_raw(const std::vector<double> &ws, double bias_feature) const {
     const size_t n = mu.size();
     LinearModel m;
     m.w.resize(n);
-    double b = ws[n];
+    double b = ws[n] * bias_feature;
     for (size_t k = 0; k < n; ++k) {
         const double wk = ws[k] / sigma[k];
         m.w[k] = static_cast<float>(wk);

@@ -24,8 +24,8 @@ struct Standardizer {
     // the dataset's poses (deterministic).
     static Standardizer fit(const Dataset &d, size_t max_negatives = 20000);
     // A model over standardised features (weights ws, one more for a bias
-    // feature of constant value 1) as a model over raw features.
-    LinearModel to_raw(const std::vector<double> &ws) const;
+    // feature of constant value bias_feature) as a model over raw features.
+    LinearModel to_raw(const std::vector<double> &ws, double bias_feature = 1.0) const;
 };
 
 } // namespace learn

@@ -15,7 +15,7 @@ namespace {
 // violated labelling: +2κ x' for each missed positive, −2κ x' for each chosen
 // negative.
 void add_constraint(const Dataset &d, size_t s, const F1Argmax &r, double kappa, const Standardizer &z,
-                    std::vector<double> &g) {
+                    double beta, std::vector<double> &g) {
     const SceneData &sd = d.scene(s);
     const int n = d.dims();
     std::vector<float> x(n);
@@ -34,7 +34,7 @@ void add_constraint(const Dataset &d, size_t s, const F1Argmax &r, double kappa,
     for (int k = 0; k < n; ++k)
         g[k] += 2 * kappa *
                 (((sum_missed[k] - nm * z.mu[k]) - (sum_chosen[k] - nc * z.mu[k])) / z.sigma[k]);
-    g[n] += 2 * kappa * (nm - nc);
+    g[n] += 2 * kappa * (nm - nc) * beta;
 }
 
 } // namespace
@@ -95,7 +95,7 @@ Plane most_violated(const Dataset &train, const Standardizer &z, const LinearMod
         F1Argmax r = f1_argmax(pos.data(), pos.size(), neg.data(), neg.size());
         for (uint32_t &c : r.chosen)
             c = neg_index[c]; // back to pose indices
-        add_constraint(train, s, r, kappa, z, pl.g);
+        add_constraint(train, s, r, kappa, z, p.bias_feature, pl.g);
         pl.loss += r.loss;
     }
     const double scale = 1.0 / std::max<size_t>(1, train.size());
@@ -153,7 +153,7 @@ SsvmResult train_ssvm(const Dataset &train, const Dataset &valid, const SsvmPara
     for (int iter = 0; iter < p.max_iterations; ++iter) {
         SsvmIteration it;
         it.iteration = iter;
-        it.model = z.to_raw(ws);
+        it.model = z.to_raw(ws, p.bias_feature);
         Plane pl = most_violated(train, z, it.model, p, &it.train);
         it.violation = pl.loss - dot(ws, pl.g);
         it.loss = pl.loss;

@@ -27,6 +27,11 @@ struct SsvmParams {
     int max_iterations = 60;
     int nthreads = 0;
     double tolerance = M_PI / 6; // the evaluation's heading tolerance
+    // Value of the constant feature that carries the bias. Large, so that
+    // the bias is all but unregularised: the F1 loss needs the threshold far
+    // below every negative, and with a bias as costly as any weight the
+    // cutting planes creep there in thousands of tiny steps.
+    double bias_feature = 100.0;
 };
 
 struct SsvmIteration {
