@@ -17,6 +17,7 @@
 #include "afm/body.h"
 #include "afm/features.h"
 #include "afm/labels.h"
+#include "afm/model.h"
 #include "afm/render.h"
 #include "afm/score.h"
 #include "afm/synth.h"

@@ -21,7 +21,11 @@ namespace {
 
 constexpr int kVersion = 1;
 
+// Shortest round-trip form; "-0.0" for negative zero (JSON readers take "-0"
+// for the integer 0).
 std::string num(double v) {
+    if (v == 0 && std::signbit(v))
+        return "-0.0";
     char buf[32];
     auto r = std::to_chars(buf, buf + sizeof buf, v);
     return std::string(buf, r.ptr);
