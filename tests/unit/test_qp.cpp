@@ -16,7 +16,7 @@ TEST(CuttingPlaneQp, SatisfiesKktOnRandomProblems) {
         Eigen::MatrixXd v(k, d);
         for (int i = 0; i < k; ++i)
             for (int j = 0; j < d; ++j)
-                v(i, j) = g(rng);
+                v(i, j) = g(rng) * (trial % 2 && i % 3 == 0 ? 1e4 : 1.0); // ill-conditioned, as in training
         Eigen::MatrixXd gram = v * v.transpose();
         Eigen::VectorXd delta(k);
         for (int i = 0; i < k; ++i)
@@ -31,10 +31,11 @@ TEST(CuttingPlaneQp, SatisfiesKktOnRandomProblems) {
         // gradient is ≤ λ, with equality where α > 0; λ = 0 unless Σα = C.
         Eigen::VectorXd grad = delta - gram * alpha;
         const double lambda = std::max(0.0, grad.maxCoeff());
+        const double tol = 1e-6 * std::max(1.0, gram.diagonal().maxCoeff() * c);
         for (int i = 0; i < k; ++i) {
-            EXPECT_LE(grad[i], lambda + 1e-6) << trial;
+            EXPECT_LE(grad[i], lambda + tol) << trial;
             if (alpha[i] > 1e-8) {
-                EXPECT_NEAR(grad[i], lambda, 1e-5) << trial;
+                EXPECT_NEAR(grad[i], lambda, tol) << trial;
             }
         }
         if (lambda > 1e-6) {

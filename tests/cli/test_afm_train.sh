@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# afm-train: --help, bad usage, and a short end-to-end run on three small
+# generated rooms: the model it writes loads and holds the affordance.
+set -eu
+B=${AFM_BUILD:-build}/bin
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+
+"$B/afm-train" --help | grep -q "usage: afm-train"
+set +e
+"$B/afm-train" >/dev/null 2>&1; [ $? -eq 2 ] || { echo "no --out should exit 2"; exit 1; }
+"$B/afm-train" -o "$tmp/m.afm" --learner nope x >/dev/null 2>&1; [ $? -eq 2 ] || { echo "bad learner should exit 2"; exit 1; }
+"$B/afm-train" -o "$tmp/m.afm" "$tmp/missing" >/dev/null 2>&1; [ $? -eq 1 ] || { echo "missing room should exit 1"; exit 1; }
+set -e
+
+for s in 1 2 3; do "$B/afm-synth" -q --kind kitchen --seed $s --no-pcd --out "$tmp/k$s"; done
+"$B/afm-train" -q -a standing-working --iterations 4 --valid-every 3 -o "$tmp/m.afm" "$tmp/k1" "$tmp/k2" "$tmp/k3" > "$tmp/out"
+grep -q "standing-working" "$tmp/out"
+head -1 "$tmp/m.afm" | grep -q "^afm-model 1$"
+grep -q '"name": "standing-working"' "$tmp/m.afm"
+grep -q '"learner": "ssvm"' "$tmp/m.afm"
