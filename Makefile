@@ -5,6 +5,7 @@
 #   make bench      run the benchmarks; results in build/bench/results.jsonl
 #   make demo       run the main job on bundled data
 #   make deps       install missing Debian packages (or print the command)
+#   make model      train the default model on the benchmark rooms
 #   make install PREFIX=/usr/local
 #   make fuzz FUZZ_SECONDS=30    run the libFuzzer harnesses (clang)
 #   SAN=1           build with AddressSanitizer + UndefinedBehaviorSanitizer
@@ -70,7 +71,7 @@ BENCH_BINS := $(BENCH_SRCS:bench/%.cpp=$(BUILD)/bench/%)
 BENCH_COMMON := $(filter-out $(BENCH_SRCS),$(sort $(wildcard bench/*.cpp)))
 BENCH_COMMON_OBJS := $(BENCH_COMMON:%.cpp=$(BUILD)/obj/%.o)
 
-.PHONY: all lib tools tests test bench demo deps install uninstall fuzz clean
+.PHONY: all lib tools tests test bench demo deps install uninstall fuzz clean model
 # Keep every object: pattern-rule intermediates are otherwise deleted.
 .SECONDARY:
 .DEFAULT_GOAL := all
@@ -127,6 +128,11 @@ fuzz: deps
 demo: deps
 	@$(MAKE) --no-print-directory -j$(NPROC) all
 	@BUILD=$(BUILD) scripts/demo.sh
+
+# make model: the default model, trained reproducibly on the benchmark rooms.
+model: deps
+	@$(MAKE) --no-print-directory -j$(NPROC) lib tools
+	@BUILD=$(BUILD) scripts/train-default-model.sh
 
 install: lib tools
 	install -d $(DESTDIR)$(PREFIX)/include/afm $(DESTDIR)$(PREFIX)/lib/pkgconfig $(DESTDIR)$(PREFIX)/bin

@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# make model: trains afm's default model reproducibly. Generates the fixed
+# benchmark set of 24 synthetic rooms (afm-synth --benchmark: 6 offices,
+# living rooms, workshops and kitchens, seeds 0-5), then trains every
+# affordance with the learner that won on held-out rooms (see docs/results.md)
+# and writes data/models/default.afm.
+set -euo pipefail
+BUILD=${BUILD:-build}
+LEARNER=${LEARNER:-logreg-f1}
+rooms=$BUILD/rooms
+out=${OUT:-data/models/default.afm}
+mkdir -p "$(dirname "$out")"
+if [ ! -f "$rooms/workshop-05/labels.json" ]; then
+  echo "== afm-synth --benchmark $rooms"
+  "$BUILD/bin/afm-synth" -q --benchmark "$rooms"
+fi
+echo "== afm-train --learner $LEARNER"
+"$BUILD/bin/afm-train" --learner "$LEARNER" -o "$out" $(ls -d "$rooms"/*/ | sed 's:/$::')
+echo "wrote $out"
