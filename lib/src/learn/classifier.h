@@ -23,6 +23,12 @@ class Classifier {
     virtual std::string name() const = 0;
     // The decision value of one feature vector x[dims].
     virtual float score(const float *x) const = 0;
+    // The decision values of n feature vectors of dims() features stored one
+    // after another; the same values as score(), faster where a learner can
+    // batch.
+    virtual void score_many(const float *x, size_t n, float *out) const;
+    // The length of the feature vectors it scores.
+    virtual size_t dims() const = 0;
     // Fills *out and returns true when the classifier is linear.
     virtual bool linear(LinearModel *out) const {
         (void)out;
@@ -41,6 +47,7 @@ class LinearClassifier : public Classifier {
     LinearClassifier(std::string name, LinearModel m) : name_(std::move(name)), m_(std::move(m)) {}
     std::string name() const override { return name_; }
     float score(const float *x) const override;
+    size_t dims() const override { return m_.w.size(); }
     bool linear(LinearModel *out) const override {
         *out = m_;
         return true;

@@ -88,8 +88,9 @@ class GaussianNaiveBayes : public Classifier {
   public:
     std::string name() const override { return "nb-gauss"; }
     float score(const float *x) const override;
+    size_t dims() const override { return mu_pos.size(); }
     // Scores of n feature vectors x[i · dims …] into out[n] (as score()).
-    void score_many(const float *x, size_t n, float *out) const;
+    void score_many(const float *x, size_t n, float *out) const override;
     // log p(v | +) − log p(v | −) of feature k alone.
     double log_ratio(int k, double v) const;
     // Call after changing the parameters below: score() reads a packed
@@ -112,11 +113,12 @@ class TableNaiveBayes : public Classifier {
   public:
     std::string name() const override { return "nb-kde"; }
     float score(const float *x) const override;
+    size_t dims() const override { return lo.size(); }
     // Scores of n feature vectors x[i · dims …] into out[n], bit-identical to
     // score(). Tiled over features and poses so that each feature's table
     // (2 KB at 512 nodes) stays in L1 while a block of poses reads it; one by
     // one, the 6 MB of tables miss the cache on every lookup.
-    void score_many(const float *x, size_t n, float *out) const;
+    void score_many(const float *x, size_t n, float *out) const override;
     double log_ratio(int k, double v) const;
     double log_prior_ratio = 0;
     std::vector<float> lo, inv_step;
