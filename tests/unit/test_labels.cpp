@@ -2,6 +2,7 @@
 // brute force over every pose, and the JSON label file.
 #include "afm/labels.h"
 
+#include "label_fixtures.h"
 #include "scene_fixtures.h"
 
 #include <gtest/gtest.h>
@@ -17,33 +18,11 @@
 
 using fixtures::make_cloud;
 using fixtures::make_scene;
+using fixtures::Labels;
+using fixtures::rect;
+using fixtures::seated;
 
 namespace {
-
-struct LabelsDeleter {
-    void operator()(afm_labels_t *l) const { afm_labels_destroy(l); }
-};
-using Labels = std::unique_ptr<afm_labels_t, LabelsDeleter>;
-
-afm_region_t rect(double x0, double y0, double x1, double y1, double z0, double z1) {
-    return afm_region_t{(x0 + x1) / 2, (y0 + y1) / 2, x1 - x0, y1 - y0, 0.0, z0, z1};
-}
-
-// A seated skeleton with round numbers: hips 0.2 m below the torso and 0.1 m
-// to each side, knees 0.3 m forward, feet 0.4 m forward and 0.55 m down,
-// hands 0.3 m forward at torso height.
-afm_skeleton_t seated() {
-    afm_skeleton_t sk;
-    std::memset(&sk, 0, sizeof sk);
-    std::snprintf(sk.name, sizeof sk.name, "sitting-test");
-    sk.torso_height = 0.65f;
-    const float j[AFM_JOINT_COUNT][3] = {
-        {0, 0, 0.5f},          {0, 0, 0.3f},          {0, 0, 0},          {0, 0.2f, 0.25f},     {0.1f, 0.25f, 0.05f},
-        {0, -0.2f, 0.25f},     {0.1f, -0.25f, 0.05f}, {0, 0.1f, -0.2f},   {0.3f, 0.1f, -0.1f},  {0, -0.1f, -0.2f},
-        {0.3f, -0.1f, -0.1f},  {0.3f, 0.2f, 0},       {0.3f, -0.2f, 0},   {0.4f, 0.1f, -0.55f}, {0.4f, -0.1f, -0.55f}};
-    std::memcpy(sk.joints, j, sizeof j);
-    return sk;
-}
 
 // Floor at z = 0.02 over [0, 3] × [0, 2]; a seat box [0.82, 1.18]² with its
 // top at 0.42; optionally a desk top at 0.72 over x [1.32, 2.0].

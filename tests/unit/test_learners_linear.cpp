@@ -13,6 +13,7 @@
 #include "afm/score.h"
 #include "common/internal.h"
 
+#include "label_fixtures.h"
 #include "scene_fixtures.h"
 
 #include <gtest/gtest.h>
@@ -26,32 +27,11 @@
 #include <vector>
 
 using namespace afm::learn;
+using fixtures::Labels;
+using fixtures::rect;
+using fixtures::seated;
 
 namespace {
-
-struct LabelsDeleter {
-    void operator()(afm_labels_t *l) const { afm_labels_destroy(l); }
-};
-using Labels = std::unique_ptr<afm_labels_t, LabelsDeleter>;
-
-afm_region_t rect(double x0, double y0, double x1, double y1, double z0, double z1) {
-    return afm_region_t{(x0 + x1) / 2, (y0 + y1) / 2, x1 - x0, y1 - y0, 0.0, z0, z1};
-}
-
-// The seated skeleton of test_labels.cpp: hips 0.2 m below the torso, feet
-// 0.4 m forward and 0.55 m down, hands 0.3 m forward.
-afm_skeleton_t seated() {
-    afm_skeleton_t sk;
-    std::memset(&sk, 0, sizeof sk);
-    std::snprintf(sk.name, sizeof sk.name, "sitting-test");
-    sk.torso_height = 0.65f;
-    const float j[AFM_JOINT_COUNT][3] = {
-        {0, 0, 0.5f},          {0, 0, 0.3f},          {0, 0, 0},          {0, 0.2f, 0.25f},     {0.1f, 0.25f, 0.05f},
-        {0, -0.2f, 0.25f},     {0.1f, -0.25f, 0.05f}, {0, 0.1f, -0.2f},   {0.3f, 0.1f, -0.1f},  {0, -0.1f, -0.2f},
-        {0.3f, -0.1f, -0.1f},  {0.3f, 0.2f, 0},       {0.3f, -0.2f, 0},   {0.4f, 0.1f, -0.55f}, {0.4f, -0.1f, -0.55f}};
-    std::memcpy(sk.joints, j, sizeof j);
-    return sk;
-}
 
 // A 3 m × 2 m floor with a seat box shifted by (dx, dy) from [0.82, 1.18]²
 // (coordinates off voxel boundaries) and a second, taller box — a table one

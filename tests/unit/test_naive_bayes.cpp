@@ -7,6 +7,7 @@
 
 #include "afm/labels.h"
 #include "common/internal.h"
+#include "label_fixtures.h"
 #include "scene_fixtures.h"
 
 #include <gtest/gtest.h>
@@ -232,33 +233,14 @@ TEST(NaiveBayesBinary, ConstantFeaturesAreFlooredNotInfinite) {
 
 namespace {
 
-// The seat scene and seated skeleton of test_labels.cpp.
-afm_skeleton_t seated() {
-    afm_skeleton_t sk;
-    std::memset(&sk, 0, sizeof sk);
-    std::snprintf(sk.name, sizeof sk.name, "sitting-test");
-    sk.torso_height = 0.65f;
-    const float j[AFM_JOINT_COUNT][3] = {
-        {0, 0, 0.5f},          {0, 0, 0.3f},          {0, 0, 0},          {0, 0.2f, 0.25f},     {0.1f, 0.25f, 0.05f},
-        {0, -0.2f, 0.25f},     {0.1f, -0.25f, 0.05f}, {0, 0.1f, -0.2f},   {0.3f, 0.1f, -0.1f},  {0, -0.1f, -0.2f},
-        {0.3f, -0.1f, -0.1f},  {0.3f, 0.2f, 0},       {0.3f, -0.2f, 0},   {0.4f, 0.1f, -0.55f}, {0.4f, -0.1f, -0.55f}};
-    std::memcpy(sk.joints, j, sizeof j);
-    return sk;
-}
-
-afm_region_t rect(double x0, double y0, double x1, double y1, double z0, double z1) {
-    return afm_region_t{(x0 + x1) / 2, (y0 + y1) / 2, x1 - x0, y1 - y0, 0.0, z0, z1};
-}
-
-struct LabelsDeleter {
-    void operator()(afm_labels_t *l) const { afm_labels_destroy(l); }
-};
+using fixtures::rect;
+using fixtures::seated;
 
 // Two seats facing +x in a 3 m × 2 m room, one labelled each; 8 headings.
 struct SeatData {
     fixtures::Cloud cloud;
     fixtures::Scene scene;
-    std::unique_ptr<afm_labels_t, LabelsDeleter> labels{afm_labels_create()};
+    fixtures::Labels labels{afm_labels_create()};
     afm_skeleton_t sk = seated();
     afm_pose_grid_t grid;
     SeatData() {
