@@ -14,6 +14,7 @@
 #include <set>
 #include <string>
 #include <tuple>
+#include <sys/stat.h>
 #include <unistd.h>
 
 using fixtures::make_cloud;
@@ -261,4 +262,32 @@ TEST(LabelsRegion, BadLabelsAreRefused) {
     l.hips.cx = NAN;
     EXPECT_EQ(afm_labels_add_region(labels.get(), &l), AFM_EINVAL);
     EXPECT_EQ(afm_labels_region_count(labels.get()), 0u);
+}
+
+TEST(LabelsRoom, LoadsAPlyOrPcdRoomWithItsLabels) {
+    const std::string dir = std::string(testing::TempDir()) + "afm-room-" + std::to_string(getpid());
+    ASSERT_EQ(mkdir(dir.c_str(), 0777), 0);
+    auto cloud = make_cloud(seat_scene(false));
+    ASSERT_EQ(afm_cloud_save(cloud.get(), (dir + "/room.pcd").c_str(), AFM_FORMAT_PCD_BINARY), AFM_OK);
+    Labels labels(afm_labels_create());
+    afm_region_label_t l = seat_label("sitting-test");
+    ASSERT_EQ(afm_labels_add_region(labels.get(), &l), AFM_OK);
+    ASSERT_EQ(afm_labels_save(labels.get(), "room.pcd", (dir + "/labels.json").c_str()), AFM_OK);
+    afm_scene_t *scene = nullptr;
+    afm_labels_t *back = nullptr;
+    ASSERT_EQ(afm_labels_load_room(dir.c_str(), nullptr, &scene, &back), AFM_OK) << afm_error_detail();
+    EXPECT_EQ(afm_labels_region_count(back), 1u);
+    afm_scene_info_t info;
+    ASSERT_EQ(afm_scene_info(scene, &info), AFM_OK);
+    EXPECT_EQ(info.n_points, afm_cloud_size(cloud.get()));
+    afm_scene_destroy(scene);
+    afm_labels_destroy(back);
+    std::remove((dir + "/labels.json").c_str());
+    scene = nullptr;
+    EXPECT_EQ(afm_labels_load_room(dir.c_str(), nullptr, &scene, &back), AFM_EIO); // no labels.json
+    EXPECT_EQ(scene, nullptr);
+    std::remove((dir + "/room.pcd").c_str());
+    EXPECT_EQ(afm_labels_load_room(dir.c_str(), nullptr, &scene, &back), AFM_EIO);
+    EXPECT_NE(std::string(afm_error_detail()).find("neither room.ply nor room.pcd"), std::string::npos);
+    rmdir(dir.c_str());
 }

@@ -82,18 +82,7 @@ struct Room {
 Room load_room(const std::string &dir) {
     Room r;
     r.dir = dir;
-    afm_cloud_t *cloud = nullptr;
-    std::string path = dir + "/room.ply";
-    if (afm_cloud_load(path.c_str(), AFM_FORMAT_AUTO, nullptr, &cloud) != AFM_OK) {
-        path = dir + "/room.pcd";
-        if (afm_cloud_load(path.c_str(), AFM_FORMAT_AUTO, nullptr, &cloud) != AFM_OK)
-            die(dir + ": no readable room.ply or room.pcd: " + afm_error_detail());
-    }
-    r.scene = afm_scene_create(cloud, nullptr);
-    afm_cloud_destroy(cloud);
-    if (!r.scene)
-        die(path + ": " + afm_error_detail());
-    if (afm_labels_load((dir + "/labels.json").c_str(), &r.labels) != AFM_OK)
+    if (afm_labels_load_room(dir.c_str(), nullptr, &r.scene, &r.labels) != AFM_OK)
         die(afm_error_detail());
     return r;
 }

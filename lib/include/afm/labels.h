@@ -128,6 +128,14 @@ AFM_API int afm_labels_parse(const char *text, size_t len, const char *name, afm
  * AFM_EINVAL or AFM_EIO. */
 AFM_API int afm_labels_save(const afm_labels_t *labels, const char *scene_name, const char *path);
 
+/* Loads a labelled room directory as afm-synth writes it: the scene built
+ * from DIR/room.ply (or, if that is absent, DIR/room.pcd) with params (NULL
+ * for the defaults), and the labels of DIR/labels.json. On success stores
+ * both (the caller owns them) and returns 0; otherwise returns the failing
+ * step's code (afm_error_detail() names the file) and stores nothing. */
+AFM_API int afm_labels_load_room(const char *dir, const afm_scene_params_t *params, afm_scene_t **scene,
+                                 afm_labels_t **labels);
+
 #ifdef __cplusplus
 }
 #endif
