@@ -47,7 +47,9 @@ CXXFLAGS_ALL := -std=c++17 $(OPT) $(WARN) $(SANFLAGS) -ffp-contract=off -fPIC -p
 	-Ilib/include -Ilib/src $(PKG_CFLAGS) $(OPENCV_CFLAGS) $(CXXFLAGS)
 CFLAGS_ALL := -std=c11 $(OPT) $(WARN) $(SANFLAGS) -fPIC -pthread -Ilib/include $(CFLAGS)
 LDFLAGS_ALL := $(SANFLAGS) -pthread $(LDFLAGS)
-LIBS_ALL := $(PKG_LIBS) $(OPENCV_LIBS) -llinear -lm
+# FCL by hand: its fcl.pc adds -std=c++11, which would override ours.
+FCL_LIBS := -lfcl -lccd
+LIBS_ALL := $(PKG_LIBS) $(FCL_LIBS) $(OPENCV_LIBS) -llinear -lm
 
 # --- the library -----------------------------------------------------------
 LIB_SRCS := $(shell find lib/src -name '*.cpp' | sort)

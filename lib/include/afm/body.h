@@ -90,6 +90,12 @@ AFM_API int afm_skeleton_save(const char *path, const afm_skeleton_t *t, int cou
 /* Places a template at a pose (eq. 3.21): out[j] = [x y z] + R_z(θ)·joints[j]. */
 AFM_API void afm_skeleton_place(const afm_skeleton_t *t, const afm_pose_t *pose, float out[AFM_JOINT_COUNT][3]);
 
+/* The limbs of the OpenNI skeleton, for drawing and collision checks: bone
+ * i in [0, AFM_BONE_COUNT) joins joints *a and *b. Returns 0, or AFM_ERANGE
+ * for i out of range (then *a, *b are untouched). */
+#define AFM_BONE_COUNT 14
+AFM_API int afm_skeleton_bone(int i, int *a, int *b);
+
 /* Turns a recorded skeleton into a template: raw[j] are joints in a z-up
  * frame in metres; floor_z is the floor height in that frame. The result has
  * its torso at the origin and faces +x (the heading is taken from the hips

@@ -29,6 +29,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "afm/cloud.h"
 #include "afm/common.h"
 #include "afm/grid.h"
 #include "afm/model.h"
@@ -56,6 +57,10 @@ typedef struct {
                                its collides flag. Default 0. */
     int drop_collisions;    /* 1: leave colliding skeletons out of the skeleton map
                                instead of flagging them. Default 0. */
+    double limb_radius;     /* radius of the limbs' capsules, metres. Default 0.03 (thinner
+                               than a limb: joints are recorded inside the body, and a
+                               seated person's thighs rest on the seat's voxels).
+                               Range [0, 0.5]. */
 } afm_map_params_t;
 
 /* The layers of afm_map_layer. */
@@ -90,7 +95,8 @@ AFM_API int afm_map_infer(const afm_model_t *model, const afm_scene_t *scene, co
  * new scene for every pose inside the rectangle; poses outside keep their
  * old scores, so the caller passes the rectangle of every pose whose
  * features may have changed (afm_map_dirty_region). Returns 0, AFM_EINVAL,
- * AFM_EMISMATCH or AFM_ENOMEM (the map is unchanged then). */
+ * AFM_EMISMATCH (the map is unchanged then) or AFM_ENOMEM (the map may be
+ * partly updated: infer it anew). */
 AFM_API int afm_map_update(afm_map_t *map, const afm_scene_t *scene, const double region_min[2],
                            const double region_max[2]);
 
@@ -133,11 +139,22 @@ AFM_API int afm_map_dirty_region(const afm_map_t *map, const double changed_min[
  * or AFM_EIO. */
 AFM_API int afm_map_save(const afm_map_t *map, const char *dir);
 
+/* Writes the skeleton map in 3D as a binary PLY of line segments (one
+ * vertex per joint, one edge per limb, coloured by affordance) that MeshLab
+ * and CloudCompare open, with the scan's points in grey when cloud is not
+ * NULL (thesis Figs. 3.11, 5.5). Atomic. Returns 0, AFM_EINVAL or AFM_EIO. */
+AFM_API int afm_map_save_ply(const afm_map_t *map, const afm_cloud_t *cloud, const char *path);
+
 /* Reads one affordance's <name>.grid file: the four layers into out[0..3]
  * (allocated; free each with afm_grid_free) and its name into name[64].
  * Returns 0, AFM_EIO, AFM_EFORMAT (corrupt, truncated or bad checksum) or
  * AFM_ENOMEM. */
 AFM_API int afm_map_grid_load(const char *path, char name[64], afm_grid_t out[AFM_MAP_LAYER_COUNT]);
+
+/* afm_map_grid_load on the bytes of a .grid file in memory; path names it
+ * in errors. */
+AFM_API int afm_map_grid_parse(const char *bytes, size_t len, const char *path, char name[64],
+                               afm_grid_t out[AFM_MAP_LAYER_COUNT]);
 
 /* Reads skeletons.json as written by afm_map_save: the skeleton map of the
  * named affordance into a malloc'd array *out (free()) of *n entries.

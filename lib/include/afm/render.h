@@ -11,6 +11,7 @@
 
 #include "afm/common.h"
 #include "afm/labels.h"
+#include "afm/map.h"
 #include "afm/scene.h"
 
 #ifdef __cplusplus
@@ -61,6 +62,29 @@ AFM_API int afm_render_scene_png(const afm_scene_t *scene, int view, const afm_r
  * affordances from a fixed palette. Same returns as afm_render_scene_png. */
 AFM_API int afm_render_labels_png(const afm_scene_t *scene, const afm_labels_t *labels,
                                   const afm_render_params_t *params, const char *path);
+
+/* Pictures of an affordance map (afm_render_map_png's view). */
+enum {
+    /* The skeleton map over the height view in greys: each skeleton's torso
+     * as a circle with a stroke along its heading, in its affordance's
+     * colour, filled when it is the more probable (thesis Figs. 3.9, 5.3).
+     * Skeletons flagged by the 3D check are drawn crossed. */
+    AFM_MAP_VIEW_SKELETONS = 0,
+    /* One affordance's decision function (its best score over θ and z per
+     * cell) as a heat map over the height view, with the decision boundary
+     * (score = threshold) as a thick contour and two more levels above it as
+     * thin ones (thesis Figs. 3.10, 5.4). */
+    AFM_MAP_VIEW_SCORE = 1,
+    /* One affordance's likelihood grid, P(a | best pose), 0 to 1. */
+    AFM_MAP_VIEW_LIKELIHOOD = 2
+};
+
+/* Draws the map of the scene as a PNG (atomically). affordance is the map's
+ * affordance index, or -1 for every affordance (AFM_MAP_VIEW_SKELETONS
+ * only). The map must have been inferred on this scene's grid. Returns 0,
+ * AFM_EINVAL, AFM_EMISMATCH, AFM_ERANGE or AFM_EIO. */
+AFM_API int afm_render_map_png(const afm_scene_t *scene, const afm_map_t *map, int affordance, int view,
+                               const afm_render_params_t *params, const char *path);
 
 #ifdef __cplusplus
 }

@@ -102,6 +102,23 @@ const char *afm_joint_name(int joint) {
     return kJointNames[joint];
 }
 
+int afm_skeleton_bone(int i, int *a, int *b) {
+    static const int kBones[AFM_BONE_COUNT][2] = {
+        {AFM_JOINT_HEAD, AFM_JOINT_NECK},           {AFM_JOINT_NECK, AFM_JOINT_TORSO},
+        {AFM_JOINT_NECK, AFM_JOINT_LEFT_SHOULDER},  {AFM_JOINT_LEFT_SHOULDER, AFM_JOINT_LEFT_ELBOW},
+        {AFM_JOINT_LEFT_ELBOW, AFM_JOINT_LEFT_HAND}, {AFM_JOINT_NECK, AFM_JOINT_RIGHT_SHOULDER},
+        {AFM_JOINT_RIGHT_SHOULDER, AFM_JOINT_RIGHT_ELBOW}, {AFM_JOINT_RIGHT_ELBOW, AFM_JOINT_RIGHT_HAND},
+        {AFM_JOINT_TORSO, AFM_JOINT_LEFT_HIP},      {AFM_JOINT_LEFT_HIP, AFM_JOINT_LEFT_KNEE},
+        {AFM_JOINT_LEFT_KNEE, AFM_JOINT_LEFT_FOOT}, {AFM_JOINT_TORSO, AFM_JOINT_RIGHT_HIP},
+        {AFM_JOINT_RIGHT_HIP, AFM_JOINT_RIGHT_KNEE}, {AFM_JOINT_RIGHT_KNEE, AFM_JOINT_RIGHT_FOOT},
+    };
+    if (i < 0 || i >= AFM_BONE_COUNT || !a || !b)
+        return AFM_ERANGE;
+    *a = kBones[i][0];
+    *b = kBones[i][1];
+    return AFM_OK;
+}
+
 void afm_skeleton_place(const afm_skeleton_t *t, const afm_pose_t *pose, float out[AFM_JOINT_COUNT][3]) {
     afm::guard([&] {
         if (!t || !pose || !out)

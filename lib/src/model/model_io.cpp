@@ -4,6 +4,7 @@
 // saved model reloads bit for bit and a corrupt or truncated one is refused.
 #include "model/model_impl.h"
 
+#include "common/checksum.h"
 #include "common/internal.h"
 #include "io/cloud_impl.h"
 
@@ -17,19 +18,12 @@
 using afm::fail;
 using nlohmann::json;
 
+using afm::fnv1a64;
+
 namespace {
 
 constexpr int kVersion = 1;
 const char kMagic[] = "afm-model";
-
-uint64_t fnv1a64(const char *p, size_t n) {
-    uint64_t h = 0xcbf29ce484222325ull;
-    for (size_t i = 0; i < n; ++i) {
-        h ^= static_cast<unsigned char>(p[i]);
-        h *= 0x100000001b3ull;
-    }
-    return h;
-}
 
 // Shortest round-trip form; "-0.0" for negative zero, which JSON readers
 // would otherwise take for the integer 0 and lose the sign of.

@@ -22,10 +22,18 @@ const cv::Scalar kInk(40, 40, 40);
 cv::Vec3b colormap(double t, int cmap) {
     if (!std::isfinite(t))
         t = 1;
-    cv::Mat one(1, 1, CV_8UC1, cv::Scalar(std::lround(std::min(std::max(t, 0.0), 1.0) * 255)));
-    cv::Mat out;
-    cv::applyColorMap(one, out, cmap);
-    return out.at<cv::Vec3b>(0, 0);
+    // OpenCV maps whole images; one 256-entry table per thread and colour
+    // map makes a per-pixel lookup cheap.
+    thread_local int cached = -1;
+    thread_local cv::Mat lut;
+    if (cached != cmap || lut.empty()) {
+        cv::Mat ramp(1, 256, CV_8UC1);
+        for (int i = 0; i < 256; ++i)
+            ramp.at<uchar>(0, i) = static_cast<uchar>(i);
+        cv::applyColorMap(ramp, lut, cmap);
+        cached = cmap;
+    }
+    return lut.at<cv::Vec3b>(0, static_cast<int>(std::lround(std::min(std::max(t, 0.0), 1.0) * 255)));
 }
 
 cv::Mat height_plan(const afm_scene &s, double max_height, int cmap) {

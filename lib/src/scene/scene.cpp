@@ -59,6 +59,7 @@ afm_scene_t *afm_scene_create(const afm_cloud_t *cloud, const afm_scene_params_t
         afm::scene::size_grid(*cloud, p, *s);
         std::vector<afm::scene::FineCell> cells = afm::scene::build_fine_cells(*cloud, *s);
         afm::scene::fill_occupancy(cells, p.min_points, *s);
+        afm::scene::keep_surface(cells, *s);
         if (s->info.n_occupied == 0)
             fail(AFM_EEMPTY, "scene: no voxel holds min_points = %d points", p.min_points);
         afm::scene::compute_normals(*cloud, cells, *s);

@@ -13,6 +13,10 @@ struct afm_scene {
     std::vector<uint8_t> occupancy; // nx·ny·nz
     std::vector<float> normals;     // 3·nx·ny·nz, map frame
     std::vector<float> distance;    // nx·ny·nz, metres
+    // The mean point of each fine cell (half a voxel a side) in occupied
+    // voxels, x y z: the surface at twice the voxel resolution, for the
+    // skeleton map's 3D check, where a whole voxel is too coarse a body.
+    std::vector<float> surface;
 
     size_t index(int ix, int iy, int iz) const {
         return static_cast<size_t>(ix) +
@@ -50,6 +54,10 @@ std::vector<FineCell> build_fine_cells(const afm_cloud &cloud, const afm_scene &
 
 // Fills occupancy from the fine cells' point counts (voxelize.cpp).
 void fill_occupancy(const std::vector<FineCell> &cells, int min_points, afm_scene &s);
+
+// Fills s.surface with the mean point of every fine cell inside an occupied
+// voxel (voxelize.cpp).
+void keep_surface(const std::vector<FineCell> &cells, afm_scene &s);
 
 // Without cloud normals: a local PCA normal per fine cell, oriented
 // (normals.cpp). Either way, orients towards the sensor when the cloud has

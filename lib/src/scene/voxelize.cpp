@@ -138,5 +138,18 @@ void fill_occupancy(const std::vector<FineCell> &cells, int min_points, afm_scen
     s.info.n_occupied = occupied;
 }
 
+void keep_surface(const std::vector<FineCell> &cells, afm_scene &s) {
+    const FineGrid g = fine_grid_of(s);
+    s.surface.clear();
+    for (const FineCell &c : cells) {
+        int ijk[3];
+        g.unkey(c.key, ijk);
+        if (c.count == 0 || !s.occupancy[s.index(ijk[0] / 2, ijk[1] / 2, ijk[2] / 2)])
+            continue;
+        for (int a = 0; a < 3; ++a)
+            s.surface.push_back(static_cast<float>(c.sum[a] / c.count));
+    }
+}
+
 } // namespace scene
 } // namespace afm

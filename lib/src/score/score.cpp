@@ -17,31 +17,140 @@ using afm::fail;
 namespace afm {
 namespace score {
 
-Channels channels_of(const afm_scene &s) {
+Box box_of(const afm_pose_iter &it) {
+    const afm_scene_info_t &g = it.scene->info;
+    int lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+    for (const features::PoseKernel &k : it.kernels)
+        for (int a = 1; a < 3; ++a) {
+            lo[a] = std::min(lo[a], k.lo[a]);
+            hi[a] = std::max(hi[a], k.hi[a]);
+        }
+    Box b;
+    b.y0 = std::max(0, it.first[1] + lo[1]);
+    b.y1 = std::min(g.ny - 1, it.first[1] + it.dims[1] - 1 + hi[1]);
+    b.z0 = std::max(0, it.first[2] + lo[2]);
+    b.z1 = std::min(g.nz - 1, it.first[2] + it.dims[2] - 1 + hi[2]);
+    return b;
+}
+
+Box box_union(const Box &a, const Box &b) {
+    return Box{std::min(a.y0, b.y0), std::max(a.y1, b.y1), std::min(a.z0, b.z0), std::max(a.z1, b.z1)};
+}
+
+namespace {
+
+// Calls fn(first, count) for each contiguous run of voxels of the box: one
+// per slice, since a slice's rows y0..y1 are consecutive in memory.
+template <typename Fn> void for_each_run(const afm_scene &s, const Box &b, Fn &&fn) {
+    if (b.y0 > b.y1 || b.z0 > b.z1)
+        return;
+    const size_t run = static_cast<size_t>(s.info.nx) * static_cast<size_t>(b.y1 - b.y0 + 1);
+    for (int z = b.z0; z <= b.z1; ++z)
+        fn(s.index(0, b.y0, z), run);
+}
+
+} // namespace
+
+Channels channels_of(const afm_scene &s, const Box &box) {
     const size_t n = s.occupancy.size();
     Channels c;
-    c.dt = s.distance;
-    c.oc.resize(n);
-    c.nx.resize(n);
-    c.ny.resize(n);
-    c.nz.resize(n);
-    for (size_t v = 0; v < n; ++v) {
-        c.oc[v] = s.occupancy[v] ? 1.0f : 0.0f;
-        c.nx[v] = s.normals[3 * v];
-        c.ny[v] = s.normals[3 * v + 1];
-        c.nz[v] = s.normals[3 * v + 2];
-    }
+    c.box = box;
+    c.dt = s.distance.data();
+    c.oc.reset(new float[n]);
+    c.nx.reset(new float[n]);
+    c.ny.reset(new float[n]);
+    c.nz.reset(new float[n]);
+    for_each_run(s, box, [&](size_t first, size_t count) {
+        for (size_t v = first; v < first + count; ++v) {
+            c.oc[v] = s.occupancy[v] ? 1.0f : 0.0f;
+            c.nx[v] = s.normals[3 * v];
+            c.ny[v] = s.normals[3 * v + 1];
+            c.nz[v] = s.normals[3 * v + 2];
+        }
+    });
     return c;
 }
 
-void rotate_normals(const Channels &ch, float c, float s, std::vector<float> &rx, std::vector<float> &ry) {
-    const size_t n = ch.nx.size();
-    rx.resize(n);
-    ry.resize(n);
-    for (size_t v = 0; v < n; ++v) {
-        rx[v] = c * ch.nx[v] + s * ch.ny[v];
-        ry[v] = -s * ch.nx[v] + c * ch.ny[v];
+void rotate_normals(const afm_scene &sc, const Channels &ch, float c, float s, float *rx, float *ry) {
+    for_each_run(sc, ch.box, [&](size_t first, size_t count) {
+        for (size_t v = first; v < first + count; ++v) {
+            rx[v] = c * ch.nx[v] + s * ch.ny[v];
+            ry[v] = -s * ch.nx[v] + c * ch.ny[v];
+        }
+    });
+}
+
+void score_jobs(const afm_scene &scene, const std::vector<Job> &jobs, int nthreads) {
+    // Group jobs by θ grid: jobs of one group share every heading's rotation.
+    std::vector<std::vector<const Job *>> groups;
+    for (const Job &j : jobs) {
+        if (j.it->count == 0)
+            continue;
+        bool placed = false;
+        for (auto &g : groups)
+            if (g.front()->it->theta == j.it->theta) {
+                g.push_back(&j);
+                placed = true;
+                break;
+            }
+        if (!placed)
+            groups.push_back({&j});
     }
+    if (groups.empty())
+        return;
+    std::vector<std::pair<size_t, int>> items; // (group, heading)
+    Box box{scene.info.ny, -1, scene.info.nz, -1};
+    for (size_t g = 0; g < groups.size(); ++g) {
+        for (int t = 0; t < groups[g].front()->it->dims[3]; ++t)
+            items.emplace_back(g, t);
+        for (const Job *j : groups[g])
+            box = box_union(box, box_of(*j->it));
+    }
+    const Channels ch = channels_of(scene, box);
+    const bool simd = avx2_available();
+    const size_t nvox = scene.occupancy.size();
+    std::atomic<size_t> next{0};
+    std::atomic<bool> failed{false};
+    auto worker = [&] {
+        try {
+            std::unique_ptr<float[]> rx, ry;
+            if (simd) {
+                rx.reset(new float[nvox]);
+                ry.reset(new float[nvox]);
+            }
+            for (size_t i; !failed && (i = next.fetch_add(1)) < items.size();) {
+                const auto &group = groups[items[i].first];
+                const int t = items[i].second;
+                const features::PoseKernel &k = group.front()->it->kernels[t];
+                if (simd)
+                    rotate_normals(scene, ch, k.cos_t, k.sin_t, rx.get(), ry.get());
+                for (const Job *j : group)
+                    for (int iy = 0; iy < j->it->dims[1]; ++iy) {
+                        const Row r{j->it, &ch, rx.get(), ry.get(), j->w, j->b, t, iy, j->out};
+                        if (simd)
+                            score_row_avx2(r);
+                        else
+                            score_row_portable(r);
+                    }
+            }
+        } catch (...) { // only allocation can fail in here
+            failed = true;
+        }
+    };
+    int n = nthreads > 0 ? nthreads : static_cast<int>(std::thread::hardware_concurrency());
+    n = std::max(1, std::min<int>(n, static_cast<int>(items.size())));
+    std::vector<std::thread> pool;
+    try {
+        for (int i = 1; i < n; ++i)
+            pool.emplace_back(worker);
+    } catch (const std::system_error &) {
+        // Fewer threads than asked: the remaining ones share the work.
+    }
+    worker();
+    for (std::thread &th : pool)
+        th.join();
+    if (failed)
+        fail(AFM_ENOMEM, "scoring poses: out of memory");
 }
 
 void score_one(const Row &r, int ix, int iz, std::vector<float> &scratch) {
@@ -79,47 +188,7 @@ int afm_score_poses(const afm_pose_iter_t *it, const float *w, float b, int nthr
             fail(AFM_EINVAL, "afm_score_poses: NULL argument");
         if (!std::isfinite(b))
             fail(AFM_EINVAL, "afm_score_poses: bias is not finite");
-        if (it->count == 0)
-            return;
-        const afm::score::Channels ch = afm::score::channels_of(*it->scene);
-        const bool simd = afm::score::avx2_available();
-        // Work items are headings, handed out in order; each pose is computed
-        // by exactly one item, so the thread count cannot matter.
-        const int items = it->dims[3];
-        std::atomic<int> next{0};
-        std::atomic<bool> failed{false};
-        auto worker = [&] {
-            try {
-                std::vector<float> rx, ry;
-                for (int t; !failed && (t = next.fetch_add(1)) < items;) {
-                    if (simd)
-                        afm::score::rotate_normals(ch, it->kernels[t].cos_t, it->kernels[t].sin_t, rx, ry);
-                    for (int iy = 0; iy < it->dims[1]; ++iy) {
-                        afm::score::Row r{it, &ch, rx.data(), ry.data(), w, b, t, iy, out};
-                        if (simd)
-                            afm::score::score_row_avx2(r);
-                        else
-                            afm::score::score_row_portable(r);
-                    }
-                }
-            } catch (...) { // only allocation can fail in here
-                failed = true;
-            }
-        };
-        int n = nthreads > 0 ? nthreads : static_cast<int>(std::thread::hardware_concurrency());
-        n = std::max(1, std::min(n, items));
-        std::vector<std::thread> pool;
-        try {
-            for (int i = 1; i < n; ++i)
-                pool.emplace_back(worker);
-        } catch (const std::system_error &) {
-            // Fewer threads than asked: the remaining ones share the work.
-        }
-        worker();
-        for (std::thread &th : pool)
-            th.join();
-        if (failed)
-            fail(AFM_ENOMEM, "afm_score_poses: out of memory");
+        afm::score::score_jobs(*it->scene, {afm::score::Job{it, w, b, out}}, nthreads);
     });
 }
 

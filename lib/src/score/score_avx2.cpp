@@ -68,7 +68,7 @@ __attribute__((target("avx2,fma"))) void score_block(const Row &r, long base, in
         for (int a = 0; a < 4; ++a)
             acc.a[v][a] = _mm256_setzero_ps();
     // Features 0..29: d_j then c_j; feature i goes to accumulator i mod 4.
-    const float *dt = ch.dt.data() + base, *oc = ch.oc.data() + base;
+    const float *dt = ch.dt + base, *oc = ch.oc.get() + base;
     const float *src[32];
     for (int j = 0; j < AFM_JOINT_COUNT; ++j) {
         src[j] = dt + js[j];
@@ -83,7 +83,7 @@ __attribute__((target("avx2,fma"))) void score_block(const Row &r, long base, in
     add<0>(acc, w[28], src[28]);
     add<1>(acc, w[29], src[29]);
 
-    const float *rx = r.rx + base, *ry = r.ry + base, *nz = ch.nz.data() + base;
+    const float *rx = r.rx + base, *ry = r.ry + base, *nz = ch.nz.get() + base;
     const long *cs = k.cell_steps.data();
     const size_t cells = k.cell_steps.size();
     const float *wc = w + 2 * AFM_JOINT_COUNT;

@@ -6,16 +6,32 @@
 
 #include "features/pose_iter_impl.h"
 
+#include <memory>
 #include <vector>
 
 namespace afm {
 namespace score {
 
-struct Channels {
-    std::vector<float> dt, oc, nx, ny, nz; // one value per voxel each
+// The voxel rows a scoring run reads: every x of rows y in [y0, y1] of
+// slices z in [z0, z1] (inclusive). Channels and rotated normals are filled
+// only there, so a small region costs a small fill.
+struct Box {
+    int y0, y1, z0, z1;
 };
 
-Channels channels_of(const afm_scene &s);
+// The scene's voxels as separate float channels, full-grid sized (indexed by
+// the scene's linear voxel index) but filled only inside the box. dt is the
+// scene's own distance array.
+struct Channels {
+    const float *dt = nullptr;
+    std::unique_ptr<float[]> oc, nx, ny, nz;
+    Box box{};
+};
+
+// The rows read by every pose of it whose kernel stays on the grid, clamped.
+Box box_of(const afm_pose_iter &it);
+Box box_union(const Box &a, const Box &b);
+Channels channels_of(const afm_scene &s, const Box &box);
 
 // A row of poses: every ix and iz of heading t and row iy of the iterator.
 // rx, ry are the scene's normals rotated into the frame of heading t, per
@@ -33,8 +49,22 @@ struct Row {
     float *out; // the iterator-wide output array
 };
 
-// Fills rx, ry (resized to the voxel count) for heading t.
-void rotate_normals(const Channels &ch, float c, float s, std::vector<float> &rx, std::vector<float> &ry);
+// Fills rx, ry (full-grid sized) inside ch.box for a heading with cos c, sin s.
+void rotate_normals(const afm_scene &sc, const Channels &ch, float c, float s, float *rx, float *ry);
+
+// One iterator's poses to score into out (afm_score_poses's arguments).
+struct Job {
+    const afm_pose_iter *it;
+    const float *w;
+    float b;
+    float *out;
+};
+
+// Scores every job. All jobs share one scene; each heading's normals are
+// rotated once for every job with the same θ grid. Work items are (θ grid,
+// heading) pairs, each pose scored by exactly one item, so nthreads (<= 0:
+// every core) cannot change a bit. Throws Error(AFM_ENOMEM).
+void score_jobs(const afm_scene &scene, const std::vector<Job> &jobs, int nthreads);
 
 // Scores one pose through its feature vector (the definition; used for poses
 // whose kernel leaves the grid, and by the portable engine).

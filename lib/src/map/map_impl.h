@@ -1,0 +1,65 @@
+// The affordance map's internal representation, shared by inference
+// (map_infer.cpp), the reductions (map_reduce.cpp), the 3D check
+// (map_collide.cpp) and the files (map_io.cpp).
+#ifndef AFM_SRC_MAP_MAP_IMPL_H
+#define AFM_SRC_MAP_MAP_IMPL_H
+
+#include "afm/features.h"
+#include "afm/map.h"
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace afm {
+namespace map {
+
+struct IterDeleter {
+    void operator()(afm_pose_iter_t *it) const { afm_pose_iter_destroy(it); }
+};
+using IterPtr = std::unique_ptr<afm_pose_iter_t, IterDeleter>;
+
+// One affordance of the map.
+struct Layer {
+    afm_model_affordance_t model{}; // model.weights points into weights
+    std::vector<float> weights;
+    IterPtr it;                     // every pose of the map's region, on the scene it was built from
+    int dims[4] = {0, 0, 0, 0};     // the iterator's NX, NY, NZ, NT
+    int first[3] = {0, 0, 0};       // its scene voxel of pose 0
+    std::vector<float> volume;      // NX·NY·NT: max over z
+    std::vector<uint8_t> best_z;    // NX·NY·NT: the z level that won
+    std::array<std::vector<float>, AFM_MAP_LAYER_COUNT> layers; // NX·NY each
+    std::vector<afm_map_skeleton_t> positives, skeletons;
+    double reach = 0;               // metres from the torso to the farthest voxel its features read
+};
+
+} // namespace map
+} // namespace afm
+
+struct afm_map {
+    afm_map_params_t params{};
+    afm_scene_info_t scene{};       // the geometry the map was built on
+    std::vector<afm::map::Layer> layers;
+};
+
+namespace afm {
+namespace map {
+
+// Reduces the scores of every pose of an iterator (scores in pose order)
+// over z into the layer's volume, for the iterator's x, y block whose
+// first voxel is first (inside the layer's), and refreshes the layer's four
+// (x, y) layers there.
+void reduce(Layer &L, const afm_pose_iter_t *it, const std::vector<float> &scores, const afm_scene_info_t &g);
+
+// Rebuilds the positives and the skeleton map from the volume.
+void extract(Layer &L, const afm_map_params_t &p, const afm_scene_info_t &g);
+
+// Sets the collides flag of each skeleton (and drops colliding ones when
+// p.drop_collisions). Throws Error.
+void check_collisions(Layer &L, const afm_map_params_t &p, const afm_scene_t *scene);
+
+} // namespace map
+} // namespace afm
+
+#endif

@@ -1,0 +1,249 @@
+// afm_map_infer and afm_map_update: every pose of every affordance scored in
+// one batch (one normal rotation per heading for all affordances), then
+// reduced into the map; and the map's accessors.
+#include "map/map_impl.h"
+
+#include "common/internal.h"
+#include "features/pose_iter_impl.h"
+#include "scene/scene_impl.h"
+#include "score/score_impl.h"
+
+#include <algorithm>
+#include <cmath>
+
+using afm::fail;
+using afm::map::Layer;
+
+namespace {
+
+void check_params(const afm_map_params_t &p) {
+    if (!(p.nms_radius >= 0 && p.nms_radius <= 10))
+        fail(AFM_EINVAL, "map: nms_radius %g m is outside [0, 10]", p.nms_radius);
+    if (!(p.limb_radius >= 0 && p.limb_radius <= 0.5))
+        fail(AFM_EINVAL, "map: limb_radius %g m is outside [0, 0.5]", p.limb_radius);
+}
+
+// region_min/max both NULL (whole scan) or both set and finite.
+void check_region(const double *lo, const double *hi, const char *fn) {
+    if (!lo && !hi)
+        return;
+    if (!lo || !hi)
+        fail(AFM_EINVAL, "%s: give both region corners or neither", fn);
+    for (int a = 0; a < 2; ++a)
+        if (!std::isfinite(lo[a]) || !std::isfinite(hi[a]) || lo[a] > hi[a])
+            fail(AFM_EINVAL, "%s: bad region [%g, %g] x [%g, %g]", fn, lo[0], hi[0], lo[1], hi[1]);
+}
+
+afm::map::IterPtr make_iter(const Layer &L, const afm_scene_t *scene, const double *lo, const double *hi) {
+    afm_pose_grid_t g;
+    afm_pose_grid_default(&g);
+    g.theta_steps = L.model.theta_steps;
+    g.z_levels = L.model.z_levels;
+    if (lo)
+        for (int a = 0; a < 2; ++a) {
+            g.region_min[a] = lo[a];
+            g.region_max[a] = hi[a];
+        }
+    afm::map::IterPtr it(afm_pose_iter_create(scene, &L.model.skeleton, &L.model.layout, &g));
+    if (!it)
+        fail(AFM_EINVAL, "map: %s: %s", L.model.skeleton.name, afm_error_detail());
+    return it;
+}
+
+// Distance from the torso voxel's centre to the farthest voxel centre any
+// feature reads, over every heading, plus half a voxel's diagonal.
+double reach_of(const afm_pose_iter &it, double res) {
+    int r = 0;
+    for (const auto &k : it.kernels)
+        for (int a = 0; a < 2; ++a)
+            r = std::max({r, -k.lo[a], k.hi[a]});
+    return (r + 1) * res;
+}
+
+// Scores the iterators' poses (one per layer) and reduces them into the layers.
+void score_and_reduce(afm_map &m, const afm_scene_t *scene, const std::vector<const afm_pose_iter_t *> &its) {
+    std::vector<std::vector<float>> scores(its.size());
+    std::vector<afm::score::Job> jobs;
+    for (size_t a = 0; a < its.size(); ++a) {
+        scores[a].resize(its[a]->count);
+        jobs.push_back({its[a], m.layers[a].model.weights, m.layers[a].model.bias, scores[a].data()});
+    }
+    afm::score::score_jobs(*scene, jobs, m.params.nthreads);
+    for (size_t a = 0; a < its.size(); ++a) {
+        afm::map::reduce(m.layers[a], its[a], scores[a], m.scene);
+        afm::map::extract(m.layers[a], m.params, m.scene);
+        afm::map::check_collisions(m.layers[a], m.params, scene);
+    }
+}
+
+bool same_grid(const afm_scene_info_t &a, const afm_scene_info_t &b) {
+    return a.nx == b.nx && a.ny == b.ny && a.nz == b.nz && a.resolution == b.resolution &&
+           a.origin[0] == b.origin[0] && a.origin[1] == b.origin[1] && a.origin[2] == b.origin[2];
+}
+
+} // namespace
+
+extern "C" {
+
+void afm_map_params_default(afm_map_params_t *p) {
+    if (!p)
+        return;
+    p->nthreads = 0;
+    p->nms_radius = 0.5;
+    p->check_collisions = 0;
+    p->drop_collisions = 0;
+    p->limb_radius = 0.03;
+}
+
+int afm_map_infer(const afm_model_t *model, const afm_scene_t *scene, const double region_min[2],
+                  const double region_max[2], const afm_map_params_t *params, afm_map_t **out) {
+    return afm::guard([&] {
+        if (!model || !scene || !out)
+            fail(AFM_EINVAL, "afm_map_infer: NULL argument");
+        check_region(region_min, region_max, "afm_map_infer");
+        auto m = std::make_unique<afm_map>();
+        if (params)
+            m->params = *params;
+        else
+            afm_map_params_default(&m->params);
+        check_params(m->params);
+        if (afm_scene_info(scene, &m->scene) != AFM_OK)
+            fail(AFM_EINVAL, "afm_map_infer: %s", afm_error_detail());
+        const size_t n = afm_model_count(model);
+        if (n == 0)
+            fail(AFM_EINVAL, "afm_map_infer: the model has no affordance");
+        m->layers.resize(n);
+        std::vector<const afm_pose_iter_t *> its;
+        for (size_t a = 0; a < n; ++a) {
+            Layer &L = m->layers[a];
+            if (afm_model_get(model, a, &L.model) != AFM_OK)
+                fail(AFM_EINVAL, "afm_map_infer: %s", afm_error_detail());
+            afm::features::check_layout(L.model.layout);
+            L.weights.assign(L.model.weights, L.model.weights + L.model.layout.n_features);
+            L.model.weights = L.weights.data();
+            L.it = make_iter(L, scene, region_min, region_max);
+            if (L.it->count == 0)
+                fail(AFM_EEMPTY, "afm_map_infer: the region holds no pose");
+            std::copy(L.it->dims, L.it->dims + 4, L.dims);
+            std::copy(L.it->first, L.it->first + 3, L.first);
+            const size_t cells = static_cast<size_t>(L.dims[0]) * L.dims[1];
+            L.volume.assign(cells * L.dims[3], 0.0f);
+            L.best_z.assign(cells * L.dims[3], 0);
+            for (auto &layer : L.layers)
+                layer.assign(cells, 0.0f);
+            L.reach = reach_of(*L.it, m->scene.resolution);
+            its.push_back(L.it.get());
+        }
+        score_and_reduce(*m, scene, its);
+        *out = m.release();
+    });
+}
+
+int afm_map_update(afm_map_t *map, const afm_scene_t *scene, const double region_min[2],
+                   const double region_max[2]) {
+    return afm::guard([&] {
+        if (!map || !scene || !region_min || !region_max)
+            fail(AFM_EINVAL, "afm_map_update: NULL argument");
+        check_region(region_min, region_max, "afm_map_update");
+        afm_scene_info_t g;
+        if (afm_scene_info(scene, &g) != AFM_OK)
+            fail(AFM_EINVAL, "afm_map_update: %s", afm_error_detail());
+        if (!same_grid(g, map->scene))
+            fail(AFM_EMISMATCH, "afm_map_update: the scene's grid (%d x %d x %d) is not the map's (%d x %d x %d)",
+                 g.nx, g.ny, g.nz, map->scene.nx, map->scene.ny, map->scene.nz);
+        // Clip the rectangle to the map's own region, so that the new
+        // iterator's poses are a block of the map's.
+        const Layer &L0 = map->layers.front();
+        double lo[2], hi[2];
+        for (int a = 0; a < 2; ++a) {
+            const double c0 = g.origin[a] + (L0.first[a] + 0.5) * g.resolution;
+            const double c1 = c0 + (L0.dims[a] - 1) * g.resolution;
+            lo[a] = std::max(region_min[a], c0);
+            hi[a] = std::min(region_max[a], c1);
+            if (lo[a] > hi[a])
+                return; // nothing of the map inside
+        }
+        std::vector<afm::map::IterPtr> owned;
+        std::vector<const afm_pose_iter_t *> its;
+        for (Layer &L : map->layers) {
+            owned.push_back(make_iter(L, scene, lo, hi));
+            const afm_pose_iter &it = *owned.back();
+            if (it.first[2] != L.first[2] || it.dims[2] != L.dims[2])
+                fail(AFM_EMISMATCH, "afm_map_update: the floor moved (torso levels from voxel %d, were %d)",
+                     it.first[2], L.first[2]);
+            its.push_back(&it);
+        }
+        // Everything that can fail on bad input has been checked; a failure
+        // from here on is out of memory, before any layer is touched.
+        score_and_reduce(*map, scene, its);
+        map->scene.floor_z = g.floor_z;
+    });
+}
+
+void afm_map_destroy(afm_map_t *map) { delete map; }
+
+size_t afm_map_count(const afm_map_t *map) { return map ? map->layers.size() : 0; }
+
+const char *afm_map_name(const afm_map_t *map, size_t a) {
+    return map && a < map->layers.size() ? map->layers[a].model.skeleton.name : nullptr;
+}
+
+int afm_map_layer(const afm_map_t *map, size_t a, int layer, afm_grid_t *out) {
+    if (!map || a >= map->layers.size() || layer < 0 || layer >= AFM_MAP_LAYER_COUNT || !out)
+        return AFM_EINVAL;
+    const Layer &L = map->layers[a];
+    const afm_scene_info_t &g = map->scene;
+    out->nx = L.dims[0];
+    out->ny = L.dims[1];
+    out->resolution = g.resolution;
+    out->origin_x = g.origin[0] + L.first[0] * g.resolution;
+    out->origin_y = g.origin[1] + L.first[1] * g.resolution;
+    out->cells = const_cast<float *>(L.layers[layer].data());
+    return AFM_OK;
+}
+
+const float *afm_map_volume(const afm_map_t *map, size_t a, int dims[3]) {
+    if (!map || a >= map->layers.size())
+        return nullptr;
+    const Layer &L = map->layers[a];
+    if (dims) {
+        dims[0] = L.dims[0];
+        dims[1] = L.dims[1];
+        dims[2] = L.dims[3];
+    }
+    return L.volume.data();
+}
+
+int afm_map_positives(const afm_map_t *map, size_t a, const afm_map_skeleton_t **out, size_t *n) {
+    if (!map || a >= map->layers.size() || !out || !n)
+        return AFM_EINVAL;
+    *out = map->layers[a].positives.data();
+    *n = map->layers[a].positives.size();
+    return AFM_OK;
+}
+
+int afm_map_skeletons(const afm_map_t *map, size_t a, const afm_map_skeleton_t **out, size_t *n) {
+    if (!map || a >= map->layers.size() || !out || !n)
+        return AFM_EINVAL;
+    *out = map->layers[a].skeletons.data();
+    *n = map->layers[a].skeletons.size();
+    return AFM_OK;
+}
+
+int afm_map_dirty_region(const afm_map_t *map, const double changed_min[2], const double changed_max[2],
+                         double region_min[2], double region_max[2]) {
+    return afm::guard([&] {
+        if (!map || !region_min || !region_max)
+            fail(AFM_EINVAL, "afm_map_dirty_region: NULL argument");
+        check_region(changed_min, changed_max, "afm_map_dirty_region");
+        double reach = 0;
+        for (const Layer &L : map->layers)
+            reach = std::max(reach, L.reach);
+        for (int a = 0; a < 2; ++a) {
+            region_min[a] = changed_min[a] - reach;
+            region_max[a] = changed_max[a] + reach;
+        }
+    });
+}
+
+} // extern "C"
