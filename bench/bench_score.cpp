@@ -6,12 +6,11 @@
 // arithmetic alone allows).
 #include "rooms.h"
 #include "bench_util.h"
+#include "dense_fma.h"
 
 #include "afm/body.h"
 #include "afm/features.h"
 #include "afm/score.h"
-
-#include <immintrin.h>
 
 #include <cstdint>
 #include <thread>
@@ -68,40 +67,7 @@ void score_room(benchmark::State &state, int nthreads) {
     state.SetLabel(afm_score_engine());
 }
 
-// The same number of fused multiply-adds as scoring the room, 8 independent
-// 8-wide chains per thread over 4 KiB of data that stays in L1.
-__attribute__((target("avx2,fma"), noinline)) float dense_fma(uint64_t macs, const float *x) {
-    __m256 acc[8];
-    for (auto &a : acc)
-        a = _mm256_setzero_ps();
-    const __m256 w = _mm256_set1_ps(0.999f);
-    const uint64_t rounds = macs / (8 * 8 * 128);
-    for (uint64_t r = 0; r < rounds; ++r)
-        for (int i = 0; i < 128 * 8; i += 64)
-            for (int a = 0; a < 8; ++a)
-                acc[a] = _mm256_fmadd_ps(w, _mm256_loadu_ps(x + i + 8 * a), acc[a]);
-    __m256 s = acc[0];
-    for (int a = 1; a < 8; ++a)
-        s = _mm256_add_ps(s, acc[a]);
-    alignas(32) float lanes[8];
-    _mm256_store_ps(lanes, s);
-    return lanes[0];
-}
-
-void dense_reference(benchmark::State &state) {
-    const uint64_t macs = job().macs;
-    const int nthreads = static_cast<int>(std::thread::hardware_concurrency());
-    std::vector<float> x(128 * 8, 0.5f);
-    for (auto _ : state) {
-        std::vector<std::thread> pool;
-        std::vector<float> sink(nthreads);
-        for (int t = 0; t < nthreads; ++t)
-            pool.emplace_back([&, t] { sink[t] = dense_fma(macs / nthreads, x.data()); });
-        for (auto &th : pool)
-            th.join();
-        benchmark::DoNotOptimize(sink);
-    }
-}
+void dense_reference(benchmark::State &state) { afm_bench::dense_fma_benchmark(state, job().macs); }
 
 const bool registered = [] {
     benchmark::RegisterBenchmark("score/afm_1thread/room10x10", score_room, 1)

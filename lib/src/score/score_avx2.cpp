@@ -11,6 +11,7 @@
 #include <immintrin.h>
 #endif
 
+#include <algorithm>
 #include <vector>
 
 namespace afm {
@@ -57,7 +58,8 @@ __attribute__((target("avx2,fma"), always_inline)) inline void add_cell(Acc &acc
 // 2·15 joint features and a cube whose cell count is a multiple of four
 // (score_row_avx2 checks): then feature 30 + 3c + k goes to accumulator
 // (2 + 3c + k) mod 4, a pattern that repeats every four cells.
-__attribute__((target("avx2,fma"))) void score_block(const Row &r, long base, int ix, int iz) {
+// Lanes [lane0, lane1) are stored, as poses ix + lane.
+__attribute__((target("avx2,fma"))) void score_block(const Row &r, long base, int ix, int iz, int lane0, int lane1) {
     const afm_pose_iter &it = *r.it;
     const features::PoseKernel &k = it.kernels[r.t];
     const Channels &ch = *r.ch;
@@ -102,7 +104,7 @@ __attribute__((target("avx2,fma"))) void score_block(const Row &r, long base, in
                                          b);
         _mm256_store_ps(lanes + 8 * v, sum);
     }
-    for (int lane = 0; lane < kLanes; ++lane)
+    for (int lane = lane0; lane < lane1; ++lane)
         r.out[pose_index(it, ix + lane, r.iy, iz, r.t)] = lanes[lane];
 }
 
@@ -123,16 +125,21 @@ void score_row_avx2(const Row &r) {
     for (int iz = 0; iz < it.dims[2]; ++iz) {
         const int tz = it.first[2] + iz;
         const bool yz_inside = y_inside && tz + k.lo[2] >= 0 && tz + k.hi[2] < n[2];
-        // Blocks of sixteen whose kernels all stay on the grid take the vector
-        // path; the row's last block is shifted back to end at the row's end
-        // (poses scored twice get the same bits twice); anything else goes
-        // through the features.
+        // Blocks of sixteen voxels side by side take the vector path when
+        // every kernel of the block stays on the grid. A block may start
+        // before the row or end after it (a region narrower than sixteen,
+        // or the row's last block shifted back inside the grid): it then
+        // computes poses outside the row and stores only the row's own.
+        // Poses whose kernels leave the grid go through the features.
+        const int x_min = -k.lo[0], x_max = n[0] - 1 - k.hi[0] - (kLanes - 1); // allowed block starts
         for (int ix = 0; ix < it.dims[0];) {
-            int bx = ix + kLanes <= it.dims[0] ? ix : it.dims[0] - kLanes;
-            const int tx = it.first[0] + bx;
-            if (yz_inside && bx >= 0 && tx + k.lo[0] >= 0 && tx + kLanes - 1 + k.hi[0] < n[0]) {
-                score_block(r, static_cast<long>(s.index(tx, ty, tz)), bx, iz);
-                ix = bx + kLanes;
+            const int want = it.first[0] + ix;
+            const int tx = std::min(want, x_max);
+            if (yz_inside && tx >= x_min && tx + kLanes > want) {
+                const int end = std::min(it.dims[0], tx - it.first[0] + kLanes);
+                score_block(r, static_cast<long>(s.index(tx, ty, tz)), tx - it.first[0], iz, ix - (tx - it.first[0]),
+                            end - (tx - it.first[0]));
+                ix = end;
             } else {
                 score_one(r, ix, iz, scratch);
                 ++ix;

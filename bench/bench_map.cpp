@@ -1,0 +1,119 @@
+// The affordance map of a 10 m x 10 m room at the thesis's defaults (63
+// headings, 3 torso levels: 1.89 M poses per affordance, three affordances)
+// with afm_map_infer, beside the dense multiply-add yardstick doing the same
+// number of multiply-adds (ratio = share of peak arithmetic); and the update
+// after a 1 m x 1 m change: the square itself, and the square grown by the
+// skeleton's reach (every pose whose features can see the change).
+#include "bench_util.h"
+#include "dense_fma.h"
+#include "rooms.h"
+
+#include "afm/map.h"
+#include "afm/model.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace {
+
+afm_bench::Room &room() {
+    static afm_bench::Room r(10, 10);
+    return r;
+}
+
+// The three built-in skeletons with fixed pseudo-random weights; the
+// threshold passes few poses, as a trained model does.
+afm_model_t *model() {
+    static afm_model_t *m = [] {
+        afm_model_t *mm = afm_model_create();
+        for (int k = 0; k < afm_skeleton_builtin_count(); ++k) {
+            afm_model_affordance_t a{};
+            afm_skeleton_builtin(k, &a.skeleton);
+            afm_feature_layout_default(&a.layout);
+            a.theta_steps = 63;
+            a.z_levels = 1;
+            std::vector<float> w(static_cast<size_t>(a.layout.n_features));
+            for (size_t i = 0; i < w.size(); ++i)
+                w[i] = static_cast<float>((i * 2654435761u) % 1000) / 20000.0f - 0.025f;
+            a.weights = w.data();
+            a.threshold = 2.0f;
+            a.platt_a = -1;
+            a.valid_f1 = 0;
+            if (afm_model_add(mm, &a) != AFM_OK)
+                afm_bench::die("model: %s", afm_error_detail());
+        }
+        return mm;
+    }();
+    return m;
+}
+
+uint64_t poses_and_macs(uint64_t *macs) {
+    uint64_t poses = 0;
+    for (size_t k = 0; k < afm_model_count(model()); ++k) {
+        afm_model_affordance_t a;
+        afm_model_get(model(), k, &a);
+        afm_pose_grid_t g;
+        afm_pose_grid_default(&g);
+        afm_pose_iter_t *it = afm_pose_iter_create(room().scene, &a.skeleton, &a.layout, &g);
+        poses += afm_pose_iter_count(it);
+        *macs += afm_pose_iter_count(it) * static_cast<uint64_t>(a.layout.n_features);
+        afm_pose_iter_destroy(it);
+    }
+    return poses;
+}
+
+void infer_room(benchmark::State &state, int nthreads) {
+    afm_map_params_t p;
+    afm_map_params_default(&p);
+    p.nthreads = nthreads;
+    uint64_t macs = 0;
+    const uint64_t poses = poses_and_macs(&macs);
+    for (auto _ : state) {
+        afm_map_t *m = nullptr;
+        if (afm_map_infer(model(), room().scene, nullptr, nullptr, &p, &m) != AFM_OK)
+            afm_bench::die("infer: %s", afm_error_detail());
+        afm_map_destroy(m);
+    }
+    afm_bench::rate(state, "poses/s", static_cast<double>(poses));
+}
+
+void dense_reference(benchmark::State &state) {
+    uint64_t macs = 0;
+    poses_and_macs(&macs);
+    afm_bench::dense_fma_benchmark(state, macs);
+}
+
+// The update of a square of side 1 m at the room's centre; grown: the
+// square grown by the reach of every feature (afm_map_dirty_region).
+void update_square(benchmark::State &state, bool grown) {
+    static afm_map_t *m = [] {
+        afm_map_t *mm = nullptr;
+        if (afm_map_infer(model(), room().scene, nullptr, nullptr, nullptr, &mm) != AFM_OK)
+            afm_bench::die("infer: %s", afm_error_detail());
+        return mm;
+    }();
+    double lo[2] = {4.5, 4.5}, hi[2] = {5.5, 5.5};
+    if (grown && afm_map_dirty_region(m, lo, hi, lo, hi) != AFM_OK)
+        afm_bench::die("dirty region: %s", afm_error_detail());
+    for (auto _ : state)
+        if (afm_map_update(m, room().scene, lo, hi) != AFM_OK)
+            afm_bench::die("update: %s", afm_error_detail());
+    state.SetLabel(grown ? "poses within the features' reach of the square" : "poses in the square");
+}
+
+const bool registered = [] {
+    benchmark::RegisterBenchmark("map/afm_1thread/room10x10", infer_room, 1)
+        ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+    benchmark::RegisterBenchmark("map/afm_allthreads/room10x10", infer_room, 0)
+        ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+    benchmark::RegisterBenchmark("map/dense_fma_reference/room10x10", dense_reference)
+        ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
+    afm_bench::peer("map/afm_allthreads/room10x10", "map/dense_fma_reference/room10x10");
+    benchmark::RegisterBenchmark("map_update/afm/square1m", update_square, false)
+        ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
+    benchmark::RegisterBenchmark("map_update/afm/square1m_with_reach", update_square, true)
+        ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
+    return true;
+}();
+
+} // namespace

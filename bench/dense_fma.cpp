@@ -1,0 +1,53 @@
+// The dense multiply-add yardstick (dense_fma.h).
+#include "dense_fma.h"
+
+#include <immintrin.h>
+
+#include <thread>
+#include <vector>
+
+namespace afm_bench {
+
+namespace {
+
+// 8 independent 8-wide chains over 4 KiB that stays in L1.
+__attribute__((target("avx2,fma"), noinline)) float dense_fma_1(uint64_t macs, const float *x) {
+    __m256 acc[8];
+    for (auto &a : acc)
+        a = _mm256_setzero_ps();
+    const __m256 w = _mm256_set1_ps(0.999f);
+    const uint64_t rounds = macs / (8 * 8 * 128);
+    for (uint64_t r = 0; r < rounds; ++r)
+        for (int i = 0; i < 128 * 8; i += 64)
+            for (int a = 0; a < 8; ++a)
+                acc[a] = _mm256_fmadd_ps(w, _mm256_loadu_ps(x + i + 8 * a), acc[a]);
+    __m256 s = acc[0];
+    for (int a = 1; a < 8; ++a)
+        s = _mm256_add_ps(s, acc[a]);
+    alignas(32) float lanes[8];
+    _mm256_store_ps(lanes, s);
+    return lanes[0];
+}
+
+} // namespace
+
+float dense_fma(uint64_t macs, int nthreads) {
+    const int n = nthreads > 0 ? nthreads : static_cast<int>(std::thread::hardware_concurrency());
+    std::vector<float> x(128 * 8, 0.5f), sink(n);
+    std::vector<std::thread> pool;
+    for (int t = 0; t < n; ++t)
+        pool.emplace_back([&, t] { sink[t] = dense_fma_1(macs / n, x.data()); });
+    for (auto &th : pool)
+        th.join();
+    float s = 0;
+    for (float v : sink)
+        s += v;
+    return s;
+}
+
+void dense_fma_benchmark(benchmark::State &state, uint64_t macs) {
+    for (auto _ : state)
+        benchmark::DoNotOptimize(dense_fma(macs, 0));
+}
+
+} // namespace afm_bench
