@@ -3,10 +3,11 @@
 # furnished synthetic office as an RGB-D camera would have scanned it, builds
 # the voxel scene (occupancy, normals, floor, distance transform), expands the
 # room's marked seats and desks into ground-truth skeleton poses, and draws
-# it all. Pictures and files land in build/demo/.
+# it all; then maps where people would sit and relax, sit and work, or stand
+# and work in it with the default model (data/models/default.afm). Pictures
+# and files land in build/demo/.
 #
-# (Learning, the affordance map and the daemon take this role over as they
-# arrive; see the open issues.)
+# (The daemon takes this role over when it arrives; see the open issues.)
 set -euo pipefail
 BUILD=${BUILD:-build}
 bin=$BUILD/bin
@@ -26,5 +27,10 @@ echo "== afm-label: marked regions expanded into ground-truth poses"
   --plan "$out/office/labels.png" "$out/office/room.ply"
 
 echo
+echo "== afm-map: the affordance map with the default model"
+"$bin/afm-map" --model data/models/default.afm --out "$out/office/map" --check-collisions "$out/office/room.ply"
+
+echo
 echo "Pictures:"
-ls -1 "$out"/office/*.png "$out"/office/views/*.png | sed 's/^/  /'
+ls -1 "$out"/office/*.png "$out"/office/views/*.png "$out"/office/map/*.png | sed 's/^/  /'
+echo "3D skeleton map (MeshLab, CloudCompare): $out/office/map/skeletons.ply"

@@ -196,8 +196,10 @@ int afm_map_layer(const afm_map_t *map, size_t a, int layer, afm_grid_t *out) {
     out->nx = L.dims[0];
     out->ny = L.dims[1];
     out->resolution = g.resolution;
-    out->origin_x = g.origin[0] + L.first[0] * g.resolution;
-    out->origin_y = g.origin[1] + L.first[1] * g.resolution;
+    // The scene's origin is a whole number of voxels; counting in voxels
+    // keeps the corner free of rounding noise (-0.1, not -0.10000000000000009).
+    out->origin_x = (std::round(g.origin[0] / g.resolution) + L.first[0]) * g.resolution;
+    out->origin_y = (std::round(g.origin[1] / g.resolution) + L.first[1]) * g.resolution;
     out->cells = const_cast<float *>(L.layers[layer].data());
     return AFM_OK;
 }

@@ -135,23 +135,23 @@ extern "C" int afm_render_map_png(const afm_scene_t *scene, const afm_map_t *map
         afm_grid_t grid;
         if (view == AFM_MAP_VIEW_SCORE) {
             afm_map_layer(map, static_cast<size_t>(affordance), AFM_MAP_SCORE, &grid);
+            // Colours from the 1st percentile of the scores to the highest
+            // score or the threshold, whichever is higher, so that a map
+            // with no positive still shows where it came closest.
             const double thr = L.model.threshold;
-            double hi = thr;
-            for (float v : L.layers[AFM_MAP_SCORE])
-                hi = std::max(hi, static_cast<double>(v));
-            const double span = std::max(hi - thr, 1e-6);
-            Legend legend{afm::format("%s: decision function; contours at threshold %+.3g and above",
-                                      L.model.skeleton.name, thr),
-                          thr - span, thr + span, "", cv::COLORMAP_JET};
-            legend.lo = std::round((thr - span) * 1000) / 1000;
-            legend.hi = std::round((thr + span) * 1000) / 1000;
+            std::vector<float> sorted(L.layers[AFM_MAP_SCORE]);
+            std::sort(sorted.begin(), sorted.end());
+            const double lo = sorted[sorted.size() / 100];
+            const double hi = std::max(static_cast<double>(sorted.back()), thr + 1e-3);
+            const double span = hi - thr;
+            Legend legend{afm::format("%s score; contour at %.2f", L.model.skeleton.name, thr),
+                          std::round(lo * 100) / 100, std::round(hi * 100) / 100, "", cv::COLORMAP_JET};
             cv::Mat img = frame(background, *scene, ppv, legend);
-            draw_heat(img, t, grid, thr - span, thr + span, cv::COLORMAP_JET,
-                      {thr, thr + span / 3, thr + 2 * span / 3});
+            draw_heat(img, t, grid, lo, hi, cv::COLORMAP_JET, {thr, thr + span / 3, thr + 2 * span / 3});
             write_png(img, path);
         } else {
             afm_map_layer(map, static_cast<size_t>(affordance), AFM_MAP_LIKELIHOOD, &grid);
-            Legend legend{afm::format("%s: likelihood P(a | best pose); contour at 0.5", L.model.skeleton.name), 0, 1,
+            Legend legend{afm::format("%s P(a | pose); contour at 0.5", L.model.skeleton.name), 0, 1,
                           "", cv::COLORMAP_INFERNO};
             cv::Mat img = frame(background, *scene, ppv, legend);
             draw_heat(img, t, grid, 0, 1, cv::COLORMAP_INFERNO, {0.5});
