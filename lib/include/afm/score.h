@@ -7,8 +7,8 @@
  *   four accumulators a_0..a_3 start at 0; for i = 0, 1, …, n−1 in order,
  *   a_(i mod 4) ← fma(w_i, x_i, a_(i mod 4)) (fused, rounded once);
  *   s = ((a_0 + a_1) + (a_2 + a_3)) + b.
- * afm_score_poses evaluates the same arithmetic for eight or sixteen poses at
- * a time with AVX2 where the CPU has it, reading the scene's voxels directly
+ * afm_score_poses evaluates the same arithmetic for sixteen or thirty-two
+ * poses at a time with AVX2 or AVX-512 where the CPU has them, reading the scene's voxels directly
  * instead of building feature vectors.
  *
  * Thread contract: reentrant.
@@ -36,8 +36,9 @@ AFM_API float afm_score_features(const float *w, float b, const float *x, int n)
  * AFM_ENOMEM. */
 AFM_API int afm_score_poses(const afm_pose_iter_t *it, const float *w, float b, int nthreads, float *out);
 
-/* Which implementation afm_score_poses uses on this CPU: "avx2" or
- * "portable". */
+/* Which implementation afm_score_poses uses on this CPU: "avx512", "avx2"
+ * or "portable" (all give the same bits). The environment variable
+ * AFM_SCORE_ENGINE=avx2 or =portable, read once, picks a lesser one. */
 AFM_API const char *afm_score_engine(void);
 
 #ifdef __cplusplus

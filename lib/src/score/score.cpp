@@ -8,6 +8,8 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cstdlib>
+#include <string>
 #include <cmath>
 #include <system_error>
 #include <thread>
@@ -107,7 +109,8 @@ void score_jobs(const afm_scene &scene, const std::vector<Job> &jobs, int nthrea
             box = box_union(box, box_of(*j->it));
     }
     const Channels ch = channels_of(scene, box);
-    const bool simd = avx2_available();
+    const Engine eng = engine();
+    const bool simd = eng != Engine::portable;
     const size_t nvox = scene.occupancy.size();
     std::atomic<size_t> next{0};
     std::atomic<bool> failed{false};
@@ -125,12 +128,17 @@ void score_jobs(const afm_scene &scene, const std::vector<Job> &jobs, int nthrea
                 if (simd)
                     rotate_normals(scene, ch, k.cos_t, k.sin_t, rx.get(), ry.get());
                 for (const Job *j : group)
-                    for (int iy = 0; iy < j->it->dims[1]; ++iy) {
+                    for (int iy = 0, done; iy < j->it->dims[1]; iy += done) {
                         const Row r{j->it, &ch, rx.get(), ry.get(), j->w, j->b, t, iy, j->out};
-                        if (simd)
-                            score_row_avx2(r);
-                        else
+                        const int left = j->it->dims[1] - iy;
+                        if (eng == Engine::avx512)
+                            done = score_rows_avx512(r, left);
+                        else if (eng == Engine::avx2)
+                            done = score_rows_avx2(r, left);
+                        else {
                             score_row_portable(r);
+                            done = 1;
+                        }
                     }
             }
         } catch (...) { // only allocation can fail in here
@@ -151,6 +159,19 @@ void score_jobs(const afm_scene &scene, const std::vector<Job> &jobs, int nthrea
         th.join();
     if (failed)
         fail(AFM_ENOMEM, "scoring poses: out of memory");
+}
+
+Engine engine() {
+    static const Engine e = [] {
+        const char *want = std::getenv("AFM_SCORE_ENGINE");
+        const std::string w = want ? want : "";
+        if (w == "portable")
+            return Engine::portable;
+        if (avx512_available() && w != "avx2")
+            return Engine::avx512;
+        return avx2_available() ? Engine::avx2 : Engine::portable;
+    }();
+    return e;
 }
 
 void score_one(const Row &r, int ix, int iz, std::vector<float> &scratch) {
@@ -180,7 +201,13 @@ float afm_score_features(const float *w, float b, const float *x, int n) {
     return ((a[0] + a[1]) + (a[2] + a[3])) + b;
 }
 
-const char *afm_score_engine(void) { return afm::score::avx2_available() ? "avx2" : "portable"; }
+const char *afm_score_engine(void) {
+    switch (afm::score::engine()) {
+    case afm::score::Engine::avx512: return "avx512";
+    case afm::score::Engine::avx2: return "avx2";
+    default: return "portable";
+    }
+}
 
 int afm_score_poses(const afm_pose_iter_t *it, const float *w, float b, int nthreads, float *out) {
     return afm::guard([&] {

@@ -33,7 +33,8 @@ Box box_of(const afm_pose_iter &it);
 Box box_union(const Box &a, const Box &b);
 Channels channels_of(const afm_scene &s, const Box &box);
 
-// A row of poses: every ix and iz of heading t and row iy of the iterator.
+// A row of poses: every ix and iz of heading t and row iy of the iterator
+// (the first of several rows for engines that score rows together).
 // rx, ry are the scene's normals rotated into the frame of heading t, per
 // voxel, computed with exactly the roundings of features.cpp: rx = c·nx +
 // s·ny, ry = (−s)·nx + c·ny. Rotating every voxel once per heading instead of
@@ -70,10 +71,19 @@ void score_jobs(const afm_scene &scene, const std::vector<Job> &jobs, int nthrea
 // whose kernel leaves the grid, and by the portable engine).
 void score_one(const Row &r, int ix, int iz, std::vector<float> &scratch);
 
-// Engines: each scores a whole row. The AVX2 one exists only on x86-64.
+// Engines: the portable one scores row r.iy; the vector ones score rows
+// r.iy onwards, at most max_rows of them, and return how many they did.
+// The vector ones exist only on x86-64.
 void score_row_portable(const Row &r);
 bool avx2_available();
-void score_row_avx2(const Row &r);
+int score_rows_avx2(const Row &r, int max_rows);
+bool avx512_available();
+int score_rows_avx512(const Row &r, int max_rows);
+
+// The engine this CPU runs (AFM_SCORE_ENGINE=avx2 or portable in the
+// environment picks a lesser one, for tests and benchmarks).
+enum class Engine { portable, avx2, avx512 };
+Engine engine();
 
 inline uint64_t pose_index(const afm_pose_iter &it, int ix, int iy, int iz, int t) {
     return ((static_cast<uint64_t>(iy) * it.dims[0] + ix) * it.dims[2] + iz) * it.dims[3] + t;

@@ -1,0 +1,143 @@
+// The vector engine of afm_score_poses, written once and compiled for each
+// instruction set (score_avx2.cpp, score_avx512.cpp). The including file
+// opens a namespace, sets the target with #pragma GCC target, and defines
+//   Vec, kVec (floats per vector), vzero(), vset1(float), vload(const float *),
+//   vfma(a, b, c) = a·b + c fused, vadd(a, b), vstore(float *, Vec).
+// A block is 2·kVec poses side by side along x, each lane doing exactly the
+// canonical arithmetic of afm_score_features (four fused multiply-add chains
+// in feature order, then ((a0 + a1) + (a2 + a3)) + b), so every engine gives
+// the same bits. Reading the voxels directly saves building 3 030 features
+// per pose: the poses of a block share every voxel offset, so each feature
+// is one unaligned load of consecutive floats per vector.
+
+// A block is kVec·V poses side by side along x in each of R consecutive
+// rows y. Rows share cache lines: row y + 1 reads at feature i what row y
+// reads ten cube cells later, so a block of rows fetches the scene's channels
+// from L2 once for all of its rows. R·V·4 accumulators must fit the
+// register file (16 vector registers for AVX2, 32 for AVX-512).
+template <int R, int V> struct Acc {
+    Vec a[R][V][4];
+};
+
+template <int R, int V, int K>
+__attribute__((always_inline)) inline void add(Acc<R, V> &acc, float w, const float *x, long row) {
+    const Vec wv = vset1(w);
+    for (int y = 0; y < R; ++y)
+        for (int v = 0; v < V; ++v)
+            acc.a[y][v][K] = vfma(wv, vload(x + y * row + v * kVec), acc.a[y][v][K]);
+}
+
+// One cube cell: its rotated normal (rx, ry, nz) into accumulators K0, K1,
+// K2 with weights w[0..2].
+template <int R, int V, int K0, int K1, int K2>
+__attribute__((always_inline)) inline void add_cell(Acc<R, V> &acc, const float *w, const float *rx, const float *ry,
+                                                    const float *nz, long row) {
+    add<R, V, K0>(acc, w[0], rx, row);
+    add<R, V, K1>(acc, w[1], ry, row);
+    add<R, V, K2>(acc, w[2], nz, row);
+}
+
+// Scores the block whose first pose's torso is at voxel index base, pose
+// (ix, iy) of the iterator. Requires the layout's 2·15 joint features and a
+// cube whose cell count is a multiple of four (score_rows checks): then
+// feature 30 + 3c + k goes to accumulator (2 + 3c + k) mod 4, a pattern that
+// repeats every four cells. Lanes [lane0, lane1) of each row are stored, as
+// poses ix + lane.
+template <int R, int V>
+void score_block(const Row &r, long base, int ix, int iz, int lane0, int lane1) {
+    const afm_pose_iter &it = *r.it;
+    const features::PoseKernel &k = it.kernels[r.t];
+    const Channels &ch = *r.ch;
+    const float *w = r.w;
+    const long *js = k.joint_steps.data();
+    const long row = it.scene->info.nx;
+    Acc<R, V> acc;
+    for (int y = 0; y < R; ++y)
+        for (int v = 0; v < V; ++v)
+            for (int a = 0; a < 4; ++a)
+                acc.a[y][v][a] = vzero();
+    // Features 0..29: d_j then c_j; feature i goes to accumulator i mod 4.
+    const float *dt = ch.dt + base, *oc = ch.oc.get() + base;
+    const float *src[32];
+    for (int j = 0; j < AFM_JOINT_COUNT; ++j) {
+        src[j] = dt + js[j];
+        src[AFM_JOINT_COUNT + j] = oc + js[j];
+    }
+    for (int i = 0; i < 28; i += 4) {
+        add<R, V, 0>(acc, w[i], src[i], row);
+        add<R, V, 1>(acc, w[i + 1], src[i + 1], row);
+        add<R, V, 2>(acc, w[i + 2], src[i + 2], row);
+        add<R, V, 3>(acc, w[i + 3], src[i + 3], row);
+    }
+    add<R, V, 0>(acc, w[28], src[28], row);
+    add<R, V, 1>(acc, w[29], src[29], row);
+
+    const float *rx = r.rx + base, *ry = r.ry + base, *nz = ch.nz.get() + base;
+    const long *cs = k.cell_steps.data();
+    const size_t cells = k.cell_steps.size();
+    const float *wc = w + 2 * AFM_JOINT_COUNT;
+    for (size_t q = 0; q < cells; q += 4, wc += 12) {
+        add_cell<R, V, 2, 3, 0>(acc, wc, rx + cs[q], ry + cs[q], nz + cs[q], row);
+        add_cell<R, V, 1, 2, 3>(acc, wc + 3, rx + cs[q + 1], ry + cs[q + 1], nz + cs[q + 1], row);
+        add_cell<R, V, 0, 1, 2>(acc, wc + 6, rx + cs[q + 2], ry + cs[q + 2], nz + cs[q + 2], row);
+        add_cell<R, V, 3, 0, 1>(acc, wc + 9, rx + cs[q + 3], ry + cs[q + 3], nz + cs[q + 3], row);
+    }
+
+    alignas(64) float lanes[V * kVec];
+    const Vec b = vset1(r.b);
+    for (int y = 0; y < R; ++y) {
+        for (int v = 0; v < V; ++v)
+            vstore(lanes + kVec * v, vadd(vadd(vadd(acc.a[y][v][0], acc.a[y][v][1]),
+                                               vadd(acc.a[y][v][2], acc.a[y][v][3])),
+                                          b));
+        for (int lane = lane0; lane < lane1; ++lane)
+            r.out[pose_index(it, ix + lane, r.iy + y, iz, r.t)] = lanes[lane];
+    }
+}
+
+// Rows r.iy … r.iy + R − 1 of heading r.t.
+template <int R, int V> void score_rows(const Row &r) {
+    constexpr int kLanes = V * kVec;
+    const afm_pose_iter &it = *r.it;
+    const afm_scene &s = *it.scene;
+    const features::PoseKernel &k = it.kernels[r.t];
+    const int n[3] = {s.info.nx, s.info.ny, s.info.nz};
+    auto each_row = [&](auto &&fn) {
+        for (int y = 0; y < R; ++y) {
+            Row one = r;
+            one.iy = r.iy + y;
+            fn(one);
+        }
+    };
+    if (it.layout.n_joints != AFM_JOINT_COUNT || k.cell_steps.size() % 4 != 0) {
+        each_row([](const Row &one) { score_row_portable(one); }); // a layout the vector path was not written for
+        return;
+    }
+    std::vector<float> scratch;
+    const int ty = it.first[1] + r.iy;
+    const bool y_inside = ty + k.lo[1] >= 0 && ty + R - 1 + k.hi[1] < n[1];
+    for (int iz = 0; iz < it.dims[2]; ++iz) {
+        const int tz = it.first[2] + iz;
+        const bool yz_inside = y_inside && tz + k.lo[2] >= 0 && tz + k.hi[2] < n[2];
+        // Blocks of voxels side by side take the vector path when every
+        // kernel of the block stays on the grid. A block may start before
+        // the row or end after it (a region narrower than a block, or the
+        // row's last block shifted back inside the grid): it then computes
+        // poses outside the row and stores only the row's own. Poses whose
+        // kernels leave the grid go through the features.
+        const int x_min = -k.lo[0], x_max = n[0] - 1 - k.hi[0] - (kLanes - 1); // allowed block starts
+        for (int ix = 0; ix < it.dims[0];) {
+            const int want = it.first[0] + ix;
+            const int tx = std::min(want, x_max);
+            if (yz_inside && tx >= x_min && tx + kLanes > want) {
+                const int end = std::min(it.dims[0], tx - it.first[0] + kLanes);
+                score_block<R, V>(r, static_cast<long>(s.index(tx, ty, tz)), tx - it.first[0], iz,
+                                  ix - (tx - it.first[0]), end - (tx - it.first[0]));
+                ix = end;
+            } else {
+                each_row([&](const Row &one) { score_one(one, ix, iz, scratch); });
+                ++ix;
+            }
+        }
+    }
+}
