@@ -3,7 +3,7 @@
 # reruns the scorer's and the map's bit-exactness tests under each lesser
 # engine (AFM_SCORE_ENGINE), so that AVX-512, AVX2 and portable builds all
 # stay identical to the per-pose definition.
-set -eu
+set -euo pipefail
 unit=${AFM_BUILD:-build}/tests/afm-unit
 filter='Score.*:Map.VolumeIsTheMaxOverZOfEveryPoseScoredOneByOne:Map.ThreadCountDoesNotChangeAnyBit:Map.RegionUpdateEqualsFullRecompute:Map.RegionIsABlockOfTheWholeMap'
 for engine in avx2 portable; do
