@@ -53,6 +53,12 @@ typedef struct {
     /* Threads for the distance transform; 0 uses every core. Default 0. The
      * scene is identical for any value. */
     int nthreads;
+    /* When > 0, the points' bounding box is grown outward to multiples of
+     * this many metres (on every axis) before the margin is added, and the
+     * pose grid covers the grown box. Default 0 (the exact box). A map that
+     * grows scan by scan (afmd) keeps its grid, and can be updated in place,
+     * while it grows inside the same blocks. Range [0, 100]. */
+    double bounds_quantum;
 } afm_scene_params_t;
 
 /* Fills p with the documented defaults. */

@@ -101,6 +101,11 @@ typedef struct {
      * it, as a reconstruction drops surfaces seen once (mostly far-range
      * noise). Default 2. Range [1, 1000]. */
     int min_returns;
+    /* 1: also keep each camera stop's own scan (its views' returns thinned
+     * to one point per `voxel`, with the stop as sensor origin) for
+     * afm_synth_room_stop_scan — what a robot streams as it walks, e.g. to
+     * afmd. Default 0 (they cost memory). */
+    int keep_stop_scans;
 } afm_synth_params_t;
 
 /* Fills p with the documented defaults. */
@@ -213,6 +218,13 @@ AFM_API int afm_synth_room_prim(const afm_synth_room_t *room, size_t i, afm_synt
  * to (x1, y1) on the interior wall face, metres, to out[4]. Returns 0 or
  * AFM_EINVAL. */
 AFM_API int afm_synth_room_door(const afm_synth_room_t *room, int i, double out[4]);
+
+/* The scan of camera stop i (i < the number of afm_synth_room_camera_path
+ * stops) as a new cloud with the stop as its sensor origin, when the room
+ * was made with keep_stop_scans; the caller owns it (afm_cloud_destroy()).
+ * Returns 0, AFM_EINVAL (not kept, NULL) or AFM_ERANGE (no such stop);
+ * AFM_EEMPTY when the stop saw nothing. */
+AFM_API int afm_synth_room_stop_scan(const afm_synth_room_t *room, size_t i, afm_cloud_t **out);
 
 /* The camera positions in walking order, 3 doubles each (metres), owned by
  * the room; their number in *n. One per stop, not per view direction. */

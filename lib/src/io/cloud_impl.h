@@ -4,7 +4,10 @@
 
 #include "afm/cloud.h"
 
+#include <octomap/OcTree.h>
+
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -35,6 +38,16 @@ void read_octomap(const Source &src, afm_format_t fmt, const afm_load_params_t &
 // Writers return the file's bytes.
 std::string write_ply(const afm_cloud &c, afm_format_t fmt);
 std::string write_pcd(const afm_cloud &c, afm_format_t fmt);
+
+// OctoMap trees (octomap_io.cpp), for programs that keep one (afmd). The
+// occupied voxels of a tree as a cloud of their finest-voxel centres, in
+// leaf order — exactly what reading the tree's .bt or .ot file gives.
+// Throws Error(AFM_ERANGE) beyond max_points, Error(AFM_EEMPTY) when
+// nothing is occupied.
+void cloud_from_octree(const octomap::OcTree &tree, const std::string &name, uint64_t max_points, afm_cloud &out);
+// A .bt or .ot (type OcTree) file's tree, validated before OctoMap reads a
+// byte (its readers overrun on truncated input). Throws Error.
+std::unique_ptr<octomap::OcTree> read_octree(const Source &src);
 
 // Writes bytes to path atomically (temporary file, fsync, rename).
 void write_file_atomic(const std::string &path, const std::string &bytes);

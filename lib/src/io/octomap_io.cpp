@@ -228,6 +228,48 @@ void collect(const Tree &t, Occupied occupied, const Source &src, const afm_load
 
 } // namespace
 
+void cloud_from_octree(const octomap::OcTree &tree, const std::string &name, uint64_t max_points, afm_cloud &out) {
+    afm_load_params_t p;
+    afm_load_params_default(&p);
+    p.max_points = max_points;
+    const Source src{nullptr, 0, name};
+    afm_cloud tmp;
+    collect(tree, [](const octomap::OcTree &t, const octomap::OcTreeNode &n) { return t.isNodeOccupied(n); }, src, p,
+            tmp);
+    out.xyz.swap(tmp.xyz);
+    out.normals.clear();
+    out.labels.clear();
+    out.has_origin = false;
+}
+
+std::unique_ptr<octomap::OcTree> read_octree(const Source &src) {
+    const char *name = src.name.c_str();
+    OmHeader h = parse_header(src);
+    if (h.kind == Kind::ot && h.id != "OcTree")
+        fail(AFM_EUNSUPPORTED, "%s: OcTree type '%s', expected OcTree", name, excerpt(h.id).c_str());
+    StructureCheck check(src, h.data_offset, h.kind == Kind::ot ? ot_node_bytes(h.id) : 0);
+    const uint64_t nodes = h.size == 0 ? 0 : (h.kind == Kind::bt ? check.bt() : check.ot());
+    if (nodes != h.size)
+        fail(AFM_EFORMAT, "%s: the header says %llu nodes but the data holds %llu", name,
+             static_cast<unsigned long long>(h.size), static_cast<unsigned long long>(nodes));
+    auto tree = std::make_unique<octomap::OcTree>(h.res);
+    if (h.size == 0)
+        return tree;
+    MemBuf buf(src.data + h.data_offset, check.end() - h.data_offset);
+    std::istream in(&buf);
+    try {
+        if (h.kind == Kind::bt)
+            tree->readBinaryData(in);
+        else
+            tree->readData(in);
+    } catch (const std::exception &e) {
+        fail(AFM_EFORMAT, "%s: OctoMap failed: %s", name, e.what());
+    }
+    if (!in || tree->size() != h.size)
+        fail(AFM_EFORMAT, "%s: OctoMap could not read the tree", name);
+    return tree;
+}
+
 void read_octomap(const Source &src, afm_format_t fmt, const afm_load_params_t &p, afm_cloud &out) {
     (void)fmt; // the first line says .bt or .ot; both values select this reader
     const char *name = src.name.c_str();

@@ -23,6 +23,8 @@ void check_params(const afm_scene_params_t &p) {
         fail(AFM_EINVAL, "scene: floor_min_share %g is outside (0, 1]", p.floor_min_share);
     if (std::isinf(p.floor_z))
         fail(AFM_EINVAL, "scene: floor_z is infinite (use NaN to estimate it)");
+    if (!(p.bounds_quantum >= 0 && p.bounds_quantum <= 100))
+        fail(AFM_EINVAL, "scene: bounds_quantum %g m is outside [0, 100]", p.bounds_quantum);
     if (p.max_voxels < 1)
         fail(AFM_EINVAL, "scene: max_voxels must be at least 1");
 }
@@ -41,6 +43,7 @@ void afm_scene_params_default(afm_scene_params_t *p) {
     p->floor_min_share = 0.3;
     p->max_voxels = 200000000ull;
     p->nthreads = 0;
+    p->bounds_quantum = 0;
 }
 
 afm_scene_t *afm_scene_create(const afm_cloud_t *cloud, const afm_scene_params_t *params) {

@@ -30,6 +30,12 @@ void size_grid(const afm_cloud &cloud, const afm_scene_params_t &p, afm_scene &s
             lo[a] = std::min(lo[a], v);
             hi[a] = std::max(hi[a], v);
         }
+    if (p.bounds_quantum > 0 && n > 0)
+        for (int a = 0; a < 3; ++a) {
+            const double q = p.bounds_quantum;
+            lo[a] = std::floor(lo[a] / q) * q;
+            hi[a] = std::max(std::ceil(hi[a] / q) * q, lo[a] + q);
+        }
     afm_scene_info_t &info = s.info;
     info.resolution = p.resolution;
     uint64_t total = 1;

@@ -49,6 +49,7 @@ struct afm_synth_room {
     std::vector<std::array<double, 4>> doors; // x0 y0 x1 y1 on the interior wall face
     std::vector<double> path;                 // camera stops, 3 per stop
     afm_cloud_t *cloud = nullptr;             // owned
+    std::vector<std::vector<float>> stop_scans; // per stop, when params.keep_stop_scans
     ~afm_synth_room();
 };
 

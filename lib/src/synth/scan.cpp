@@ -231,12 +231,16 @@ void scan_room(afm_synth_room &r) {
         const double eye[3] = {s[0], s[1], h};
         r.path.insert(r.path.end(), eye, eye + 3);
         const double yaw0 = rng.uniform(0, 2 * M_PI);
+        const size_t stop_first = raw.size();
         for (int v = 0; v < p.views_per_stop; ++v) {
             const double yaw = yaw0 + 2 * M_PI * v / p.views_per_stop + rng.uniform(-0.1, 0.1);
             const double pitch = rng.uniform(p.pitch_min, p.pitch_max);
             Rng pix(p.seed, 1000 + frame++); // per frame: frames could be cast in any order
             cast_frame(r, bvh, eye, yaw, pitch, pix, raw, rays, returns);
         }
+        if (p.keep_stop_scans)
+            r.stop_scans.push_back(thin(std::vector<float>(raw.begin() + static_cast<long>(stop_first), raw.end()),
+                                        p.voxel, 1));
     }
     const std::vector<float> pts = thin(raw, p.voxel, p.min_returns);
     r.info.n_viewpoints = frame;

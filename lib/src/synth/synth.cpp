@@ -179,6 +179,26 @@ int afm_synth_room_door(const afm_synth_room_t *room, int i, double out[4]) {
     });
 }
 
+int afm_synth_room_stop_scan(const afm_synth_room_t *room, size_t i, afm_cloud_t **out) {
+    return afm::guard([&] {
+        if (!room || !out)
+            afm::fail(AFM_EINVAL, "afm_synth_room_stop_scan: NULL argument");
+        if (!room->params.keep_stop_scans)
+            afm::fail(AFM_EINVAL, "afm_synth_room_stop_scan: the room was made without keep_stop_scans");
+        if (i >= room->stop_scans.size())
+            afm::fail(AFM_ERANGE, "afm_synth_room_stop_scan: stop %zu of %zu", i, room->stop_scans.size());
+        const std::vector<float> &pts = room->stop_scans[i];
+        if (pts.empty())
+            afm::fail(AFM_EEMPTY, "afm_synth_room_stop_scan: stop %zu saw nothing", i);
+        afm_cloud_t *c = afm_cloud_create(pts.data(), nullptr, pts.size() / 3);
+        if (!c || afm_cloud_set_sensor_origin(c, room->path.data() + 3 * i) != AFM_OK) {
+            afm_cloud_destroy(c);
+            afm::fail(AFM_ENOMEM, "afm_synth_room_stop_scan: cannot make the cloud");
+        }
+        *out = c;
+    });
+}
+
 const double *afm_synth_room_camera_path(const afm_synth_room_t *room, size_t *n) {
     if (!room) {
         if (n)
