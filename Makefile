@@ -73,6 +73,9 @@ BENCH_BINS := $(BENCH_SRCS:bench/%.cpp=$(BUILD)/bench/%)
 BENCH_COMMON := $(filter-out $(BENCH_SRCS),$(sort $(wildcard bench/*.cpp)))
 BENCH_COMMON_OBJS := $(BENCH_COMMON:%.cpp=$(BUILD)/obj/%.o)
 
+# --- LCM messages and the programs that use them (needs TEST_BIN above) ---
+include lcmtypes/lcmtypes.mk
+
 .PHONY: all lib tools tests test bench demo deps install uninstall fuzz clean model
 # Keep every object: pattern-rule intermediates are otherwise deleted.
 .SECONDARY:

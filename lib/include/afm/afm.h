@@ -21,5 +21,7 @@
 #include "afm/render.h"
 #include "afm/score.h"
 #include "afm/synth.h"
+#include "afm/plan.h"
+#include "afm/search.h"
 
 #endif /* AFM_AFM_H */

@@ -1,0 +1,431 @@
+// The A* engine (thesis §7.4.1, eq. 7.2 as afm/plan.h defines the path
+// cost): 8-connected moves on a grid padded with blocked cells, buffers
+// kept between queries and stamped per query so that a query never clears
+// a million-cell array.
+//
+// The open list is a ring of buckets of the key f. With the heuristic
+// (1 − ε)·octile every step's reduced cost is at least ε·res, so with
+// buckets that narrow every node of the lowest bucket is already final
+// (Dinitz's rule) and buckets are plain FIFO arrays: O(1) per push and pop
+// and exact. Only when w is so large that the ring would need more than
+// 2^16 buckets are there fewer, wider ones, the lowest a 4-ary heap. On a million
+// cells this is about twice as fast as a binary heap.
+#include "plan/planner_impl.h"
+
+#include "common/internal.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <limits>
+
+namespace afm {
+namespace plan {
+namespace {
+
+constexpr double kSqrt2 = 1.4142135623730951;
+constexpr int kDx[8] = {1, -1, 0, 0, 1, -1, 1, -1};
+constexpr int kDy[8] = {0, 0, 1, -1, 1, 1, -1, -1};
+constexpr size_t kMaxBuckets = 1 << 16;
+
+// Heap order: the smallest f first; among equal f, the largest g (the node
+// nearer the goal), which expands fewer cells on plateaus. Every key is a
+// pure function of the grid, so the order, and the path, is deterministic.
+struct Worse {
+    template <typename T> bool operator()(const T &a, const T &b) const {
+        return a.f > b.f || (a.f == b.f && a.g < b.g);
+    }
+};
+
+// A 4-ary min-heap of items under Worse: half the levels of a binary heap,
+// and the four children of a node share a cache line.
+template <typename T> void heap_push(std::vector<T> &h, const T &it) {
+    size_t i = h.size();
+    h.push_back(it);
+    while (i > 0) {
+        const size_t p = (i - 1) / 4;
+        if (!Worse()(h[p], it))
+            break;
+        h[i] = h[p];
+        i = p;
+    }
+    h[i] = it;
+}
+
+template <typename T> void sift_down(std::vector<T> &h, size_t i) {
+    const size_t n = h.size();
+    const T it = h[i];
+    for (;;) {
+        const size_t c0 = 4 * i + 1;
+        if (c0 >= n)
+            break;
+        size_t best = c0;
+        const size_t cend = std::min(c0 + 4, n);
+        for (size_t c = c0 + 1; c < cend; ++c)
+            if (Worse()(h[best], h[c]))
+                best = c;
+        if (!Worse()(it, h[best]))
+            break;
+        h[i] = h[best];
+        i = best;
+    }
+    h[i] = it;
+}
+
+template <typename T> T heap_pop(std::vector<T> &h) {
+    const T top = h.front();
+    h.front() = h.back();
+    h.pop_back();
+    if (!h.empty())
+        sift_down(h, 0);
+    return top;
+}
+
+template <typename T> void heapify(std::vector<T> &h) {
+    if (h.size() < 2)
+        return;
+    for (size_t i = (h.size() - 2) / 4 + 1; i-- > 0;)
+        sift_down(h, i);
+}
+
+} // namespace
+
+Engine::Engine(const afm_grid_t &obstacles, const afm_grid_t *social) {
+    check_grid(&obstacles, "obstacle");
+    nx_ = obstacles.nx;
+    ny_ = obstacles.ny;
+    if ((long long)(nx_ + 2) * (long long)(ny_ + 2) >= (1LL << 31))
+        fail(AFM_EINVAL, "planner: %d x %d cells exceeds the planner's limit of 2^31", nx_, ny_);
+    W_ = nx_ + 2;
+    res_ = obstacles.resolution;
+    ox_ = obstacles.origin_x;
+    oy_ = obstacles.origin_y;
+    const size_t n = size_t(nx_) * size_t(ny_), np = size_t(W_) * size_t(ny_ + 2);
+    nodes_.assign(np, Node{0.0, kBlocked, 0.0f});
+    obst_cells_.resize(n);
+    for (int iy = 0; iy < ny_; ++iy)
+        for (int ix = 0; ix < nx_; ++ix) {
+            const size_t i = size_t(iy) * size_t(nx_) + size_t(ix);
+            const bool free = cell_free(obstacles.cells[i]);
+            nodes_[size_t(iy + 1) * size_t(W_) + size_t(ix + 1)].stamp = free ? 0u : kBlocked;
+            obst_cells_[i] = free ? 0.0f : 1.0f;
+        }
+    obst_view_ = obstacles;
+    obst_view_.cells = obst_cells_.data();
+    social_view_ = obst_view_;
+    set_social(social);
+    parent_.resize(np);
+}
+
+void Engine::set_social(const afm_grid_t *social) {
+    const size_t n = size_t(nx_) * size_t(ny_);
+    std::vector<float> cells(n, 0.0f);
+    if (social) {
+        check_grid(social, "social cost");
+        if (!same_geometry(*social, obst_view_))
+            fail(AFM_EMISMATCH,
+                 "social cost grid: %d x %d cells of %g m at (%g, %g), the obstacle grid has %d x %d of %g m at "
+                 "(%g, %g)",
+                 social->nx, social->ny, social->resolution, social->origin_x, social->origin_y, nx_, ny_, res_, ox_,
+                 oy_);
+        for (size_t i = 0; i < n; ++i) {
+            const float v = social->cells[i];
+            if (!(v >= 0.0f && v <= float(AFM_PLAN_SOCIAL_MAX)))
+                fail(AFM_EINVAL, "social cost grid: cell (%d, %d) holds %g, expected a value in [0, %g]",
+                     int(i % size_t(nx_)), int(i / size_t(nx_)), double(v), AFM_PLAN_SOCIAL_MAX);
+            cells[i] = v;
+        }
+    }
+    for (int iy = 0; iy < ny_; ++iy)
+        for (int ix = 0; ix < nx_; ++ix)
+            nodes_[size_t(iy + 1) * size_t(W_) + size_t(ix + 1)].social = cells[size_t(iy) * size_t(nx_) + size_t(ix)];
+    social_cells_.swap(cells);
+    social_view_ = obst_view_;
+    social_view_.cells = social_cells_.data();
+}
+
+uint32_t Engine::node_of(const double xy[2], const char *what) const {
+    int ix, iy;
+    if (afm_grid_cell_of(&obst_view_, xy[0], xy[1], &ix, &iy) != AFM_OK)
+        fail(AFM_ERANGE, "%s (%g, %g) is outside the map [%g, %g] x [%g, %g]", what, xy[0], xy[1], ox_,
+             ox_ + nx_ * res_, oy_, oy_ + ny_ * res_);
+    const uint32_t node = uint32_t(iy + 1) * uint32_t(W_) + uint32_t(ix + 1);
+    if (blocked(node))
+        fail(AFM_EINVAL, "%s (%g, %g) lies in the blocked cell (%d, %d)", what, xy[0], xy[1], ix, iy);
+    return node;
+}
+
+void Engine::node_xy(uint32_t node, double *x, double *y) const {
+    const int ix = int(node % uint32_t(W_)) - 1, iy = int(node / uint32_t(W_)) - 1;
+    *x = ox_ + (ix + 0.5) * res_;
+    *y = oy_ + (iy + 0.5) * res_;
+}
+
+void Engine::begin() {
+    expanded_ = 0;
+    if (gen_ >= 0x7ffffffdu) { // stamps would wrap: start again from clean stamps
+        for (Node &n : nodes_)
+            if (n.stamp != kBlocked)
+                n.stamp = 0;
+        gen_ = 0;
+    }
+    ++gen_;
+}
+
+// The open list when every step's reduced cost c(u, v) − h(u) + h(v) is at
+// least Δ, the bucket width (Dinitz 1978; Thorup's "Dial with wide
+// buckets"): every node in the lowest non-empty bucket already has its final
+// g, so a bucket is a plain FIFO and no ordering is needed. Ring of K
+// buckets; nothing is ever pushed more than K − 1 buckets ahead.
+class FifoQueue {
+  public:
+    // K must be a power of two.
+    FifoQueue(std::vector<std::vector<uint32_t>> &b, double delta, size_t K)
+        : b_(b), inv_(1.0 / delta), mask_(K - 1) {
+        if (b_.size() < K)
+            b_.resize(K);
+        for (size_t k = 0; k < K; ++k)
+            b_[k].clear();
+    }
+    void start(double f) { cur_ = uint64_t(f * inv_); }
+    void push(double f, float, uint32_t node) {
+        uint64_t k = uint64_t(f * inv_);
+        if (k < cur_) // only by rounding
+            k = cur_;
+        b_[k & mask_].push_back(node);
+        ++queued_;
+    }
+    bool pop(uint32_t *node) {
+        if (queued_ == 0)
+            return false;
+        for (;;) {
+            std::vector<uint32_t> &b = b_[cur_ & mask_];
+            if (i_ < b.size()) {
+                *node = b[i_++];
+                --queued_;
+                return true;
+            }
+            b.clear();
+            i_ = 0;
+            ++cur_;
+        }
+    }
+
+  private:
+    std::vector<std::vector<uint32_t>> &b_;
+    double inv_;
+    uint64_t mask_;
+    uint64_t cur_ = 0;
+    size_t i_ = 0, queued_ = 0;
+};
+
+// The open list for any step costs: the same ring of buckets, but the
+// lowest bucket is a 4-ary heap on (f, larger g first), so the order is
+// exactly a priority queue's. Used when Δ would need too many buckets.
+template <typename Item> class HeapQueue {
+  public:
+    HeapQueue(std::vector<std::vector<Item>> &b, std::vector<Item> &heap, double delta, size_t K)
+        : b_(b), heap_(heap), inv_(1.0 / delta), K_(K) {
+        if (b_.size() < K_)
+            b_.resize(K_);
+        for (size_t k = 0; k < K_; ++k)
+            b_[k].clear();
+        heap_.clear();
+    }
+    void start(double f) { cur_ = uint64_t(f * inv_); }
+    void push(double f, float g, uint32_t node) {
+        const Item it{f, g, node};
+        const uint64_t k = uint64_t(f * inv_);
+        if (k <= cur_)
+            heap_push(heap_, it);
+        else
+            b_[k % K_].push_back(it);
+        ++queued_;
+    }
+    bool pop(uint32_t *node) {
+        if (queued_ == 0)
+            return false;
+        while (heap_.empty()) {
+            ++cur_;
+            std::vector<Item> &b = b_[cur_ % K_];
+            if (!b.empty()) {
+                heap_.swap(b);
+                heapify(heap_);
+            }
+        }
+        *node = heap_pop(heap_).node;
+        --queued_;
+        return true;
+    }
+
+  private:
+    std::vector<std::vector<Item>> &b_;
+    std::vector<Item> &heap_;
+    double inv_;
+    size_t K_;
+    uint64_t cur_ = 0;
+    size_t queued_ = 0;
+};
+
+// The heuristic of A*: (1 − kEps) times the octile distance. Admissible and
+// consistent like the octile distance itself (no metre costs less than 1),
+// and it leaves every step a reduced cost of at least kEps·ℓ >= kEps·res,
+// which lets the FIFO buckets above replace a heap (Δ = kEps·res). The
+// price is a slightly wider search when w = 0; the heap it saves is worth
+// far more on a million cells.
+constexpr double kEps = 0.03125;
+
+// One search from s. With heuristic it is A* towards t and stops when t is
+// settled; without, Dijkstra that stops once n_targets nodes marked in
+// target_mask are settled. Every move from u to v costs
+// ℓ·(1 + w·(g_S(u) + g_S(v))/2).
+void Engine::search(uint32_t s, uint32_t t, bool heuristic, const uint8_t *target_mask, size_t n_targets, double w) {
+    begin();
+    // The dearest step, and how far ahead of the key just popped a push can
+    // land: c_max, plus ℓ_max for the heuristic's growth.
+    const double c_max = res_ * kSqrt2 * (1.0 + w * AFM_PLAN_SOCIAL_MAX);
+    const double hscale = heuristic ? 1.0 - kEps : 0.0;
+    const double ahead = c_max + hscale * res_ * kSqrt2;
+    const double delta = heuristic ? kEps * res_ : res_; // the least reduced step cost
+    const double nb = std::ceil(ahead / delta) + 2;
+    if (nb <= double(kMaxBuckets)) {
+        size_t K = 1;
+        while (double(K) < nb)
+            K <<= 1;
+        FifoQueue q(fifo_, delta, K);
+        if (heuristic)
+            run<true>(q, hscale, s, t, target_mask, n_targets, w);
+        else
+            run<false>(q, hscale, s, t, target_mask, n_targets, w);
+    } else {
+        // Very large w: as many buckets would not fit; fewer, wider buckets
+        // with a heap in the lowest, and the full octile heuristic.
+        constexpr size_t kHeapBuckets = 1024; // any number is exact here
+        const double ahead1 = c_max + (heuristic ? res_ * kSqrt2 : 0.0);
+        HeapQueue<Item> q(buckets_, heap_, ahead1 / double(kHeapBuckets - 2), kHeapBuckets);
+        if (heuristic)
+            run<true>(q, 1.0, s, t, target_mask, n_targets, w);
+        else
+            run<false>(q, 0.0, s, t, target_mask, n_targets, w);
+    }
+}
+
+template <bool kHeuristic, typename Queue>
+void Engine::run(Queue &q, double hscale, uint32_t s, uint32_t t, const uint8_t *target_mask, size_t n_targets,
+                 double w) {
+    const uint32_t open = 2 * gen_, closed = 2 * gen_ + 1; // closed < kBlocked
+    const int W = W_;
+    const int off[8] = {1, -1, W, -W, W + 1, W - 1, -W + 1, -W - 1};
+    const double len[8] = {res_, res_, res_, res_, res_ * kSqrt2, res_ * kSqrt2, res_ * kSqrt2, res_ * kSqrt2};
+    const double hw = 0.5 * w;
+    const double h_straight = hscale * res_, h_diag = hscale * (kSqrt2 - 1.0) * res_;
+    const int tx = int(t % uint32_t(W)), ty = int(t / uint32_t(W));
+    Node *nodes = nodes_.data();
+    uint8_t *parent = parent_.data();
+    auto h = [&](int x, int y) -> double {
+        if (!kHeuristic)
+            return 0.0;
+        const int dx = std::abs(x - tx), dy = std::abs(y - ty);
+        return h_straight * double(std::max(dx, dy)) + h_diag * double(std::min(dx, dy));
+    };
+
+    const double f0 = h(int(s % uint32_t(W)), int(s / uint32_t(W)));
+    q.start(f0);
+    nodes[s].g = 0.0;
+    nodes[s].stamp = open;
+    q.push(f0, 0.0f, s);
+    size_t settled_targets = 0;
+    uint32_t u;
+    while (q.pop(&u)) {
+        Node &nu = nodes[u];
+        if (nu.stamp == closed)
+            continue; // a stale entry: u was settled through a cheaper one
+        nu.stamp = closed;
+        ++expanded_;
+        if (kHeuristic) {
+            if (u == t)
+                return;
+        } else if (target_mask[u] && ++settled_targets == n_targets) {
+            return;
+        }
+        const double gu = nu.g;
+        const double su = nu.social;
+        const int ux = int(u % uint32_t(W)), uy = int(u / uint32_t(W));
+        // Which neighbours are blocked, for the corner-cutting rule.
+        unsigned blocked_bits = 0;
+        for (int d = 0; d < 4; ++d)
+            blocked_bits |= unsigned(nodes[uint32_t(int(u) + off[d])].stamp == kBlocked) << d;
+        for (int d = 0; d < 8; ++d) {
+            const uint32_t v = uint32_t(int(u) + off[d]);
+            Node &nv = nodes[v];
+            if (nv.stamp >= closed) // closed in this query, or blocked
+                continue;
+            // Diagonal d = 4..7 passes between the cells of x-move (d & 1)
+            // and y-move 2 + ((d >> 1) & 1): no corner cutting.
+            if (d >= 4 && (blocked_bits & ((1u << (d & 1)) | (1u << (2 + ((d >> 1) & 1))))))
+                continue;
+            const double gv = gu + len[d] * (1.0 + hw * (su + double(nv.social)));
+            if (nv.stamp == open && gv >= nv.g)
+                continue;
+            nv.g = gv;
+            nv.stamp = open;
+            parent[v] = uint8_t(d);
+            q.push(gv + h(ux + kDx[d], uy + kDy[d]), float(gv), v);
+        }
+    }
+}
+
+bool Engine::plan(uint32_t s, uint32_t t, double w, afm_path_t *path) {
+    search(s, t, true, nullptr, 0, w);
+    if (nodes_[t].stamp != 2 * gen_ + 1)
+        return false;
+    const int W = W_;
+    const int off[8] = {1, -1, W, -W, W + 1, W - 1, -W + 1, -W - 1};
+    std::vector<uint32_t> nodes;
+    for (uint32_t v = t; v != s; v = uint32_t(int(v) - off[parent_[v]]))
+        nodes.push_back(v);
+    nodes.push_back(s);
+    std::reverse(nodes.begin(), nodes.end());
+    double *xy = static_cast<double *>(std::malloc(nodes.size() * 2 * sizeof(double)));
+    if (!xy)
+        throw std::bad_alloc();
+    double length = 0, social = 0;
+    for (size_t i = 0; i < nodes.size(); ++i) {
+        node_xy(nodes[i], &xy[2 * i], &xy[2 * i + 1]);
+        if (i == 0)
+            continue;
+        const uint32_t a = nodes[i - 1], b = nodes[i];
+        const int dx = int(b % uint32_t(W)) - int(a % uint32_t(W)), dy = int(b / uint32_t(W)) - int(a / uint32_t(W));
+        const double l = (dx != 0 && dy != 0) ? res_ * kSqrt2 : res_;
+        length += l;
+        social += l * 0.5 * (double(nodes_[a].social) + double(nodes_[b].social));
+    }
+    path->xy = xy;
+    path->n = nodes.size();
+    path->length = length;
+    path->social = social;
+    path->cost = length + w * social;
+    return true;
+}
+
+void Engine::costs(uint32_t s, const uint32_t *targets, size_t n, double w, double *out) {
+    std::vector<uint8_t> mask(nodes_.size(), 0);
+    size_t distinct = 0;
+    for (size_t i = 0; i < n; ++i)
+        if (!mask[targets[i]]) {
+            mask[targets[i]] = 1;
+            ++distinct;
+        }
+    if (distinct > 0)
+        search(s, 0, false, mask.data(), distinct, w);
+    else
+        begin();
+    const uint32_t closed = 2 * gen_ + 1;
+    for (size_t i = 0; i < n; ++i)
+        out[i] = nodes_[targets[i]].stamp == closed ? nodes_[targets[i]].g : std::numeric_limits<double>::infinity();
+}
+
+
+} // namespace plan
+} // namespace afm

@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# afm-sim: --help, bad usage, a bad model, and both simulations on one
+# synthetic office with the default model: object search must see monitors
+# from the eq. 6.4 viewpoints, and path planning must print every strategy
+# with the shortest path as the length reference.
+set -eu
+root=$(cd "$(dirname "$0")/../.." && pwd)
+bin=${AFM_BUILD:-build}/bin
+model=$root/data/models/default.afm
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+
+"$bin/afm-sim" --help | grep -q "usage: afm-sim nav|search"
+set +e
+"$bin/afm-sim" >/dev/null 2>&1; [ $? -eq 2 ] || { echo "no mode should exit 2"; exit 1; }
+"$bin/afm-sim" fly >/dev/null 2>&1; [ $? -eq 2 ] || { echo "an unknown mode should exit 2"; exit 1; }
+"$bin/afm-sim" --seeds 3:1 nav >/dev/null 2>&1; [ $? -eq 2 ] || { echo "bad --seeds should exit 2"; exit 1; }
+echo "afm-model 1" > "$tmp/bad.afm"
+msg=$("$bin/afm-sim" -m "$tmp/bad.afm" search 2>&1); rc=$?
+set -e
+[ $rc -eq 1 ] || { echo "a bad model should exit 1, got $rc"; exit 1; }
+echo "$msg" | grep -q "bad.afm" || { echo "the error should name the model: $msg"; exit 1; }
+
+"$bin/afm-sim" -m "$model" --seeds 2:3 search > "$tmp/search"
+cat "$tmp/search"
+seen=$(sed -n 's/^monitors seen  *\([0-9]*\)  *[0-9]*$/\1/p' "$tmp/search")
+[ "${seen:-0}" -ge 1 ] || { echo "eq. 6.4 views should see a monitor in office 2, got '${seen:-}'"; exit 1; }
+
+"$bin/afm-sim" -m "$model" --seeds 2:3 --tasks 4 --people chairs nav > "$tmp/nav"
+cat "$tmp/nav"
+for s in "shortest path (w = 0)" "GPMD, affordance cost" "GPMD, proxemic cost" "Alg. 3, cost round the robot"; do
+  grep -q "^$s" "$tmp/nav" || { echo "missing the row '$s'"; exit 1; }
+done
+grep -q "^shortest path (w = 0)  *1.000 " "$tmp/nav" || { echo "the shortest path's ratio should be 1"; exit 1; }
+grep -q "means over 4 tasks" "$tmp/nav"
