@@ -8,6 +8,7 @@ pkgs=(
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   liblzf-dev nlohmann-json3-dev liblinear-dev
   liblcm-dev liblcm-bin liblcm-java libglib2.0-dev
+  default-jdk-headless libjchart2d-java iproute2
   cyclonedds-dev cyclonedds-tools
   libgtest-dev libbenchmark-dev
   clang libclang-rt-14-dev
