@@ -308,6 +308,21 @@ TEST(Map, RegionUpdateEqualsFullRecompute) {
     EXPECT_FALSE(same_bits(v_old, v_new, static_cast<size_t>(d[0]) * d[1] * d[2]));
 }
 
+// A rectangle reaching past the map on every side rescores every pose,
+// the border rows and columns included.
+TEST(Map, UpdateBeyondTheEdgesEqualsFullRecompute) {
+    std::vector<float> before = fixtures::small_room(), after = before;
+    fixtures::add_box(after, 2.92, 2.22, 0.02, 3.48, 2.78, 0.46, 0.02); // near the +x, +y corner
+    fixtures::Cloud c0 = fixtures::make_cloud(before), c1 = fixtures::make_cloud(after);
+    fixtures::Scene s0 = fixtures::make_scene(c0.get()), s1 = fixtures::make_scene(c1.get());
+    Model model = random_model({0.5f, 0.5f});
+    Map map = infer(model.get(), s0.get());
+    const double lo[2] = {-100, -100}, hi[2] = {100, 100};
+    ASSERT_EQ(afm_map_update(map.get(), s1.get(), lo, hi), AFM_OK) << afm_error_detail();
+    Map full = infer(model.get(), s1.get());
+    expect_same_map(map.get(), full.get());
+}
+
 TEST(Map, UpdateRefusesAnotherGridAndLeavesTheMap) {
     std::vector<float> room = fixtures::small_room(), bigger = room;
     fixtures::add_box(bigger, 4.5, 0.5, 0.02, 5.0, 1.0, 0.5, 0.02); // outside: the grid grows

@@ -44,6 +44,8 @@ const char kUsage[] =
     "      --ppv N            picture pixels per voxel (default 6)\n"
     "  -r, --resolution M     voxel edge in metres (default 0.10)\n"
     "      --floor Z          floor height in metres, instead of estimating it\n"
+    "      --bounds-quantum M grow the scan's box to multiples of M metres, as afmd\n"
+    "                         does (default 0; afmd's default is 1)\n"
     "  -q, --quiet            print nothing but errors\n"
     "  -h, --help             show this help\n"
     "\n"
@@ -89,7 +91,7 @@ int main(int argc, char **argv) {
     afm_map_params_default(&mp);
     afm_render_params_t rp;
     afm_render_params_default(&rp);
-    enum { kRegion = 256, kNms, kCheck, kDrop, kNoPictures, kPpv, kFloor };
+    enum { kRegion = 256, kNms, kCheck, kDrop, kNoPictures, kPpv, kFloor, kQuantum };
     static const option opts[] = {{"model", required_argument, nullptr, 'm'},
                                   {"out", required_argument, nullptr, 'o'},
                                   {"region", required_argument, nullptr, kRegion},
@@ -101,6 +103,7 @@ int main(int argc, char **argv) {
                                   {"ppv", required_argument, nullptr, kPpv},
                                   {"resolution", required_argument, nullptr, 'r'},
                                   {"floor", required_argument, nullptr, kFloor},
+                                  {"bounds-quantum", required_argument, nullptr, kQuantum},
                                   {"quiet", no_argument, nullptr, 'q'},
                                   {"help", no_argument, nullptr, 'h'},
                                   {nullptr, 0, nullptr, 0}};
@@ -126,6 +129,7 @@ int main(int argc, char **argv) {
         case kPpv: rp.pixels_per_voxel = static_cast<int>(number(optarg, "--ppv")); break;
         case 'r': sp.resolution = number(optarg, "--resolution"); break;
         case kFloor: sp.floor_z = number(optarg, "--floor"); break;
+        case kQuantum: sp.bounds_quantum = number(optarg, "--bounds-quantum"); break;
         case 'q': quiet = true; break;
         case 'h': std::fputs(kUsage, stdout); return 0;
         default: usage_error("unknown option");

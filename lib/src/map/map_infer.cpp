@@ -158,8 +158,10 @@ int afm_map_update(afm_map_t *map, const afm_scene_t *scene, const double region
         for (int a = 0; a < 2; ++a) {
             const double c0 = g.origin[a] + (L0.first[a] + 0.5) * g.resolution;
             const double c1 = c0 + (L0.dims[a] - 1) * g.resolution;
-            lo[a] = std::max(region_min[a], c0);
-            hi[a] = std::min(region_max[a], c1);
+            // Half a voxel of slack: the iterator takes the centres inside
+            // [lo, hi], and c0, c1 computed here may round just inside them.
+            lo[a] = std::max(region_min[a], c0 - 0.49 * g.resolution);
+            hi[a] = std::min(region_max[a], c1 + 0.49 * g.resolution);
             if (lo[a] > hi[a])
                 return; // nothing of the map inside
         }
