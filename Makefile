@@ -75,6 +75,9 @@ BENCH_COMMON_OBJS := $(BENCH_COMMON:%.cpp=$(BUILD)/obj/%.o)
 
 # --- LCM messages and the programs that use them (needs TEST_BIN above) ---
 include lcmtypes/lcmtypes.mk
+# --- afmd, the daemon (needs the LCM types above) ---
+include daemon/daemon.mk
+include daemon/bench.mk
 
 .PHONY: all lib tools tests test bench demo deps install uninstall fuzz clean model
 # Keep every object: pattern-rule intermediates are otherwise deleted.

@@ -1,0 +1,251 @@
+// afmd's latencies.
+//
+//   afmd/world_first_scan/office7   the first 50 k-point scan of a room:
+//                                   OctoMap insertion, the scene, the whole map
+//   afmd/world_new_view/office7     each later scan of the walk (new parts of
+//                                   the room seen): insertion, scene, the map
+//                                   updated where it changed
+//   afmd/world_revisit/office7      the same scans again once the room is
+//                                   mapped: what a robot pays in steady state
+//   lcm_rt/afmd_plan/<req>/<reply>  a plan request to afmd over udpm:// and
+//                                   its reply, paired with the bare LCM echo
+//                                   of the same sizes (lcm_rt/echo_udpm/...)
+//
+// The world cases time afmd's World (daemon/world.h) directly: scan in,
+// map up to date; LCM's part is the echo's. udpm:// runs inside a private
+// network namespace (bench/lcm/netns.h), entered before main.
+#include "bench_util.h"
+
+#include "lcm_echo.h"
+#include "netns.h"
+
+#include "daemon.h"
+#include "world.h"
+
+#include "afm/afm.h"
+
+#include <lcmtypes/afm.hpp>
+
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace {
+
+std::string g_netns_error = [] {
+    std::string why;
+    return afm_lcm::netns_enter(&why) ? std::string() : why;
+}();
+
+const char kModel[] = "data/models/default.afm";
+
+// The walk through afm-synth's office seed 7, one scan per camera stop,
+// thinned to 2 cm as the synthetic camera's reconstruction is (about 50 k
+// points each).
+const std::vector<afmd::Scan> &walk() {
+    static const std::vector<afmd::Scan> scans = [] {
+        afm_synth_params_t p;
+        afm_synth_params_default(&p);
+        p.seed = 7;
+        p.keep_stop_scans = 1;
+        afm_synth_room_t *room = afm_synth_room_create(&p);
+        if (!room)
+            afm_bench::die("synth: %s", afm_error_detail());
+        size_t n = 0;
+        afm_synth_room_camera_path(room, &n);
+        std::vector<afmd::Scan> out;
+        for (size_t i = 0; i < n; ++i) {
+            afm_cloud_t *c = nullptr;
+            if (afm_synth_room_stop_scan(room, i, &c) != AFM_OK)
+                continue;
+            afmd::Scan s;
+            afm_cloud_sensor_origin(c, s.origin);
+            s.xyz.assign(afm_cloud_points(c), afm_cloud_points(c) + 3 * afm_cloud_size(c));
+            s.max_range = p.range_max + 0.5;
+            out.push_back(std::move(s));
+            afm_cloud_destroy(c);
+        }
+        afm_synth_room_destroy(room);
+        return out;
+    }();
+    return scans;
+}
+
+afm_model_t *model() {
+    static afm_model_t *m = [] {
+        afm_model_t *mm = nullptr;
+        if (afm_model_load(kModel, &mm) != AFM_OK)
+            afm_bench::die("model: %s (run from the repository's root)", afm_error_detail());
+        return mm;
+    }();
+    return m;
+}
+
+double points_per_scan() {
+    double n = 0;
+    for (const auto &s : walk())
+        n += s.xyz.size() / 3.0;
+    return n / walk().size();
+}
+
+double ms_since(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void first_scan(benchmark::State &state) {
+    for (auto _ : state) {
+        afmd::World w(model(), afmd::WorldParams());
+        const auto t0 = std::chrono::steady_clock::now();
+        w.integrate(walk()[0]);
+        state.SetIterationTime(ms_since(t0));
+    }
+    state.counters["points"] = walk()[0].xyz.size() / 3.0;
+}
+
+// One iteration per scan of the walk after the first; revisit: the walk
+// is integrated once before timing starts.
+void walk_scans(benchmark::State &state, bool revisit) {
+    afmd::World w(model(), afmd::WorldParams());
+    w.integrate(walk()[0]);
+    if (revisit)
+        for (size_t i = 1; i < walk().size(); ++i)
+            w.integrate(walk()[i]);
+    size_t next = 1, full = 0, unchanged = 0;
+    for (auto _ : state) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const afmd::Update u = w.integrate(walk()[next]);
+        state.SetIterationTime(ms_since(t0));
+        full += u.full;
+        unchanged += !u.changed;
+        next = next + 1 < walk().size() ? next + 1 : 1;
+    }
+    state.counters["points"] = points_per_scan();
+    state.counters["full_updates"] = static_cast<double>(full);
+    state.counters["unchanged"] = static_cast<double>(unchanged);
+}
+
+// A plan round trip to an afmd running in this process (its own lcm_t and
+// threads) over udpm://.
+void plan_round_trip(benchmark::State &state) {
+    if (!g_netns_error.empty()) {
+        state.SkipWithError(("no private network namespace (" + g_netns_error + "): not measured").c_str());
+        return;
+    }
+    const std::string url = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=8388608";
+    afmd::Config c;
+    c.model = kModel;
+    c.lcm_url = url;
+    c.quiet = true;
+    c.robot_radius = 0.1;
+    afmd::Daemon d(c);
+    std::thread t([&] { d.run(); });
+    lcm::LCM client(url);
+    afm::plan_reply_t reply{};
+    bool got = false;
+    struct Handler {
+        afm::plan_reply_t *r;
+        bool *got;
+        int64_t want = 0;
+        void on(const lcm::ReceiveBuffer *, const std::string &, const afm::plan_reply_t *m) {
+            if (m->request_id == want) {
+                *r = *m;
+                *got = true;
+            }
+        }
+    } h{&reply, &got};
+    client.subscribe("AFM_PLAN_REPLY", &Handler::on, &h);
+    // Map the room first: scans through the bus, as a robot sends them.
+    for (const auto &s : walk()) {
+        afm::scan_t m{};
+        m.frame = "map";
+        for (int k = 0; k < 3; ++k)
+            m.sensor_position[k] = s.origin[k];
+        m.sensor_orientation[0] = 1;
+        m.max_range = static_cast<float>(s.max_range);
+        m.npoints = static_cast<int32_t>(s.xyz.size() / 3);
+        for (size_t i = 0; i < s.xyz.size(); i += 3) {
+            m.x.push_back(s.xyz[i]);
+            m.y.push_back(s.xyz[i + 1]);
+            m.z.push_back(s.xyz[i + 2]);
+        }
+        client.publish("AFM_SCAN", &m);
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    const auto &a = walk().front().origin, &b = walk().back().origin;
+    afm::plan_request_t q{};
+    q.frame = "map";
+    q.start_x = a[0], q.start_y = a[1], q.goal_x = b[0], q.goal_y = b[1];
+    q.strategy = afm::plan_request_t::STRATEGY_AUTO;
+    q.w = -1, q.path_threshold = -1, q.robot_radius = -1;
+    int64_t id = 1;
+    auto ask = [&](int timeout_ms) {
+        q.request_id = h.want = id++;
+        got = false;
+        client.publish("AFM_PLAN_REQUEST", &q);
+        const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+        while (!got && std::chrono::steady_clock::now() < end)
+            client.handleTimeout(10);
+        return got;
+    };
+    // Wait until the map is up and the plan succeeds (the scans take a while).
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(300);
+    while (!(ask(1000) && reply.status == afm::plan_reply_t::STATUS_OK) && std::chrono::steady_clock::now() < deadline)
+        std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    if (reply.status != afm::plan_reply_t::STATUS_OK) {
+        afmd::Daemon::stop();
+        t.join();
+        state.SkipWithError(("no plan: " + reply.message).c_str());
+        return;
+    }
+    for (auto _ : state)
+        if (!ask(2000))
+            state.SkipWithError("a reply timed out");
+    state.counters["request_bytes"] = q.getEncodedSize();
+    state.counters["reply_bytes"] = reply.getEncodedSize();
+    state.counters["planning_ms"] = reply.planning_ms;
+    afmd::Daemon::stop();
+    t.join();
+}
+
+void echo_udpm(benchmark::State &state) {
+    if (!g_netns_error.empty()) {
+        state.SkipWithError(("no private network namespace (" + g_netns_error + "): not measured").c_str());
+        return;
+    }
+    const size_t request = size_t(state.range(0)), reply = size_t(state.range(1));
+    const std::string url = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304";
+    std::string error;
+    auto echo = afm_lcm::Echo::start(url, afm_lcm::kPingChannel, afm_lcm::kPongChannel, reply, &error);
+    auto p = echo ? afm_lcm::Pinger::create(url, afm_lcm::kPingChannel, afm_lcm::kPongChannel, false, 0, &error)
+                  : nullptr;
+    if (!p || !p->wait_for_echo(request, 5000)) {
+        state.SkipWithError(p ? "the echo never answered" : error.c_str());
+        return;
+    }
+    for (auto _ : state)
+        if (p->round_trip(request, 2000) < 0)
+            state.SkipWithError("a round trip timed out");
+}
+
+// The plan request and reply of this room are about 120 and 300 bytes: the
+// echo runs at 128 / 512, a little more than either.
+const bool registered = [] {
+    benchmark::RegisterBenchmark("afmd/world_first_scan/office7", first_scan)
+        ->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(3);
+    benchmark::RegisterBenchmark("afmd/world_new_view/office7", walk_scans, false)
+        ->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(20);
+    benchmark::RegisterBenchmark("afmd/world_revisit/office7", walk_scans, true)
+        ->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(20);
+    benchmark::RegisterBenchmark("lcm_rt/afmd_plan/128/512", plan_round_trip)
+        ->UseRealTime()->Unit(benchmark::kMicrosecond)->Iterations(200);
+    benchmark::RegisterBenchmark("lcm_rt/echo_udpm/128/512", echo_udpm)
+        ->Args({128, 512})->UseRealTime()->Unit(benchmark::kMicrosecond)->Iterations(200);
+    afm_bench::peer("lcm_rt/afmd_plan/128/512", "lcm_rt/echo_udpm/128/512");
+    return true;
+}();
+
+} // namespace

@@ -1,0 +1,65 @@
+// afmctl's side of the bus: publish a request, wait for the reply with its
+// id, collect the grids and skeleton map afmd publishes meanwhile.
+#ifndef AFMCTL_CLIENT_H
+#define AFMCTL_CLIENT_H
+
+#include <lcm/lcm-cpp.hpp>
+#include <lcmtypes/afm.hpp>
+
+#include <chrono>
+#include <map>
+#include <optional>
+#include <string>
+
+namespace afmctl {
+
+class Client {
+  public:
+    // Opens LCM at url ("" = LCM's default) and subscribes to afmd's
+    // outputs on channels with the given prefix. Throws std::runtime_error.
+    Client(const std::string &url, const std::string &prefix);
+
+    // Handles messages until pred() holds or timeout passes; returns pred().
+    template <typename Pred> bool wait_until(Pred pred, double timeout_s) {
+        const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+        while (!pred()) {
+            const auto left = std::chrono::duration<double, std::milli>(end - std::chrono::steady_clock::now()).count();
+            if (left <= 0)
+                return false;
+            lcm_.handleTimeout(static_cast<int>(std::min(left, 100.0)) + 1);
+        }
+        return true;
+    }
+
+    lcm::LCM &lcm() { return lcm_; }
+    std::string channel(const char *name) const { return prefix_ + name; }
+
+    std::optional<afm::status_t> status;
+    std::map<std::string, afm::affordance_grid_t> grids; // by affordance
+    std::optional<afm::skeleton_map_t> skeletons;
+    std::map<int64_t, afm::plan_reply_t> plan_replies;
+    std::map<int64_t, afm::search_reply_t> search_replies;
+
+  private:
+    void on_status(const lcm::ReceiveBuffer *, const std::string &, const afm::status_t *m) { status = *m; }
+    void on_grid(const lcm::ReceiveBuffer *, const std::string &, const afm::affordance_grid_t *m) {
+        grids[m->affordance] = *m;
+    }
+    void on_skeletons(const lcm::ReceiveBuffer *, const std::string &, const afm::skeleton_map_t *m) { skeletons = *m; }
+    void on_plan(const lcm::ReceiveBuffer *, const std::string &, const afm::plan_reply_t *m) {
+        plan_replies[m->request_id] = *m;
+    }
+    void on_search(const lcm::ReceiveBuffer *, const std::string &, const afm::search_reply_t *m) {
+        search_replies[m->request_id] = *m;
+    }
+
+    lcm::LCM lcm_;
+    std::string prefix_;
+};
+
+// A request id no other afmctl is likely to use at the same moment.
+int64_t new_request_id();
+
+} // namespace afmctl
+
+#endif

@@ -1,0 +1,45 @@
+// Between afm's library types and afm's LCM messages: the daemon is the
+// adapter (STYLE.md: the core library knows nothing of LCM). Every function
+// here is pure, so the handlers can be tested and fuzzed without a bus.
+#ifndef AFMD_CONVERT_H
+#define AFMD_CONVERT_H
+
+#include "world.h"
+
+#include "afm/map.h"
+
+#include <lcmtypes/afm/affordance_grid_t.hpp>
+#include <lcmtypes/afm/scan_t.hpp>
+#include <lcmtypes/afm/skeleton_map_t.hpp>
+
+#include <string>
+
+namespace afmd {
+
+struct ScanLimits {
+    std::string frame = "map";
+    int64_t max_points = 2000000;
+};
+
+// A decoded scan_t checked for use: the frame is the map's, at least one
+// point, no more than max_points, x/y/z of equal length, every coordinate
+// and the sensor's position finite, the orientation finite (the points are
+// already in the map frame; the orientation is informative). Points that
+// are not finite are counted in *bad_points and skipped; a scan whose every
+// point is bad is refused. Returns "" and fills out, or the reason.
+std::string scan_from_message(const afm::scan_t &m, const ScanLimits &lim, Scan &out, int64_t *bad_points);
+
+// The affordance grid message of affordance a of map (likelihood scaled by
+// LIKELIHOOD_SCALE and rounded; best heading in mrad).
+afm::affordance_grid_t grid_message(const afm_map_t *map, size_t a, int64_t utime, const std::string &frame);
+
+// Every affordance's skeleton map in one message.
+afm::skeleton_map_t skeleton_message(const afm_map_t *map, int64_t utime, const std::string &frame);
+
+// The channel of affordance name's grid: prefix + "GRID_" + the name in
+// capitals with '-' as '_' ("sitting-working" → AFM_GRID_SITTING_WORKING).
+std::string grid_channel(const std::string &prefix, const std::string &name);
+
+} // namespace afmd
+
+#endif

@@ -1,0 +1,55 @@
+// afmd's answers to planning and search requests and to human detections,
+// from a View (view.h). Each function returns exactly one reply for its
+// request, whatever is wrong with it; none throws.
+//
+// Thread contract: a Requests object is used by one thread (afmd's request
+// thread); Views are immutable and shared.
+#ifndef AFMD_REQUESTS_H
+#define AFMD_REQUESTS_H
+
+#include "view.h"
+
+#include "afm/plan.h"
+
+#include <lcmtypes/afm/human_detection_t.hpp>
+#include <lcmtypes/afm/plan_reply_t.hpp>
+#include <lcmtypes/afm/plan_request_t.hpp>
+#include <lcmtypes/afm/search_reply_t.hpp>
+#include <lcmtypes/afm/search_request_t.hpp>
+
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <string>
+
+namespace afmd {
+
+class Requests {
+  public:
+    explicit Requests(std::string frame) : frame_(std::move(frame)) {}
+    ~Requests();
+
+    // view may be null (no map yet: STATUS_NO_MAP).
+    afm::plan_reply_t plan(const View *view, const afm::plan_request_t &r);
+    afm::search_reply_t search(const View *view, const afm::search_request_t &r);
+    // Alg. 3, lines 10-12: replans the task plan_request_id (a plan
+    // request answered earlier with STRATEGY_AUTO) around the people seen.
+    afm::plan_reply_t humans(const View *view, const afm::human_detection_t &d);
+
+    // Tasks remembered for replanning (the most recent ones).
+    static constexpr size_t kMaxTasks = 16;
+
+  private:
+    struct Task {
+        int64_t id;
+        double goal[2];
+        double w;
+        afm_navigator_t *nav;
+    };
+    std::string frame_;
+    std::deque<Task> tasks_;
+};
+
+} // namespace afmd
+
+#endif

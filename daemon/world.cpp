@@ -1,0 +1,180 @@
+// afmd's world (world.h): OctoMap → scene → affordance map.
+#include "world.h"
+
+#include "io/cloud_impl.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <sstream>
+#include <stdexcept>
+
+namespace afmd {
+
+namespace {
+
+double ms_since(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+[[noreturn]] void fail(const std::string &what) { throw std::runtime_error(what + ": " + afm_error_detail()); }
+
+bool same_grid(const afm_scene_info_t &a, const afm_scene_info_t &b) {
+    return a.nx == b.nx && a.ny == b.ny && a.nz == b.nz && a.resolution == b.resolution &&
+           a.origin[0] == b.origin[0] && a.origin[1] == b.origin[1] && a.origin[2] == b.origin[2];
+}
+
+} // namespace
+
+WorldParams::WorldParams() {
+    afm_scene_params_default(&scene);
+    afm_map_params_default(&map);
+}
+
+World::World(const afm_model_t *model, const WorldParams &p)
+    : model_(model), p_(p), tree_(std::make_unique<octomap::OcTree>(p.octree_resolution)) {}
+
+World::~World() = default;
+
+bool changed_box(const afm_scene_t *a, const afm_scene_t *b, double lo[2], double hi[2]) {
+    afm_scene_info_t g;
+    afm_scene_info(a, &g);
+    const uint8_t *oa = afm_scene_occupancy(a), *ob = afm_scene_occupancy(b);
+    const float *da = afm_scene_distance(a), *db = afm_scene_distance(b);
+    const float *na = afm_scene_normals(a), *nb = afm_scene_normals(b);
+    int x0 = g.nx, x1 = -1, y0 = g.ny, y1 = -1;
+    size_t v = 0;
+    for (int z = 0; z < g.nz; ++z)
+        for (int y = 0; y < g.ny; ++y)
+            for (int x = 0; x < g.nx; ++x, ++v)
+                if (oa[v] != ob[v] || da[v] != db[v] || std::memcmp(na + 3 * v, nb + 3 * v, 3 * sizeof(float)) != 0) {
+                    x0 = std::min(x0, x), x1 = std::max(x1, x);
+                    y0 = std::min(y0, y), y1 = std::max(y1, y);
+                }
+    if (x1 < 0)
+        return false;
+    lo[0] = g.origin[0] + (x0 + 0.5) * g.resolution;
+    hi[0] = g.origin[0] + (x1 + 0.5) * g.resolution;
+    lo[1] = g.origin[1] + (y0 + 0.5) * g.resolution;
+    hi[1] = g.origin[1] + (y1 + 0.5) * g.resolution;
+    return true;
+}
+
+Update World::integrate(const Scan &scan) {
+    Update u;
+    auto t0 = std::chrono::steady_clock::now();
+    octomap::Pointcloud pc;
+    pc.reserve(scan.xyz.size() / 3);
+    for (size_t i = 0; i + 2 < scan.xyz.size(); i += 3)
+        pc.push_back(scan.xyz[i], scan.xyz[i + 1], scan.xyz[i + 2]);
+    const double range = scan.max_range > 0 ? scan.max_range : p_.max_range;
+    // OctoMap's insertPointCloud marks the end points occupied and every
+    // voxel on the rays from the sensor free: a chair that leaves is erased.
+    // discretize: one ray per end voxel, not per point.
+    tree_->insertPointCloud(pc, octomap::point3d(static_cast<float>(scan.origin[0]), static_cast<float>(scan.origin[1]),
+                                                 static_cast<float>(scan.origin[2])),
+                            range, false, true);
+    ++scans_;
+    u.ms_octree = ms_since(t0);
+    rebuild(u);
+    return u;
+}
+
+void World::rebuild(Update &u) {
+    auto t0 = std::chrono::steady_clock::now();
+    afm_cloud cloud;
+    try {
+        afm::io::cloud_from_octree(*tree_, "map", p_.max_points, cloud);
+    } catch (const std::exception &e) {
+        if (std::string(e.what()).find("no occupied") != std::string::npos)
+            return; // nothing seen yet: no map
+        throw std::runtime_error(std::string("octree: ") + e.what());
+    }
+    std::unique_ptr<afm_scene_t, SceneDeleter> scene(afm_scene_create(&cloud, &p_.scene));
+    if (!scene)
+        fail("scene");
+    u.ms_scene = ms_since(t0);
+    t0 = std::chrono::steady_clock::now();
+    afm_scene_info_t gn, go;
+    afm_scene_info(scene.get(), &gn);
+    bool done = false;
+    if (map_ && scene_) {
+        afm_scene_info(scene_.get(), &go);
+        if (same_grid(gn, go)) {
+            double lo[2], hi[2];
+            if (!changed_box(scene_.get(), scene.get(), lo, hi)) {
+                scene_.swap(scene); // same features everywhere: the map stands
+                u.ms_map = ms_since(t0);
+                return;
+            }
+            double rlo[2], rhi[2];
+            afm_map_dirty_region(map_.get(), lo, hi, rlo, rhi);
+            const int rc = afm_map_update(map_.get(), scene.get(), rlo, rhi);
+            if (rc == AFM_OK) {
+                std::copy(rlo, rlo + 2, u.region_min);
+                std::copy(rhi, rhi + 2, u.region_max);
+                done = true;
+            } else if (rc != AFM_EMISMATCH) {
+                map_.reset(); // ENOMEM may leave it half updated: infer anew below, or have none
+                fail("map update");
+            }
+        }
+    }
+    if (!done) {
+        afm_map_t *m = nullptr;
+        if (afm_map_infer(model_, scene.get(), nullptr, nullptr, &p_.map, &m) != AFM_OK)
+            fail("map");
+        map_.reset(m);
+        u.full = true;
+    }
+    scene_.swap(scene);
+    u.changed = true;
+    u.ms_map = ms_since(t0);
+}
+
+void World::save(const std::string &path) const {
+    std::ostringstream out;
+    if (!tree_->write(out))
+        throw std::runtime_error(path + ": OctoMap could not serialise the map");
+    afm::io::write_file_atomic(path, out.str());
+}
+
+bool World::load(const std::string &path) {
+    if (access(path.c_str(), F_OK) != 0)
+        return false;
+    std::string bytes;
+    try {
+        bytes = afm::io::read_file(path);
+    } catch (const std::exception &e) {
+        throw std::runtime_error(e.what());
+    }
+    std::unique_ptr<octomap::OcTree> tree;
+    try {
+        tree = afm::io::read_octree({reinterpret_cast<const uint8_t *>(bytes.data()), bytes.size(), path});
+    } catch (const std::exception &e) {
+        throw std::runtime_error(e.what());
+    }
+    if (tree->getResolution() != p_.octree_resolution)
+        throw std::runtime_error(path + ": resolution " + std::to_string(tree->getResolution()) + " m, afmd runs at " +
+                                 std::to_string(p_.octree_resolution) + " m");
+    // Build everything from the loaded tree before replacing the current one.
+    std::unique_ptr<octomap::OcTree> old = std::move(tree_);
+    tree_ = std::move(tree);
+    auto old_scene = std::move(scene_);
+    auto old_map = std::move(map_);
+    try {
+        Update u;
+        rebuild(u);
+    } catch (...) {
+        tree_ = std::move(old);
+        scene_ = std::move(old_scene);
+        map_ = std::move(old_map);
+        throw;
+    }
+    return true;
+}
+
+} // namespace afmd

@@ -1,0 +1,99 @@
+// afmd's world: the OctoMap that scans are integrated into, the scene built
+// from its occupied voxels, and the affordance map of that scene, updated
+// where the scene changed. Knows nothing of LCM: the bus hands it scans.
+//
+// Thread contract: one thread at a time (afmd's worker). What other threads
+// read is published as an immutable View (view.h).
+#ifndef AFMD_WORLD_H
+#define AFMD_WORLD_H
+
+#include "afm/map.h"
+#include "afm/model.h"
+#include "afm/scene.h"
+
+#include <octomap/OcTree.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace afmd {
+
+// One scan, validated (finite points, in the map frame).
+struct Scan {
+    int64_t utime = 0;
+    double origin[3] = {0, 0, 0}; // sensor position, map frame, metres
+    std::vector<float> xyz;       // 3 per point, map frame, metres
+    double max_range = -1;        // metres; <= 0: no limit
+};
+
+struct WorldParams {
+    double octree_resolution = 0.05; // metres: half a scene voxel, so normals see surface detail
+    double max_range = 8.0;          // metres, default for scans that give none
+    uint64_t max_points = 20000000;  // occupied finest voxels the map may hold
+    afm_scene_params_t scene;        // voxels, floor (afm_scene_params_default)
+    afm_map_params_t map;            // threads, suppression (afm_map_params_default)
+    WorldParams();
+};
+
+// What integrating one scan did.
+struct Update {
+    bool changed = false;   // the map changed (else nothing to publish)
+    bool full = false;      // recomputed everywhere (first scan, grid grew, floor moved)
+    double region_min[2] = {0, 0}, region_max[2] = {0, 0}; // rescored rectangle, map frame, when !full
+    double ms_octree = 0, ms_scene = 0, ms_map = 0;
+};
+
+class World {
+  public:
+    // The model must outlive the world.
+    World(const afm_model_t *model, const WorldParams &p);
+    ~World();
+    World(const World &) = delete;
+    World &operator=(const World &) = delete;
+
+    // Inserts the scan into the OctoMap (rays from its origin, so that free
+    // space clears) and brings the scene and map up to date. Throws
+    // std::runtime_error on failure; the world is unchanged then.
+    Update integrate(const Scan &scan);
+
+    bool has_map() const { return map_ != nullptr; }
+    const afm_map_t *map() const { return map_.get(); }
+    const afm_scene_t *scene() const { return scene_.get(); }
+    const octomap::OcTree &octree() const { return *tree_; }
+    uint64_t scans() const { return scans_; }
+
+    // Writes the OctoMap (.ot, every log-odds kept) to path atomically:
+    // temporary file, fsync, rename, fsync of the directory. A crash at any
+    // point leaves either the old file or the new one. Throws on failure.
+    void save(const std::string &path) const;
+    // Replaces the OctoMap by the one in path and rebuilds scene and map.
+    // Returns false when path does not exist; throws when it cannot be used
+    // (the world is unchanged then).
+    bool load(const std::string &path);
+
+  private:
+    void rebuild(Update &u);
+
+    const afm_model_t *model_;
+    WorldParams p_;
+    std::unique_ptr<octomap::OcTree> tree_;
+    struct SceneDeleter {
+        void operator()(afm_scene_t *s) const { afm_scene_destroy(s); }
+    };
+    struct MapDeleter {
+        void operator()(afm_map_t *m) const { afm_map_destroy(m); }
+    };
+    std::unique_ptr<afm_scene_t, SceneDeleter> scene_;
+    std::unique_ptr<afm_map_t, MapDeleter> map_;
+    uint64_t scans_ = 0;
+};
+
+// The bounding box, in the map frame, of every voxel whose occupancy,
+// normal or distance differs between two scenes on the same grid; false
+// when none does.
+bool changed_box(const afm_scene_t *a, const afm_scene_t *b, double lo[2], double hi[2]);
+
+} // namespace afmd
+
+#endif
