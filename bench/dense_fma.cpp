@@ -10,7 +10,7 @@ namespace afm_bench {
 
 namespace {
 
-// 8 independent 8-wide chains over 4 KiB that stays in L1.
+// 8 independent 8-wide chains over 4 KiB that stays in L1 (AVX2).
 __attribute__((target("avx2,fma"), noinline)) float dense_fma_1(uint64_t macs, const float *x) {
     __m256 acc[8];
     for (auto &a : acc)
@@ -29,6 +29,25 @@ __attribute__((target("avx2,fma"), noinline)) float dense_fma_1(uint64_t macs, c
     return lanes[0];
 }
 
+// The same with 16-wide vectors where the CPU has AVX-512: the yardstick is
+// the machine's peak, whichever instruction set reaches it (the scorer uses
+// AVX-512 there too).
+__attribute__((target("avx512f"), noinline)) float dense_fma_512(uint64_t macs, const float *x) {
+    __m512 acc[8];
+    for (auto &a : acc)
+        a = _mm512_setzero_ps();
+    const __m512 w = _mm512_set1_ps(0.999f);
+    const uint64_t rounds = macs / (8 * 16 * 64);
+    for (uint64_t r = 0; r < rounds; ++r)
+        for (int i = 0; i < 64 * 16; i += 128)
+            for (int a = 0; a < 8; ++a)
+                acc[a] = _mm512_fmadd_ps(w, _mm512_loadu_ps(x + i + 16 * a), acc[a]);
+    __m512 s = acc[0];
+    for (int a = 1; a < 8; ++a)
+        s = _mm512_add_ps(s, acc[a]);
+    return _mm512_reduce_add_ps(s);
+}
+
 } // namespace
 
 float dense_fma(uint64_t macs, int nthreads) {
@@ -36,7 +55,10 @@ float dense_fma(uint64_t macs, int nthreads) {
     std::vector<float> x(128 * 8, 0.5f), sink(n);
     std::vector<std::thread> pool;
     for (int t = 0; t < n; ++t)
-        pool.emplace_back([&, t] { sink[t] = dense_fma_1(macs / n, x.data()); });
+        pool.emplace_back([&, t] {
+            sink[t] = __builtin_cpu_supports("avx512f") ? dense_fma_512(macs / n, x.data())
+                                                        : dense_fma_1(macs / n, x.data());
+        });
     for (auto &th : pool)
         th.join();
     float s = 0;

@@ -1,6 +1,6 @@
 // The machine's multiply-add throughput as a yardstick: a dense kernel that
 // does a given number of fused multiply-adds on data already in L1, on every
-// core. A benchmark that does the same number of multiply-adds pairs with it
+// core, with the widest vectors the CPU has (AVX-512, else AVX2). A benchmark that does the same number of multiply-adds pairs with it
 // as its peer; the ratio is the share of peak arithmetic it reaches.
 #ifndef AFM_BENCH_DENSE_FMA_H
 #define AFM_BENCH_DENSE_FMA_H

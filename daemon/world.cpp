@@ -73,10 +73,12 @@ Update World::integrate(const Scan &scan) {
     const double range = scan.max_range > 0 ? scan.max_range : p_.max_range;
     // OctoMap's insertPointCloud marks the end points occupied and every
     // voxel on the rays from the sensor free: a chair that leaves is erased.
-    // discretize: one ray per end voxel, not per point.
+    // discretize: one ray per end voxel, not per point; lazy_eval: inner
+    // nodes are brought up to date once, after every ray.
     tree_->insertPointCloud(pc, octomap::point3d(static_cast<float>(scan.origin[0]), static_cast<float>(scan.origin[1]),
                                                  static_cast<float>(scan.origin[2])),
-                            range, false, true);
+                            range, true, true);
+    tree_->updateInnerOccupancy();
     ++scans_;
     u.ms_octree = ms_since(t0);
     rebuild(u);
