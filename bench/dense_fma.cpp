@@ -45,7 +45,9 @@ __attribute__((target("avx512f"), noinline)) float dense_fma_512(uint64_t macs, 
     __m512 s = acc[0];
     for (int a = 1; a < 8; ++a)
         s = _mm512_add_ps(s, acc[a]);
-    return _mm512_reduce_add_ps(s);
+    alignas(64) float lanes[16]; // not _mm512_reduce_add_ps: GCC 12 warns inside it
+    _mm512_store_ps(lanes, s);
+    return lanes[0];
 }
 
 } // namespace
