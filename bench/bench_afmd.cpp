@@ -20,6 +20,7 @@
 #include "netns.h"
 
 #include "daemon.h"
+#include "lcm_subscribe.h"
 #include "world.h"
 
 #include "afm/afm.h"
@@ -146,18 +147,16 @@ void plan_round_trip(benchmark::State &state) {
     lcm::LCM client(url);
     afm::plan_reply_t reply{};
     bool got = false;
-    struct Handler {
-        afm::plan_reply_t *r;
-        bool *got;
+    struct {
         int64_t want = 0;
-        void on(const lcm::ReceiveBuffer *, const std::string &, const afm::plan_reply_t *m) {
-            if (m->request_id == want) {
-                *r = *m;
-                *got = true;
-            }
+    } h;
+    afmd::Subscriptions subs(client.getUnderlyingLCM());
+    subs.add<afm::plan_reply_t>("AFM_PLAN_REPLY", [&](const afm::plan_reply_t &m) {
+        if (m.request_id == h.want) {
+            reply = m;
+            got = true;
         }
-    } h{&reply, &got};
-    client.subscribe("AFM_PLAN_REPLY", &Handler::on, &h);
+    });
     // Map the room first: scans through the bus, as a robot sends them.
     for (const auto &s : walk()) {
         afm::scan_t m{};

@@ -39,11 +39,11 @@ tests: $(AFMD_TEST_BIN)
 AFMCTL_SRCS := $(sort $(wildcard daemon/afmctl/*.cpp))
 AFMCTL_OBJS := $(AFMCTL_SRCS:%.cpp=$(BUILD)/obj/%.o)
 AFMCTL_BIN := $(BUILD)/bin/afmctl
-$(AFMCTL_OBJS): CXXFLAGS_ALL += $(LCMTYPES_CFLAGS)
+$(AFMCTL_OBJS): CXXFLAGS_ALL += $(LCMTYPES_CFLAGS) -Idaemon
 $(AFMCTL_OBJS): | $(LCMTYPES_HDRS)
-$(AFMCTL_BIN): $(AFMCTL_OBJS) $(LIB_A)
+$(AFMCTL_BIN): $(AFMCTL_OBJS) $(LIB_A) $(LCMTYPES_LIB)
 	@mkdir -p $(dir $@)
-	$(CXX) $(LDFLAGS_ALL) -o $@ $(AFMCTL_OBJS) $(LIB_A) $(LCM_LIBS) $(LIBS_ALL)
+	$(CXX) $(LDFLAGS_ALL) -o $@ $(AFMCTL_OBJS) $(LIB_A) $(LCMTYPES_LIBS) $(LIBS_ALL)
 all: $(AFMCTL_BIN)
 
 # --- the grids for ROS 2 (dds.cpp, daemon/ros2/README.md) -------------------

@@ -10,11 +10,15 @@ namespace afmctl {
 Client::Client(const std::string &url, const std::string &prefix) : lcm_(url), prefix_(prefix) {
     if (!lcm_.good())
         throw std::runtime_error("LCM: cannot open '" + (url.empty() ? std::string("the default provider") : url) + "'");
-    lcm_.subscribe(prefix + "STATUS", &Client::on_status, this);
-    lcm_.subscribe(prefix + "GRID_.*", &Client::on_grid, this);
-    lcm_.subscribe(prefix + "SKELETONS", &Client::on_skeletons, this);
-    lcm_.subscribe(prefix + "PLAN_REPLY", &Client::on_plan, this);
-    lcm_.subscribe(prefix + "SEARCH_REPLY", &Client::on_search, this);
+    subs_ = std::make_unique<afmd::Subscriptions>(lcm_.getUnderlyingLCM());
+    subs_->add<afm::status_t>(prefix + "STATUS", [this](const afm::status_t &m) { status = m; });
+    subs_->add<afm::affordance_grid_t>(prefix + "GRID_.*",
+                                       [this](const afm::affordance_grid_t &m) { grids[m.affordance] = m; });
+    subs_->add<afm::skeleton_map_t>(prefix + "SKELETONS", [this](const afm::skeleton_map_t &m) { skeletons = m; });
+    subs_->add<afm::plan_reply_t>(prefix + "PLAN_REPLY",
+                                  [this](const afm::plan_reply_t &m) { plan_replies[m.request_id] = m; });
+    subs_->add<afm::search_reply_t>(prefix + "SEARCH_REPLY",
+                                    [this](const afm::search_reply_t &m) { search_replies[m.request_id] = m; });
 }
 
 int64_t new_request_id() {

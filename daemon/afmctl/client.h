@@ -3,6 +3,8 @@
 #ifndef AFMCTL_CLIENT_H
 #define AFMCTL_CLIENT_H
 
+#include "lcm_subscribe.h"
+
 #include <lcm/lcm-cpp.hpp>
 #include <lcmtypes/afm.hpp>
 
@@ -41,20 +43,9 @@ class Client {
     std::map<int64_t, afm::search_reply_t> search_replies;
 
   private:
-    void on_status(const lcm::ReceiveBuffer *, const std::string &, const afm::status_t *m) { status = *m; }
-    void on_grid(const lcm::ReceiveBuffer *, const std::string &, const afm::affordance_grid_t *m) {
-        grids[m->affordance] = *m;
-    }
-    void on_skeletons(const lcm::ReceiveBuffer *, const std::string &, const afm::skeleton_map_t *m) { skeletons = *m; }
-    void on_plan(const lcm::ReceiveBuffer *, const std::string &, const afm::plan_reply_t *m) {
-        plan_replies[m->request_id] = *m;
-    }
-    void on_search(const lcm::ReceiveBuffer *, const std::string &, const afm::search_reply_t *m) {
-        search_replies[m->request_id] = *m;
-    }
-
     lcm::LCM lcm_;
     std::string prefix_;
+    std::unique_ptr<afmd::Subscriptions> subs_;
 };
 
 // A request id no other afmctl is likely to use at the same moment.

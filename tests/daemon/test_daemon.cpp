@@ -3,6 +3,7 @@
 // what it publishes. Every request gets exactly one reply, bad input is
 // counted and refused without a crash, and a restart restores the map.
 #include "daemon.h"
+#include "lcm_subscribe.h"
 
 #include "afm/afm.h"
 
@@ -79,14 +80,17 @@ class Harness {
         c.model = kModel;
         c.quiet = true;
         daemon_ = std::make_unique<afmd::Daemon>(c);
-        lcm::LCM &b = daemon_->bus();
-        b.subscribe("AFM_PLAN_REPLY", &Harness::on_plan, this);
-        b.subscribe("AFM_SEARCH_REPLY", &Harness::on_search, this);
-        b.subscribe("AFM_STATUS", &Harness::on_status, this);
-        b.subscribe("AFM_GRID_.*", &Harness::on_grid, this);
+        subs_ = std::make_unique<afmd::Subscriptions>(daemon_->bus().getUnderlyingLCM());
+        subs_->add<afm::plan_reply_t>("AFM_PLAN_REPLY", [this](const afm::plan_reply_t &m) { on_plan(m); });
+        subs_->add<afm::search_reply_t>("AFM_SEARCH_REPLY", [this](const afm::search_reply_t &m) { on_search(m); });
+        subs_->add<afm::status_t>("AFM_STATUS", [this](const afm::status_t &m) { on_status(m); });
+        subs_->add<afm::affordance_grid_t>("AFM_GRID_.*", [this](const afm::affordance_grid_t &m) { on_grid(m); });
         thread_ = std::thread([this] { daemon_->run(); });
     }
-    ~Harness() { stop(); }
+    ~Harness() {
+        stop();
+        subs_.reset(); // before the daemon's lcm_t goes
+    }
     void stop() {
         if (thread_.joinable()) {
             afmd::Daemon::stop();
@@ -121,25 +125,26 @@ class Harness {
     std::map<std::string, afm::affordance_grid_t> grids;
 
   private:
-    void on_plan(const lcm::ReceiveBuffer *, const std::string &, const afm::plan_reply_t *m) {
+    void on_plan(const afm::plan_reply_t &m) {
         std::lock_guard<std::mutex> l(mu);
-        plans[m->request_id].push_back(*m);
+        plans[m.request_id].push_back(m);
     }
-    void on_search(const lcm::ReceiveBuffer *, const std::string &, const afm::search_reply_t *m) {
+    void on_search(const afm::search_reply_t &m) {
         std::lock_guard<std::mutex> l(mu);
-        searches[m->request_id].push_back(*m);
+        searches[m.request_id].push_back(m);
     }
-    void on_status(const lcm::ReceiveBuffer *, const std::string &, const afm::status_t *m) {
+    void on_status(const afm::status_t &m) {
         std::lock_guard<std::mutex> l(mu);
-        status = *m;
+        status = m;
         have_status = true;
     }
-    void on_grid(const lcm::ReceiveBuffer *, const std::string &, const afm::affordance_grid_t *m) {
+    void on_grid(const afm::affordance_grid_t &m) {
         std::lock_guard<std::mutex> l(mu);
-        grids[m->affordance] = *m;
+        grids[m.affordance] = m;
     }
 
     std::unique_ptr<afmd::Daemon> daemon_;
+    std::unique_ptr<afmd::Subscriptions> subs_;
     std::thread thread_;
 };
 
