@@ -13,6 +13,7 @@
 #include "afm/labels.h"
 #include "afm/map.h"
 #include "afm/scene.h"
+#include "afm/search.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -85,6 +86,44 @@ enum {
  * AFM_EINVAL, AFM_EMISMATCH, AFM_ERANGE or AFM_EIO. */
 AFM_API int afm_render_map_png(const afm_scene_t *scene, const afm_map_t *map, int affordance, int view,
                                const afm_render_params_t *params, const char *path);
+
+/* ---- plan views with overlays (afm-plan, afm-search; lib/src/render/plan_view.cpp) */
+
+/* A polyline: 2·n doubles x0, y0, x1, … (map frame, metres), its colour,
+ * width in pixels (0: 2) and legend entry (NULL: none). */
+typedef struct {
+    const double *xy;
+    size_t n;
+    unsigned char rgb[3];
+    int width;
+    const char *label;
+} afm_render_line_t;
+
+/* What afm_render_plan_png draws over the height view in greys, bottom up.
+ * Zero-initialise it and set what is wanted; every member may stay 0/NULL. */
+typedef struct {
+    const char *title;
+    const afm_grid_t *blocked;  /* an obstacle grid (afm/plan.h): blocked cells darker */
+    const char *blocked_label;  /* its legend entry */
+    const afm_grid_t *heat;     /* a heat map of any geometry: finite values > heat_lo */
+    double heat_lo, heat_hi;    /* coloured (inferno) over [heat_lo, heat_hi], lo < hi,
+                                   fading out over the lowest 15 % of the range */
+    const char *heat_label;     /* the colour bar's unit */
+    const afm_render_line_t *lines;
+    size_t n_lines;
+    const afm_map_skeleton_t *skeletons; /* circles and heading strokes, filled when P >= 0.5 */
+    size_t n_skeletons;
+    const char *skeleton_affordance;     /* their colour and legend entry */
+    const afm_viewpoint_t *viewpoints;   /* markers with heading arrows, numbered 1… in this order */
+    size_t n_viewpoints;
+    const double *start, *goal;          /* markers (2 doubles each), or NULL */
+} afm_render_overlay_t;
+
+/* Draws a plan view of the scene with the overlay and a legend beside it,
+ * and writes it as a PNG (atomically). Returns 0, AFM_EINVAL (bad argument,
+ * grid or overlay), AFM_ERANGE or AFM_EIO. */
+AFM_API int afm_render_plan_png(const afm_scene_t *scene, const afm_render_overlay_t *overlay,
+                                const afm_render_params_t *params, const char *path);
 
 #ifdef __cplusplus
 }
