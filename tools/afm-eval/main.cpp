@@ -1,7 +1,10 @@
 // afm-eval: k-fold cross-validation over rooms with the thesis's protocol
 // (§3.4.2: max over z; a predicted (x, y, θ) is a true positive when a
-// ground-truth skeleton stands at that x, y within ±π/6), for any of afm's
-// learners, printed in the shape of Tables 3.1 and 5.2 and written as CSV.
+// ground-truth skeleton stands at that x, y with an orientation within ±π/6),
+// for any of afm's learners, printed in the shape of Tables 3.1 and 5.2 and
+// written as CSV. Two more experiments of the thesis ride on the same folds:
+// the class-imbalance sweep of the baselines (Figs. 4.1–4.5, --sweep) and the
+// S-SVM's training curve (Fig. 5.1, --curve), both as CSV and as PNG plots.
 //
 // Folds: the rooms are dealt round-robin into k folds (sorted by path, so
 // kinds spread over the folds). For each fold, the other rooms train; one of
@@ -10,23 +13,32 @@
 //
 // Uses the library's internal C++ learning interface, like afm-train.
 #include "afm/afm.h"
+#include "common/internal.h"
+#include "eval.h"
 #include "learn/classifier.h"
 #include "learn/liblinear_learners.h"
 #include "learn/naive_bayes.h"
 #include "learn/ssvm.h"
 
 #include <getopt.h>
+#include <sys/stat.h>
 
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <map>
 #include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
 
 using namespace afm::learn;
+using afm_eval::CurveRow;
+using afm_eval::SweepPoint;
 
 namespace {
 
@@ -40,13 +52,43 @@ const char kUsage[] =
     "\n"
     "options:\n"
     "  -k, --folds K            folds (default 4)\n"
+    "      --fold F             run only fold F (0-based; repeatable; default all)\n"
     "  -a, --affordance NAME    evaluate this affordance (repeatable; default all three)\n"
-    "  -l, --learner LIST       comma-separated learners (default ssvm,logreg-f1);\n"
-    "                           known: ssvm, logreg-f1, svm-undersample, svm-cost,\n"
-    "                           svm-focused, zsvm, nb-gauss, nb-kde\n"
+    "  -l, --learner LIST       comma-separated learners (default ssvm,logreg-f1;\n"
+    "                           with --sweep svm-undersample,svm-focused,zsvm,\n"
+    "                           svm-cost,logreg-f1); known: ssvm, logreg-f1,\n"
+    "                           svm-undersample, svm-cost, svm-focused, zsvm,\n"
+    "                           nb-gauss, nb-kde\n"
+    "  -c, --c LIST             C values, comma-separated: the ssvm tries each and\n"
+    "                           keeps the best on the validation rooms (default 1);\n"
+    "                           the liblinear learners search this grid instead\n"
+    "                           of 2^-5, 2^-3 .. 2^15\n"
     "      --iterations N       ssvm cutting-plane iterations (default 40)\n"
+    "      --ssvm-init NAME     ssvm: warm start, regularised towards the model of\n"
+    "                           learner NAME (logreg-f1) trained on the same rooms\n"
+    "                           with its default C grid, its threshold folded into\n"
+    "                           the bias\n"
+    "      --ssvm-threshold T   ssvm: 'zero' (default, the S-SVM's own rule) or\n"
+    "                           'tune' (the F1-best threshold on the validation rooms)\n"
     "      --valid-every K      hold out every K-th training room for validation (default 4)\n"
-    "      --csv FILE           also write the per-fold results as CSV\n"
+    "      --csv FILE           the per-fold results as CSV (with --sweep: the\n"
+    "                           sweep's rows)\n"
+    "      --sweep K            the class-imbalance sweep (thesis Figs. 4.1-4.5)\n"
+    "                           instead of the table: each learner trains at 2^0,\n"
+    "                           2^1 .. 2^K negatives per positive and at the\n"
+    "                           training rooms' own ratio, and is tested on the\n"
+    "                           fold's rooms (ssvm is not swept)\n"
+    "      --sweep-cap N        most negative rows a swept learner holds; beyond,\n"
+    "                           rows are weighted (liblinear learners) or capped\n"
+    "                           (naive Bayes) (default 50000)\n"
+    "      --curve              record the S-SVM's training curve (thesis Fig. 5.1):\n"
+    "                           per cutting-plane iteration the objective, slack,\n"
+    "                           and F1 on the training, validation and test rooms\n"
+    "      --curve-csv FILE     write the curve's rows as CSV (implies --curve)\n"
+    "      --plots DIR          draw PNG plots into DIR: sweep-AFFORDANCE.png,\n"
+    "                           curve-AFFORDANCE.png (the first fold run), and\n"
+    "                           write sweep.csv / curve.csv there unless --csv /\n"
+    "                           --curve-csv name other files\n"
     "      --threads N          threads for scoring rooms (default 0 = all cores)\n"
     "  -q, --quiet              no progress on stderr\n"
     "  -h, --help               show this help\n"
@@ -73,6 +115,28 @@ std::vector<std::string> split(const std::string &s) {
     return out;
 }
 
+std::vector<double> parse_cs(const char *s) {
+    std::vector<double> out;
+    for (const std::string &item : split(s)) {
+        char *end = nullptr;
+        const double v = std::strtod(item.c_str(), &end);
+        if (end == item.c_str() || *end || !(v > 0) || !std::isfinite(v))
+            usage_error("--c needs positive numbers, got '" + item + "'");
+        out.push_back(v);
+    }
+    if (out.empty())
+        usage_error("--c needs at least one value");
+    return out;
+}
+
+int parse_int(const char *s, const char *opt) {
+    char *end = nullptr;
+    const long v = std::strtol(s, &end, 10);
+    if (end == s || *end || v < -1000000000L || v > 1000000000L)
+        usage_error(std::string(opt) + " needs an integer, got '" + s + "'");
+    return static_cast<int>(v);
+}
+
 struct Room {
     std::string dir;
     afm_scene_t *scene = nullptr;
@@ -91,26 +155,12 @@ struct Options {
     int iterations = 40;
     int threads = 0;
     bool quiet = false;
+    std::vector<double> cs;    // -c
+    std::string ssvm_init;     // --ssvm-init
+    bool ssvm_tune = false;    // --ssvm-threshold tune
+    bool curve = false;
+    size_t sweep_cap = 50000;
 };
-
-std::unique_ptr<Classifier> train(const std::string &learner, const Dataset &tr, const Dataset &va, const Options &o) {
-    if (learner == "ssvm") {
-        SsvmParams p;
-        p.max_iterations = o.iterations;
-        p.nthreads = o.threads;
-        SsvmResult r = train_ssvm(tr, va, p);
-        return std::make_unique<LinearClassifier>("ssvm", r.history[r.best].model);
-    }
-    if (learner == "nb-gauss" || learner == "nb-kde") {
-        NaiveBayesParams p;
-        p.nthreads = 1;
-        p.tune = va.size() ? &va : nullptr;
-        return learner == "nb-gauss" ? fit_nb_gauss(tr, p) : fit_nb_kde(tr, p);
-    }
-    LinearLearnerParams p;
-    p.nthreads = o.threads;
-    return train_linear_learner(learner, tr, va, p);
-}
 
 Counts test(const Classifier &c, const Dataset &d, int threads) {
     Counts total;
@@ -125,34 +175,240 @@ Counts test(const Classifier &c, const Dataset &d, int threads) {
     return total;
 }
 
+void say(const Options &o, const std::string &msg) {
+    if (!o.quiet)
+        std::fprintf(stderr, "afm-eval: %s\n", msg.c_str());
+}
+
+// What one training gave: the classifier and, for the S-SVM with --curve,
+// every iteration of the C that was kept.
+struct Trained {
+    std::unique_ptr<Classifier> classifier;
+    double c = 0;
+    std::vector<CurveRow> curve;
+    std::string note; // one line for the progress output
+};
+
+std::unique_ptr<Classifier> train_baseline(const std::string &learner, const Dataset &tr, const Dataset &va,
+                                           const Options &o, double imbalance, LinearLearnerReport *rep) {
+    if (learner == "nb-gauss" || learner == "nb-kde") {
+        NaiveBayesParams p;
+        p.nthreads = 1;
+        p.tune = va.size() ? &va : nullptr;
+        if (imbalance > 0) {
+            const double want = std::ceil(imbalance * static_cast<double>(tr.positives()));
+            p.max_negatives = static_cast<size_t>(std::min(want, static_cast<double>(o.sweep_cap)));
+            if (rep) {
+                rep->rows = tr.positives() + p.max_negatives;
+                rep->positives = tr.positives();
+                rep->imbalance = static_cast<double>(p.max_negatives) / static_cast<double>(tr.positives());
+            }
+        }
+        return learner == "nb-gauss" ? fit_nb_gauss(tr, p) : fit_nb_kde(tr, p);
+    }
+    LinearLearnerParams p;
+    p.nthreads = o.threads;
+    if (!o.cs.empty())
+        p.c_grid = o.cs;
+    if (imbalance > 0) {
+        p.imbalance = imbalance;
+        p.max_negatives = o.sweep_cap;
+    }
+    return train_linear_learner(learner, tr, va, p, rep);
+}
+
+Trained train(const std::string &learner, const Dataset &tr, const Dataset &va, const Dataset &te, int fold,
+              const Options &o) {
+    Trained out;
+    if (learner != "ssvm") {
+        LinearLearnerReport rep;
+        out.classifier = train_baseline(learner, tr, va, o, 0, &rep);
+        out.c = rep.c;
+        return out;
+    }
+    // The S-SVM: each C, the iteration with the best validation F1 (§5.3).
+    std::unique_ptr<Classifier> init;
+    LinearModel w0;
+    if (!o.ssvm_init.empty()) {
+        Options oi = o; // the start learner searches its own default grid
+        oi.cs.clear();
+        init = train_baseline(o.ssvm_init, tr, va, oi, 0, nullptr);
+        if (!init || !init->linear(&w0))
+            die("--ssvm-init " + o.ssvm_init + ": not a linear learner");
+        w0.b -= init->threshold; // decision at 0
+        out.note = afm::format("warm start from %s; ", o.ssvm_init.c_str());
+    }
+    const std::vector<double> cs = o.cs.empty() ? std::vector<double>{1.0} : o.cs;
+    double best_f1 = -1;
+    for (double c : cs) {
+        SsvmParams p;
+        p.c = c;
+        p.max_iterations = o.iterations;
+        p.nthreads = o.threads;
+        if (init)
+            p.init = &w0;
+        std::vector<double> test_f1;
+        SsvmResult r = train_ssvm(tr, va, p, [&](const SsvmIteration &it) {
+            if (o.curve)
+                test_f1.push_back(evaluate_linear(te, it.model, 0.0f, p.tolerance, o.threads).f1());
+            if (!o.quiet)
+                std::fprintf(stderr,
+                             "  C %-6g it %3d  objective %.5g  slack %.4f  |w-w0| %.4g  violation %9.4f  F1 train %.3f  "
+                             "valid %.3f%s  %6.1f s\n",
+                             c, it.iteration, it.objective, it.slack, it.norm, it.violation, it.train.f1(),
+                             it.valid.f1(), o.curve ? afm::format("  test %.3f", test_f1.back()).c_str() : "",
+                             it.seconds);
+        });
+        const SsvmIteration &b = r.history[r.best];
+        const double f1 = va.size() ? b.valid.f1() : b.train.f1();
+        out.note += afm::format("C %g: iteration %d of %zu, validation F1 %.3f, slack %.4f; ", c, b.iteration,
+                                r.history.size(), f1, b.slack);
+        if (f1 > best_f1) {
+            best_f1 = f1;
+            out.c = c;
+            out.classifier = std::make_unique<LinearClassifier>("ssvm", b.model);
+            out.curve.clear();
+            if (o.curve)
+                for (size_t i = 0; i < r.history.size(); ++i) {
+                    const SsvmIteration &it = r.history[i];
+                    CurveRow row;
+                    row.fold = fold;
+                    row.c = c;
+                    row.iteration = it.iteration;
+                    row.objective = it.objective;
+                    row.slack = it.slack;
+                    row.violation = it.violation;
+                    row.loss = it.loss;
+                    row.norm = it.norm;
+                    row.train_f1 = it.train.f1();
+                    row.valid_f1 = it.valid.f1();
+                    row.test_f1 = test_f1[i];
+                    row.seconds = it.seconds;
+                    row.selected = i == r.best;
+                    out.curve.push_back(row);
+                }
+        }
+    }
+    if (o.ssvm_tune && va.size()) {
+        double f1 = 0;
+        const Counts at0 = test(*out.classifier, te, o.threads);
+        out.classifier->threshold = tune_threshold(*out.classifier, va, M_PI / 6, &f1, o.threads);
+        out.note += afm::format("threshold %.4g (validation F1 %.3f; test F1 at 0: %.3f); ", out.classifier->threshold,
+                                f1, at0.f1());
+    }
+    return out;
+}
+
+std::string file_safe(std::string s) {
+    for (char &ch : s)
+        if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '_'))
+            ch = '_';
+    return s;
+}
+
+FILE *open_csv(const std::string &path, const char *header) {
+    FILE *f = std::fopen(path.c_str(), "w");
+    if (!f)
+        die("cannot write " + path);
+    std::fprintf(f, "%s\n", header);
+    return f;
+}
+
+// One fold's training, validation and test sets.
+struct Split {
+    Dataset tr, va, te;
+    explicit Split(const afm_skeleton_t &sk) : tr(sk, nullptr, nullptr), va(sk, nullptr, nullptr), te(sk, nullptr, nullptr) {}
+};
+
+void fill_split(Split &s, const std::vector<Room> &rooms, int folds, int f, int valid_every) {
+    int seen = 0;
+    try {
+        for (size_t i = 0; i < rooms.size(); ++i) {
+            if (static_cast<int>(i % folds) == f)
+                s.te.add(rooms[i].scene, rooms[i].labels, rooms[i].dir);
+            else
+                (++seen % valid_every == 0 ? s.va : s.tr).add(rooms[i].scene, rooms[i].labels, rooms[i].dir);
+        }
+    } catch (const std::exception &e) {
+        die(e.what());
+    }
+}
+
+double secs_since(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
 } // namespace
 
 int main(int argc, char **argv) {
-    int folds = 4, valid_every = 4;
-    std::vector<std::string> affordances, learners = {"ssvm", "logreg-f1"};
-    const char *csv_path = nullptr;
+    int folds = 4, valid_every = 4, sweep = -1;
+    std::vector<int> only_folds;
+    std::vector<std::string> affordances, learners;
+    std::string csv_path, curve_csv_path, plots_dir;
+    bool learners_given = false;
     Options o;
-    enum { kIterations = 256, kValidEvery, kCsv, kThreads };
+    enum {
+        kIterations = 256,
+        kValidEvery,
+        kCsv,
+        kThreads,
+        kFold,
+        kSweep,
+        kSweepCap,
+        kCurve,
+        kCurveCsv,
+        kPlots,
+        kSsvmInit,
+        kSsvmThreshold
+    };
     static const option opts[] = {{"folds", required_argument, nullptr, 'k'},
+                                  {"fold", required_argument, nullptr, kFold},
                                   {"affordance", required_argument, nullptr, 'a'},
                                   {"learner", required_argument, nullptr, 'l'},
+                                  {"c", required_argument, nullptr, 'c'},
                                   {"iterations", required_argument, nullptr, kIterations},
+                                  {"ssvm-init", required_argument, nullptr, kSsvmInit},
+                                  {"ssvm-threshold", required_argument, nullptr, kSsvmThreshold},
                                   {"valid-every", required_argument, nullptr, kValidEvery},
                                   {"csv", required_argument, nullptr, kCsv},
+                                  {"sweep", required_argument, nullptr, kSweep},
+                                  {"sweep-cap", required_argument, nullptr, kSweepCap},
+                                  {"curve", no_argument, nullptr, kCurve},
+                                  {"curve-csv", required_argument, nullptr, kCurveCsv},
+                                  {"plots", required_argument, nullptr, kPlots},
                                   {"threads", required_argument, nullptr, kThreads},
                                   {"quiet", no_argument, nullptr, 'q'},
                                   {"help", no_argument, nullptr, 'h'},
                                   {nullptr, 0, nullptr, 0}};
     int ch;
-    while ((ch = getopt_long(argc, argv, "k:a:l:qh", opts, nullptr)) != -1) {
+    while ((ch = getopt_long(argc, argv, "k:a:l:c:qh", opts, nullptr)) != -1) {
         switch (ch) {
-        case 'k': folds = std::atoi(optarg); break;
+        case 'k': folds = parse_int(optarg, "--folds"); break;
+        case kFold: only_folds.push_back(parse_int(optarg, "--fold")); break;
         case 'a': affordances.push_back(optarg); break;
-        case 'l': learners = split(optarg); break;
-        case kIterations: o.iterations = std::atoi(optarg); break;
-        case kValidEvery: valid_every = std::atoi(optarg); break;
+        case 'l':
+            learners = split(optarg);
+            learners_given = true;
+            break;
+        case 'c': o.cs = parse_cs(optarg); break;
+        case kIterations: o.iterations = parse_int(optarg, "--iterations"); break;
+        case kSsvmInit: o.ssvm_init = optarg; break;
+        case kSsvmThreshold:
+            if (std::string(optarg) != "zero" && std::string(optarg) != "tune")
+                usage_error("--ssvm-threshold is 'zero' or 'tune'");
+            o.ssvm_tune = std::string(optarg) == "tune";
+            break;
+        case kValidEvery: valid_every = parse_int(optarg, "--valid-every"); break;
         case kCsv: csv_path = optarg; break;
-        case kThreads: o.threads = std::atoi(optarg); break;
+        case kSweep: sweep = parse_int(optarg, "--sweep"); break;
+        case kSweepCap: o.sweep_cap = static_cast<size_t>(std::max(1, parse_int(optarg, "--sweep-cap"))); break;
+        case kCurve: o.curve = true; break;
+        case kCurveCsv:
+            curve_csv_path = optarg;
+            o.curve = true;
+            break;
+        case kPlots: plots_dir = optarg; break;
+        case kThreads: o.threads = parse_int(optarg, "--threads"); break;
         case 'q': o.quiet = true; break;
         case 'h': std::fputs(kUsage, stdout); return 0;
         default: std::fputs("Try 'afm-eval --help'.\n", stderr); return 2;
@@ -163,14 +419,43 @@ int main(int argc, char **argv) {
         usage_error("need at least 2 folds and one room per fold");
     if (valid_every < 2 || o.iterations < 1)
         usage_error("--valid-every must be at least 2 and --iterations at least 1");
+    if (sweep > 30 || (sweep < 0 && sweep != -1))
+        usage_error("--sweep K needs 0 <= K <= 30");
+    for (int f : only_folds)
+        if (f < 0 || f >= folds)
+            usage_error("--fold F needs 0 <= F < folds");
+    if (only_folds.empty())
+        for (int f = 0; f < folds; ++f)
+            only_folds.push_back(f);
+    std::sort(only_folds.begin(), only_folds.end());
+    only_folds.erase(std::unique(only_folds.begin(), only_folds.end()), only_folds.end());
+    if (!learners_given)
+        learners = sweep >= 0 ? std::vector<std::string>{"svm-undersample", "svm-focused", "zsvm", "svm-cost", "logreg-f1"}
+                              : std::vector<std::string>{"ssvm", "logreg-f1"};
     const std::vector<std::string> known = {"ssvm",        "logreg-f1", "svm-undersample", "svm-cost",
                                             "svm-focused", "zsvm",      "nb-gauss",        "nb-kde"};
-    for (const std::string &l : learners) {
-        bool ok = false;
-        for (const std::string &k : known)
-            ok = ok || l == k;
-        if (!ok)
+    for (const std::string &l : learners)
+        if (std::find(known.begin(), known.end(), l) == known.end())
             usage_error("unknown learner '" + l + "'");
+    if (!o.ssvm_init.empty() && (o.ssvm_init == "ssvm" || std::find(known.begin(), known.end(), o.ssvm_init) == known.end() ||
+                                 o.ssvm_init.rfind("nb-", 0) == 0))
+        usage_error("--ssvm-init needs a linear baseline (logreg-f1, svm-undersample, svm-cost, svm-focused, zsvm)");
+    if (sweep >= 0) {
+        learners.erase(std::remove(learners.begin(), learners.end(), "ssvm"), learners.end());
+        if (learners.empty())
+            usage_error("--sweep needs a learner other than ssvm");
+        if (o.curve)
+            usage_error("--sweep and --curve do not go together (the sweep trains no S-SVM)");
+    }
+    if (o.curve && std::find(learners.begin(), learners.end(), "ssvm") == learners.end())
+        usage_error("--curve needs the ssvm learner");
+    if (!plots_dir.empty()) {
+        if (mkdir(plots_dir.c_str(), 0777) != 0 && errno != EEXIST)
+            die("cannot create " + plots_dir);
+        if (sweep >= 0 && csv_path.empty())
+            csv_path = plots_dir + "/sweep.csv";
+        if (o.curve && curve_csv_path.empty())
+            curve_csv_path = plots_dir + "/curve.csv";
     }
     if (affordances.empty())
         for (int i = 0; i < afm_skeleton_builtin_count(); ++i) {
@@ -178,83 +463,201 @@ int main(int argc, char **argv) {
             afm_skeleton_builtin(i, &sk);
             affordances.push_back(sk.name);
         }
-    std::vector<Room> rooms;
-    for (int i = optind; i < argc; ++i) {
-        if (!o.quiet)
-            std::fprintf(stderr, "afm-eval: loading %s\n", argv[i]);
-        rooms.push_back(load_room(argv[i]));
-    }
-    FILE *csv = nullptr;
-    if (csv_path) {
-        csv = std::fopen(csv_path, "w");
-        if (!csv)
-            die(std::string("cannot write ") + csv_path);
-        std::fprintf(csv, "affordance,learner,fold,test_rooms,predicted,tp,truth,found,precision,recall,f1,accuracy,seconds\n");
-    }
-
-    std::printf("%d-fold cross-validation over %d rooms (thesis protocol, ±30°)\n", folds, n_rooms);
-    std::printf("%-18s %-16s %9s %9s %9s %9s %14s\n", "affordance", "learner", "precision", "recall", "F1", "accuracy",
-                "F1 per fold");
     for (const std::string &name : affordances) {
         afm_skeleton_t sk;
         if (afm_skeleton_builtin_by_name(name.c_str(), &sk) != AFM_OK)
-            die("unknown affordance '" + name + "'");
-        for (const std::string &learner : learners) {
-            Counts pooled;
-            std::vector<double> per_fold;
-            for (int f = 0; f < folds; ++f) {
-                const auto t0 = std::chrono::steady_clock::now();
-                Dataset tr(sk, nullptr, nullptr), va(sk, nullptr, nullptr), te(sk, nullptr, nullptr);
-                int seen = 0;
-                try {
-                    for (int i = 0; i < n_rooms; ++i) {
-                        if (i % folds == f)
-                            te.add(rooms[i].scene, rooms[i].labels, rooms[i].dir);
-                        else
-                            (++seen % valid_every == 0 ? va : tr).add(rooms[i].scene, rooms[i].labels, rooms[i].dir);
+            usage_error("unknown affordance '" + name + "'");
+    }
+    const auto t_start = std::chrono::steady_clock::now();
+    std::vector<Room> rooms;
+    for (int i = optind; i < argc; ++i) {
+        say(o, afm::format("loading %s (%d of %d)", argv[i], i - optind + 1, n_rooms));
+        rooms.push_back(load_room(argv[i]));
+    }
+    FILE *csv = nullptr, *curve_csv = nullptr;
+    if (!csv_path.empty())
+        csv = open_csv(csv_path, sweep >= 0 ? "affordance,learner,fold,log2_ratio,full,negatives_per_positive,rows,"
+                                              "negative_weight,c,predicted,tp,truth,found,precision,recall,f1,"
+                                              "accuracy,seconds"
+                                            : "affordance,learner,fold,test_rooms,predicted,tp,truth,found,precision,"
+                                              "recall,f1,accuracy,seconds");
+    if (!curve_csv_path.empty())
+        curve_csv = open_csv(curve_csv_path, "affordance,fold,c,iteration,objective,slack,violation,loss,norm,"
+                                             "train_f1,valid_f1,test_f1,seconds,selected");
+    auto ull = [](uint64_t v) { return static_cast<unsigned long long>(v); };
+
+    std::string fold_note;
+    if (static_cast<int>(only_folds.size()) < folds) {
+        fold_note = " (folds";
+        for (int f : only_folds)
+            fold_note += afm::format(" %d", f);
+        fold_note += " only)";
+    }
+    if (sweep >= 0) {
+        // --- the imbalance sweep ---
+        std::printf("Imbalance sweep, %d-fold split over %d rooms%s: F1 on the test rooms (thesis protocol, ±30°)\n",
+                    folds, n_rooms, fold_note.c_str());
+        std::printf("%-18s %-16s %10s %6s %9s %9s %9s\n", "affordance", "learner", "log2(n/p)", "folds", "precision",
+                    "recall", "F1");
+        for (const std::string &name : affordances) {
+            afm_skeleton_t sk;
+            afm_skeleton_builtin_by_name(name.c_str(), &sk);
+            // (learner, r) → pooled point; r = sweep + 1 is the full ratio.
+            std::map<std::pair<std::string, int>, SweepPoint> pooled;
+            for (int f : only_folds) {
+                Split sp(sk);
+                fill_split(sp, rooms, folds, f, valid_every);
+                if (sp.tr.positives() == 0) {
+                    say(o, afm::format("%s fold %d: no positive training pose; skipped", name.c_str(), f));
+                    continue;
+                }
+                const double full =
+                    static_cast<double>(sp.tr.poses() - sp.tr.positives()) / static_cast<double>(sp.tr.positives());
+                for (const std::string &learner : learners)
+                    for (int r = 0; r <= sweep + 1; ++r) {
+                        const bool is_full = r == sweep + 1;
+                        const double ratio = is_full ? full : std::ldexp(1.0, r);
+                        if (!is_full && ratio >= full)
+                            continue; // the full point covers it
+                        const auto t0 = std::chrono::steady_clock::now();
+                        LinearLearnerReport rep;
+                        std::unique_ptr<Classifier> c;
+                        try {
+                            c = train_baseline(learner, sp.tr, sp.va, o, ratio, &rep);
+                        } catch (const std::exception &e) {
+                            die(name + " " + learner + ": " + e.what());
+                        }
+                        if (!c)
+                            die(name + " " + learner + ": training failed");
+                        const Counts k = test(*c, sp.te, o.threads);
+                        const double secs = secs_since(t0);
+                        say(o, afm::format("%s %s fold %d %s (%.0f negatives per positive, %zu rows, weight %.3g): P "
+                                           "%.3f R %.3f F1 %.3f (%.0f s)",
+                                           name.c_str(), learner.c_str(), f,
+                                           is_full ? "full" : afm::format("2^%d", r).c_str(), ratio, rep.rows,
+                                           rep.negative_weight, k.precision(), k.recall(), k.f1(), secs));
+                        SweepPoint &pt = pooled[{learner, r}];
+                        pt.learner = learner;
+                        pt.full = is_full;
+                        pt.log2_ratio += std::log2(ratio);
+                        pt.folds += 1;
+                        pt.counts += k;
+                        if (csv) {
+                            std::fprintf(csv, "%s,%s,%d,%.4f,%d,%.3f,%zu,%.4f,%g,%llu,%llu,%llu,%llu,%.4f,%.4f,%.4f,%.6f,%.1f\n",
+                                         name.c_str(), learner.c_str(), f, std::log2(ratio), is_full ? 1 : 0, ratio,
+                                         rep.rows, rep.negative_weight, rep.c, ull(k.predicted), ull(k.tp),
+                                         ull(k.truth), ull(k.found), k.precision(), k.recall(), k.f1(), k.accuracy(),
+                                         secs);
+                            std::fflush(csv);
+                        }
                     }
+            }
+            std::vector<SweepPoint> points;
+            for (const std::string &learner : learners)
+                for (int r = 0; r <= sweep + 1; ++r) {
+                    auto it = pooled.find({learner, r});
+                    if (it == pooled.end())
+                        continue;
+                    SweepPoint p = it->second;
+                    p.log2_ratio /= p.folds;
+                    const Counts &k = p.counts;
+                    std::printf("%-18s %-16s %10.2f %6d %9.3f %9.3f %9.3f%s\n", name.c_str(), learner.c_str(),
+                                p.log2_ratio, p.folds, k.precision(), k.recall(), k.f1(), p.full ? "  (full)" : "");
+                    if (csv)
+                        std::fprintf(csv, "%s,%s,all,%.4f,%d,%.3f,,,,%llu,%llu,%llu,%llu,%.4f,%.4f,%.4f,%.6f,\n",
+                                     name.c_str(), learner.c_str(), p.log2_ratio, p.full ? 1 : 0,
+                                     std::exp2(p.log2_ratio), ull(k.predicted), ull(k.tp), ull(k.truth),
+                                     ull(k.found), k.precision(), k.recall(), k.f1(), k.accuracy());
+                    points.push_back(p);
+                }
+            std::fflush(stdout);
+            if (!plots_dir.empty() && !points.empty()) {
+                const std::string png = plots_dir + "/sweep-" + file_safe(name) + ".png";
+                try {
+                    afm_eval::plot_sweep(name, points, png);
                 } catch (const std::exception &e) {
                     die(e.what());
                 }
-                if (tr.positives() == 0) {
-                    std::fprintf(stderr, "afm-eval: %s fold %d: no positive training pose; skipped\n", name.c_str(), f);
-                    continue;
-                }
-                std::unique_ptr<Classifier> c;
-                try {
-                    c = train(learner, tr, va, o);
-                } catch (const std::exception &e) {
-                    die(name + " " + learner + ": " + e.what());
-                }
-                if (!c)
-                    die(name + " " + learner + ": training failed");
-                const Counts r = test(*c, te, o.threads);
-                const double secs =
-                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-                pooled += r;
-                per_fold.push_back(r.f1());
-                if (!o.quiet)
-                    std::fprintf(stderr, "afm-eval: %s %s fold %d: P %.3f R %.3f F1 %.3f (%.0f s)\n", name.c_str(),
-                                 learner.c_str(), f, r.precision(), r.recall(), r.f1(), secs);
-                if (csv)
-                    std::fprintf(csv, "%s,%s,%d,%zu,%llu,%llu,%llu,%llu,%.4f,%.4f,%.4f,%.6f,%.1f\n", name.c_str(),
-                                 learner.c_str(), f, te.size(), static_cast<unsigned long long>(r.predicted),
-                                 static_cast<unsigned long long>(r.tp), static_cast<unsigned long long>(r.truth),
-                                 static_cast<unsigned long long>(r.found), r.precision(), r.recall(), r.f1(),
-                                 r.accuracy(), secs);
+                say(o, "wrote " + png);
             }
-            double mean = 0, sd = 0;
-            for (double v : per_fold)
-                mean += v / per_fold.size();
-            for (double v : per_fold)
-                sd += (v - mean) * (v - mean) / per_fold.size();
-            std::printf("%-18s %-16s %9.3f %9.3f %9.3f %9.4f %8.3f ± %.3f\n", name.c_str(), learner.c_str(),
-                        pooled.precision(), pooled.recall(), pooled.f1(), pooled.accuracy(), mean, std::sqrt(sd));
-            std::fflush(stdout);
+        }
+    } else {
+        // --- the k-fold table (and the S-SVM's curve) ---
+        std::printf("%d-fold cross-validation over %d rooms%s (thesis protocol, ±30°)\n", folds, n_rooms,
+                    fold_note.c_str());
+        std::printf("%-18s %-16s %9s %9s %9s %9s %14s\n", "affordance", "learner", "precision", "recall", "F1",
+                    "accuracy", "F1 per fold");
+        for (const std::string &name : affordances) {
+            afm_skeleton_t sk;
+            afm_skeleton_builtin_by_name(name.c_str(), &sk);
+            for (const std::string &learner : learners) {
+                Counts pooled;
+                std::vector<double> per_fold;
+                std::vector<CurveRow> first_curve;
+                for (int f : only_folds) {
+                    const auto t0 = std::chrono::steady_clock::now();
+                    Split sp(sk);
+                    fill_split(sp, rooms, folds, f, valid_every);
+                    if (sp.tr.positives() == 0) {
+                        say(o, afm::format("%s fold %d: no positive training pose; skipped", name.c_str(), f));
+                        continue;
+                    }
+                    Trained t;
+                    try {
+                        t = train(learner, sp.tr, sp.va, sp.te, f, o);
+                    } catch (const std::exception &e) {
+                        die(name + " " + learner + ": " + e.what());
+                    }
+                    if (!t.classifier)
+                        die(name + " " + learner + ": training failed");
+                    const Counts r = test(*t.classifier, sp.te, o.threads);
+                    const double secs = secs_since(t0);
+                    pooled += r;
+                    per_fold.push_back(r.f1());
+                    say(o, afm::format("%s %s fold %d: %sP %.3f R %.3f F1 %.3f (%.0f s)", name.c_str(),
+                                       learner.c_str(), f, t.note.c_str(), r.precision(), r.recall(), r.f1(), secs));
+                    if (csv) {
+                        std::fprintf(csv, "%s,%s,%d,%zu,%llu,%llu,%llu,%llu,%.4f,%.4f,%.4f,%.6f,%.1f\n", name.c_str(),
+                                     learner.c_str(), f, sp.te.size(), ull(r.predicted), ull(r.tp), ull(r.truth),
+                                     ull(r.found), r.precision(), r.recall(), r.f1(), r.accuracy(), secs);
+                        std::fflush(csv);
+                    }
+                    if (curve_csv) {
+                        for (const CurveRow &c : t.curve)
+                            std::fprintf(curve_csv, "%s,%d,%g,%d,%.8g,%.8g,%.8g,%.8g,%.8g,%.4f,%.4f,%.4f,%.2f,%d\n",
+                                         name.c_str(), c.fold, c.c, c.iteration, c.objective, c.slack, c.violation,
+                                         c.loss, c.norm, c.train_f1, c.valid_f1, c.test_f1, c.seconds,
+                                         c.selected ? 1 : 0);
+                        std::fflush(curve_csv);
+                    }
+                    if (first_curve.empty())
+                        first_curve = t.curve;
+                }
+                double mean = 0, sd = 0;
+                for (double v : per_fold)
+                    mean += v / per_fold.size();
+                for (double v : per_fold)
+                    sd += (v - mean) * (v - mean) / per_fold.size();
+                std::printf("%-18s %-16s %9.3f %9.3f %9.3f %9.4f %8.3f ± %.3f\n", name.c_str(), learner.c_str(),
+                            pooled.precision(), pooled.recall(), pooled.f1(), pooled.accuracy(), mean, std::sqrt(sd));
+                std::fflush(stdout);
+                if (!plots_dir.empty() && !first_curve.empty()) {
+                    const std::string png = plots_dir + "/curve-" + file_safe(name) + ".png";
+                    try {
+                        afm_eval::plot_curve(name, first_curve, png);
+                    } catch (const std::exception &e) {
+                        die(e.what());
+                    }
+                    say(o, "wrote " + png);
+                }
+            }
         }
     }
     if (csv)
         std::fclose(csv);
+    if (curve_csv)
+        std::fclose(curve_csv);
+    say(o, afm::format("done in %.0f s", secs_since(t_start)));
     for (Room &r : rooms) {
         afm_labels_destroy(r.labels);
         afm_scene_destroy(r.scene);

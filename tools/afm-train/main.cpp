@@ -9,13 +9,16 @@
 // (lib/src/learn/): the C API for learning is not designed yet, and a
 // training tool is the place to settle what it needs.
 #include "afm/afm.h"
+#include "common/internal.h"
 #include "learn/classifier.h"
 #include "learn/liblinear_learners.h"
 #include "learn/platt.h"
 #include "learn/ssvm.h"
+#include "learn/ssvm_cv.h"
 
 #include <getopt.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -39,7 +42,9 @@ const char kUsage[] =
     "expanded poses (afm-synth writes both; afm-label expands labels of a real\n"
     "scan). Every VALID-th room is held out for validation: the iteration and C\n"
     "with the best validation F1 (thesis protocol, §3.4.2) are kept, and the Platt\n"
-    "calibration is fitted there.\n"
+    "calibration is fitted there. With --cv K the S-SVM's C is instead chosen by\n"
+    "K-fold cross-validation over the training rooms, and the validation rooms\n"
+    "choose only the iteration.\n"
     "\n"
     "options:\n"
     "  -o, --out MODEL          the model file to write (required)\n"
@@ -49,6 +54,14 @@ const char kUsage[] =
     "  -c, --c LIST             C values to try, comma-separated (ssvm default 1;\n"
     "                           the others search 2^-5 .. 2^15 as in the thesis)\n"
     "      --iterations N       ssvm: cutting-plane iterations (default 40)\n"
+    "      --cv K               ssvm: choose C among --c by K-fold cross-validation\n"
+    "                           over the training rooms (pooled held-out F1 of each\n"
+    "                           fold's best iteration; prints every fold's slack)\n"
+    "      --ssvm-init NAME     ssvm: warm start, regularised towards the model of\n"
+    "                           learner NAME (logreg-f1) trained on the same rooms\n"
+    "                           with its default C grid, threshold folded into the bias\n"
+    "      --ssvm-threshold T   ssvm: 'zero' (default) or 'tune' (the F1-best\n"
+    "                           threshold on the validation rooms)\n"
     "      --valid-every K      hold out every K-th room (default 4)\n"
     "      --threads N          threads for scoring rooms (default 0 = all cores)\n"
     "  -q, --quiet              no progress on stderr\n"
@@ -109,33 +122,84 @@ struct Trained {
     double valid_f1 = 0;
 };
 
-Trained train_ssvm_c(const Dataset &train, const Dataset &valid, const std::vector<double> &cs, int iterations,
-                     int threads, bool quiet) {
+struct SsvmOptions {
+    int iterations = 40;
+    int threads = 0;
+    bool quiet = false;
+    int cv = 0;              // --cv K (0: choose C on the validation rooms)
+    std::string init;        // --ssvm-init
+    bool tune = false;       // --ssvm-threshold tune
+};
+
+Trained train_ssvm_c(const Dataset &train, const Dataset &valid, std::vector<double> cs, const SsvmOptions &o) {
+    const bool quiet = o.quiet;
     Trained best;
     best.valid_f1 = -1;
+    LinearModel w0;
+    bool have_init = false;
+    if (!o.init.empty()) {
+        LinearLearnerParams lp;
+        lp.nthreads = o.threads;
+        std::unique_ptr<Classifier> c = train_linear_learner(o.init, train, valid, lp);
+        if (!c || !c->linear(&w0))
+            die("--ssvm-init " + o.init + ": not a linear learner");
+        w0.b -= c->threshold; // decision at 0
+        have_init = true;
+        if (!quiet)
+            std::fprintf(stderr, "  warm start from %s (threshold %.4g folded into the bias)\n", o.init.c_str(),
+                         c->threshold);
+    }
+    if (o.cv > 0 && cs.size() > 1) {
+        SsvmParams p;
+        p.max_iterations = o.iterations;
+        p.nthreads = o.threads;
+        if (have_init)
+            p.init = &w0;
+        if (static_cast<size_t>(o.cv) > train.size())
+            die(afm::format("--cv %d: only %zu training rooms", o.cv, train.size()));
+        const SsvmCvResult cv = select_ssvm_c(train, o.cv, cs, p, [&](const std::string &m) {
+            if (!quiet)
+                std::fprintf(stderr, "  cv: %s\n", m.c_str());
+        });
+        if (!quiet)
+            std::fprintf(stderr, "  cv: C %g chosen (pooled held-out F1 %.3f over %d folds)\n", cv.points[cv.best].c,
+                         cv.points[cv.best].f1(), o.cv);
+        cs = {cv.points[cv.best].c};
+    }
     for (double c : cs) {
         SsvmParams p;
         p.c = c;
-        p.max_iterations = iterations;
-        p.nthreads = threads;
+        p.max_iterations = o.iterations;
+        p.nthreads = o.threads;
+        if (have_init)
+            p.init = &w0;
+        bool slack_positive = false;
         SsvmResult r = train_ssvm(train, valid, p, [&](const SsvmIteration &it) {
+            slack_positive = slack_positive || it.slack > 1e-9;
             if (!quiet)
                 std::fprintf(stderr,
-                             "  C %-8g it %3d  objective %.5f  slack %.4f  violation %9.4f  F1 train %.3f  valid "
-                             "%.3f  %6.1f s\n",
-                             c, it.iteration, it.objective, it.slack, it.violation, it.train.f1(), it.valid.f1(),
-                             it.seconds);
+                             "  C %-8g it %3d  objective %.5g  slack %.4f  |w-w0| %.4g  violation %9.4f  F1 train %.3f  "
+                             "valid %.3f  %6.1f s\n",
+                             c, it.iteration, it.objective, it.slack, it.norm, it.violation, it.train.f1(),
+                             it.valid.f1(), it.seconds);
         });
         const SsvmIteration &b = r.history[r.best];
         const double f1 = valid.size() ? b.valid.f1() : b.train.f1();
         if (!quiet)
-            std::fprintf(stderr, "  C %g: best iteration %d, validation F1 %.3f%s\n", c, b.iteration, f1,
-                         r.converged ? " (converged)" : "");
+            std::fprintf(stderr, "  C %g: best iteration %d, validation F1 %.3f, slack %.4f, |w-w0| %.4g%s%s\n", c,
+                         b.iteration, f1, b.slack, b.norm, r.converged ? " (converged)" : "",
+                         slack_positive ? "" : " (slack 0 at every iteration: C does not bind; a larger C gives the same model)");
         if (f1 > best.valid_f1) {
             best.valid_f1 = f1;
             best.c = c;
             best.classifier = std::make_unique<LinearClassifier>("ssvm", b.model);
         }
+    }
+    if (o.tune && valid.size()) {
+        double f1 = 0;
+        best.classifier->threshold = tune_threshold(*best.classifier, valid, M_PI / 6, &f1, o.threads);
+        if (!quiet)
+            std::fprintf(stderr, "  threshold %.4g: validation F1 %.3f\n", best.classifier->threshold, f1);
     }
     return best;
 }
@@ -149,7 +213,8 @@ int main(int argc, char **argv) {
     std::vector<double> cs;
     int iterations = 40, valid_every = 4, threads = 0;
     bool quiet = false;
-    enum { kIterations = 256, kValidEvery, kThreads };
+    SsvmOptions so;
+    enum { kIterations = 256, kValidEvery, kThreads, kCv, kSsvmInit, kSsvmThreshold };
     static const option opts[] = {{"out", required_argument, nullptr, 'o'},
                                   {"affordance", required_argument, nullptr, 'a'},
                                   {"learner", required_argument, nullptr, 'l'},
@@ -157,6 +222,9 @@ int main(int argc, char **argv) {
                                   {"iterations", required_argument, nullptr, kIterations},
                                   {"valid-every", required_argument, nullptr, kValidEvery},
                                   {"threads", required_argument, nullptr, kThreads},
+                                  {"cv", required_argument, nullptr, kCv},
+                                  {"ssvm-init", required_argument, nullptr, kSsvmInit},
+                                  {"ssvm-threshold", required_argument, nullptr, kSsvmThreshold},
                                   {"quiet", no_argument, nullptr, 'q'},
                                   {"help", no_argument, nullptr, 'h'},
                                   {nullptr, 0, nullptr, 0}};
@@ -170,6 +238,17 @@ int main(int argc, char **argv) {
         case kIterations: iterations = std::atoi(optarg); break;
         case kValidEvery: valid_every = std::atoi(optarg); break;
         case kThreads: threads = std::atoi(optarg); break;
+        case kCv:
+            so.cv = std::atoi(optarg);
+            if (so.cv < 2)
+                usage_error("--cv needs at least 2 folds");
+            break;
+        case kSsvmInit: so.init = optarg; break;
+        case kSsvmThreshold:
+            if (std::strcmp(optarg, "zero") != 0 && std::strcmp(optarg, "tune") != 0)
+                usage_error("--ssvm-threshold is 'zero' or 'tune'");
+            so.tune = std::strcmp(optarg, "tune") == 0;
+            break;
         case 'q': quiet = true; break;
         case 'h': std::fputs(kUsage, stdout); return 0;
         default: std::fputs("Try 'afm-train --help'.\n", stderr); return 2;
@@ -187,6 +266,18 @@ int main(int argc, char **argv) {
         ok = ok || learner == k;
     if (!ok)
         usage_error("unknown learner '" + learner + "'");
+    if (!so.init.empty()) {
+        const auto &names = linear_learner_names();
+        if (std::find(names.begin(), names.end(), so.init) == names.end())
+            usage_error("--ssvm-init needs a linear baseline (logreg-f1, svm-undersample, svm-cost, svm-focused, zsvm)");
+    }
+    if ((so.cv || !so.init.empty() || so.tune) && learner != "ssvm")
+        usage_error("--cv, --ssvm-init and --ssvm-threshold are for the ssvm learner");
+    if (so.cv && cs.size() < 2)
+        usage_error("--cv needs at least two C values (--c LIST)");
+    so.iterations = iterations;
+    so.threads = threads;
+    so.quiet = quiet;
     if (affordances.empty())
         for (int i = 0; i < afm_skeleton_builtin_count(); ++i) {
             afm_skeleton_t sk;
@@ -224,7 +315,7 @@ int main(int argc, char **argv) {
         Trained t;
         try {
             if (learner == "ssvm") {
-                t = train_ssvm_c(train, valid, cs.empty() ? std::vector<double>{1.0} : cs, iterations, threads, quiet);
+                t = train_ssvm_c(train, valid, cs.empty() ? std::vector<double>{1.0} : cs, so);
             } else {
                 LinearLearnerParams lp;
                 if (!cs.empty())

@@ -27,13 +27,17 @@ double f1_of(size_t a, size_t b, size_t p) {
 
 F1Argmax f1_argmax(const float *pos, size_t p, const float *neg, size_t n) {
     // Which negatives can ever be labelled +1: adding the b-th changes H by
-    // [F1(a, b−1) − F1(a, b)] + 2·s_b, and the F1 drop is at most
-    // 2a/((P+a)(P+a+1)) ≤ 1, so a negative scoring ≤ −½ never pays. Sorting
-    // only the others keeps a million negatives at a few milliseconds once
-    // the classifier separates them.
+    // [F1(a, b−1) − F1(a, b)] + 2·s_b. The F1 drop is largest for the first
+    // one, 2a/((P+a)(P+a+1)), which grows with a up to 1/(2P+1) at a = P
+    // (and is 1 for P = 0, where F1 falls from 1 to 0). So a negative scoring
+    // at most −1/(2(2P+1)) never pays (−½ for P = 0). Sorting only the
+    // others keeps a million negatives at a few milliseconds once the
+    // classifier separates them. The bound is relaxed by a relative 1e-6 so
+    // that rounding can only keep a candidate too many, never drop one.
+    const double bound = (p == 0 ? -0.5 : -0.5 / (2.0 * static_cast<double>(p) + 1.0)) * (1 + 1e-6);
     std::vector<uint32_t> cand;
     for (size_t i = 0; i < n; ++i)
-        if (neg[i] > -0.5f)
+        if (static_cast<double>(neg[i]) > bound)
             cand.push_back(static_cast<uint32_t>(i));
     cand = order_desc(neg, std::move(cand));
     std::vector<uint32_t> pidx(p);

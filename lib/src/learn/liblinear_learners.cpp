@@ -56,9 +56,11 @@ Problem build(const Dataset &train, const std::vector<RowRef> &rows, std::vector
     return pr;
 }
 
-void fill_report(LinearLearnerReport *r, const Problem &pr, double c, double z, double f1) {
+void fill_report(LinearLearnerReport *r, const Problem &pr, double c, double z, double f1, double neg_weight) {
     if (!r)
         return;
+    r->negative_weight = neg_weight;
+    r->imbalance = neg_weight * static_cast<double>(pr.negatives) / static_cast<double>(std::max<size_t>(1, pr.positives));
     r->c = c;
     r->z = z;
     r->select_f1 = f1;
@@ -72,6 +74,8 @@ void fill_report(LinearLearnerReport *r, const Problem &pr, double c, double z, 
 // most regularised).
 std::unique_ptr<Classifier> svm_grid(const char *name, const Problem &pr, LinearTrainOptions o, const Dataset &sel,
                                      const LinearLearnerParams &p, LinearLearnerReport *report) {
+    if (o.weight_neg != 1.0)
+        say(p, format("%s: negatives weighted %.4g", name, o.weight_neg));
     if (p.c_grid.empty())
         fail(AFM_EINVAL, "%s: empty C grid", name);
     double best_f1 = -1, best_c = 0;
@@ -88,7 +92,7 @@ std::unique_ptr<Classifier> svm_grid(const char *name, const Problem &pr, Linear
             best = m;
         }
     }
-    fill_report(report, pr, best_c, 1.0, best_f1);
+    fill_report(report, pr, best_c, 1.0, best_f1, o.weight_neg);
     return std::unique_ptr<Classifier>(new LinearClassifier(name, std::move(best)));
 }
 
@@ -106,8 +110,29 @@ double negative_weight(const LinearLearnerParams &p, uint64_t neg_total, const P
     return static_cast<double>(neg_total) / static_cast<double>(pr.negatives);
 }
 
-size_t balanced_negatives(const Dataset &train, const LinearLearnerParams &p) {
-    return static_cast<size_t>(std::ceil(p.negatives_per_positive * static_cast<double>(train.positives())));
+// How many negatives stand for `ratio` negatives per positive of train
+// (capped at train's own ratio), and the weight of each when they are more
+// than `cap` rows (LinearLearnerParams::imbalance).
+struct NegativePlan {
+    size_t draw = 0;     // rows to keep
+    double weight = 1;   // weight of each
+    double ratio = 0;    // negatives per positive they stand for
+};
+
+NegativePlan plan_negatives(const Dataset &train, double ratio, size_t cap) {
+    const double pos = static_cast<double>(train.positives());
+    const double neg = static_cast<double>(train.poses() - train.positives());
+    const double want = std::min(std::ceil(ratio * pos), neg);
+    NegativePlan n;
+    n.draw = static_cast<size_t>(std::min(want, static_cast<double>(std::max<size_t>(1, cap))));
+    n.weight = n.draw > 0 && static_cast<double>(n.draw) < want ? want / static_cast<double>(n.draw) : 1.0;
+    n.ratio = pos > 0 ? want / pos : 0;
+    return n;
+}
+
+// The negatives of undersampling and of focused resampling's second stage.
+NegativePlan balanced_negatives(const Dataset &train, const LinearLearnerParams &p) {
+    return plan_negatives(train, p.imbalance > 0 ? p.imbalance : p.negatives_per_positive, p.max_negatives);
 }
 
 } // namespace
@@ -130,9 +155,11 @@ std::unique_ptr<Classifier> train_svm_undersample(const Dataset &train, const Da
                                                   const LinearLearnerParams &p, LinearLearnerReport *report) {
     const char *name = "svm-undersample";
     check_trainable(train, name);
-    const Problem pr = build(train, sample_rows(train, balanced_negatives(train, p), p.seed), feature_scale(train), p,
-                             name);
-    return svm_grid(name, pr, svm_options(p), selection_set(train, valid), p, report);
+    const NegativePlan neg = balanced_negatives(train, p);
+    const Problem pr = build(train, sample_rows(train, neg.draw, p.seed), feature_scale(train), p, name);
+    LinearTrainOptions o = svm_options(p);
+    o.weight_neg = neg.weight;
+    return svm_grid(name, pr, o, selection_set(train, valid), p, report);
 }
 
 std::unique_ptr<Classifier> train_svm_focused(const Dataset &train, const Dataset &valid,
@@ -154,7 +181,8 @@ std::unique_ptr<Classifier> train_svm_focused(const Dataset &train, const Datase
     // Stage 2: every negative pose of train scored by it; keep the k closest
     // to the boundary with a bounded max-heap on (|f|, scene, index) — the
     // whole key, so that ties break the same way every run.
-    const size_t k = balanced_negatives(train, p);
+    const NegativePlan neg = balanced_negatives(train, p);
+    const size_t k = neg.draw;
     using Key = std::tuple<float, uint32_t, uint32_t>;
     std::priority_queue<Key> heap;
     std::vector<float> f;
@@ -190,7 +218,9 @@ std::unique_ptr<Classifier> train_svm_focused(const Dataset &train, const Datase
                   static_cast<double>(reach)));
     rows.insert(rows.end(), near.begin(), near.end());
     const Problem pr = build(train, rows, scale, p, name);
-    return svm_grid(name, pr, svm_options(p), selection_set(train, valid), p, report);
+    LinearTrainOptions o = svm_options(p);
+    o.weight_neg = neg.weight;
+    return svm_grid(name, pr, o, selection_set(train, valid), p, report);
 }
 
 std::unique_ptr<Classifier> train_zsvm(const Dataset &train, const Dataset &valid, const LinearLearnerParams &p,
@@ -200,15 +230,18 @@ std::unique_ptr<Classifier> train_zsvm(const Dataset &train, const Dataset &vali
     if (p.c_grid.empty() || p.z_grid.empty())
         fail(AFM_EINVAL, "%s: empty C or z grid", name);
     uint64_t neg_total = 0;
-    const Problem pr =
-        build(train, sample_rows(train, p.max_negatives, p.seed, &neg_total), feature_scale(train), p, name);
+    const NegativePlan neg = plan_negatives(train, p.imbalance, p.max_negatives);
+    const Problem pr = build(train, sample_rows(train, p.imbalance > 0 ? neg.draw : p.max_negatives, p.seed, &neg_total),
+                             feature_scale(train), p, name);
     const Dataset &sel = selection_set(train, valid);
     const SparseProblem &sp = *pr.sp;
     const size_t n1 = static_cast<size_t>(sp.dims()) + 1;
     LinearTrainOptions o;
     o.solver = L2R_L2LOSS_SVC_DUAL; // the multipliers are recoverable only for the squared hinge
     o.eps = p.eps_svm;
-    o.weight_neg = negative_weight(p, neg_total, pr);
+    o.weight_neg = p.imbalance > 0 ? neg.weight : negative_weight(p, neg_total, pr);
+    if (o.weight_neg != 1.0)
+        say(p, format("%s: negatives weighted %.4g", name, o.weight_neg));
     double best_f1 = -1, best_c = 0, best_z = 1;
     std::vector<double> best_w, best_wpos;
     std::vector<float> sz;
@@ -287,7 +320,7 @@ std::unique_ptr<Classifier> train_zsvm(const Dataset &train, const Dataset &vali
     }
     for (size_t k = 0; k < n1; ++k)
         best_w[k] += (best_z - 1) * best_wpos[k];
-    fill_report(report, pr, best_c, best_z, best_f1);
+    fill_report(report, pr, best_c, best_z, best_f1, o.weight_neg);
     return std::unique_ptr<Classifier>(new LinearClassifier(name, scaled_to_raw(best_w, pr.scale, p.bias)));
 }
 
@@ -295,9 +328,17 @@ std::unique_ptr<Classifier> train_svm_cost(const Dataset &train, const Dataset &
                                            LinearLearnerReport *report) {
     const char *name = "svm-cost";
     check_trainable(train, name);
-    const Problem pr = build(train, sample_rows(train, p.max_negatives, p.seed), feature_scale(train), p, name);
+    const NegativePlan neg = plan_negatives(train, p.imbalance, p.max_negatives);
+    const Problem pr =
+        build(train, sample_rows(train, p.imbalance > 0 ? neg.draw : p.max_negatives, p.seed), feature_scale(train), p,
+              name);
     LinearTrainOptions o = svm_options(p);
     o.weight_pos = static_cast<double>(pr.negatives) / static_cast<double>(std::max<size_t>(1, pr.positives));
+    if (p.imbalance > 0) {
+        // The ratio the (weighted) negatives stand for.
+        o.weight_neg = neg.weight;
+        o.weight_pos *= neg.weight;
+    }
     say(p, format("%s: C+/C- = %.3f", name, o.weight_pos));
     return svm_grid(name, pr, o, selection_set(train, valid), p, report);
 }
@@ -309,12 +350,15 @@ std::unique_ptr<Classifier> train_logreg_f1(const Dataset &train, const Dataset 
     if (p.c_grid.empty())
         fail(AFM_EINVAL, "%s: empty C grid", name);
     uint64_t neg_total = 0;
-    const std::vector<RowRef> rows = sample_rows(train, p.max_negatives, p.seed, &neg_total);
+    const NegativePlan neg = plan_negatives(train, p.imbalance, p.max_negatives);
+    const std::vector<RowRef> rows = sample_rows(train, p.imbalance > 0 ? neg.draw : p.max_negatives, p.seed, &neg_total);
     const Problem pr = build(train, rows, feature_scale(train), p, name);
     LinearTrainOptions o;
     o.solver = L2R_LR;
     o.eps = p.eps_logreg;
-    o.weight_neg = static_cast<double>(neg_total) / static_cast<double>(std::max<size_t>(1, pr.negatives));
+    o.weight_neg = p.imbalance > 0
+                       ? neg.weight
+                       : static_cast<double>(neg_total) / static_cast<double>(std::max<size_t>(1, pr.negatives));
     say(p, format("%s: negatives weighted %.3f", name, o.weight_neg));
     const Dataset &sel = selection_set(train, valid);
     // Ascending C with each solution as the next one's start: the primal
@@ -337,7 +381,7 @@ std::unique_ptr<Classifier> train_logreg_f1(const Dataset &train, const Dataset 
             best = std::move(m);
         }
     }
-    fill_report(report, pr, best_c, 1.0, best_f1);
+    fill_report(report, pr, best_c, 1.0, best_f1, o.weight_neg);
     return std::unique_ptr<Classifier>(best.release());
 }
 

@@ -66,6 +66,16 @@ struct LinearLearnerParams {
     // Below 1 as well as above: on these data the SVM of the imbalanced
     // sample can as well over- as under-predict the positives.
     std::vector<double> z_grid = default_z_grid();
+    // The imbalance sweep (thesis Figs. 4.1–4.5). When > 0, the learner
+    // trains at this many negatives per positive instead of its own choice
+    // (capped at the training set's own ratio): svm-undersample and
+    // svm-focused keep that many negatives (random, or nearest the first
+    // hyperplane) in place of negatives_per_positive; zsvm, svm-cost and
+    // logreg-f1 draw that many uniformly in place of their max_negatives
+    // sample. Where that is more than max_negatives rows, max_negatives are
+    // kept and each weighs (ratio · #positives) / max_negatives, so that the
+    // learner still sees the ratio. 0: every learner's default (above).
+    double imbalance = 0;
 
     static std::vector<double> default_c_grid();
     static std::vector<double> default_z_grid(); // 2^(k/2), k = −8 … 16
@@ -79,10 +89,14 @@ struct LinearLearnerReport {
     size_t rows = 0;         // rows of the final training problem
     size_t positives = 0;    // of those, positive
     uint64_t nonzeros = 0;   // non-zero features stored for them
+    double negative_weight = 1; // weight of each negative row (class weight)
+    // Negatives per positive the final problem stands for: Σ negative weights / #positives.
+    double imbalance = 0;
 };
 
 // "svm-undersample": all positives and negatives_per_positive × as many
-// random negatives (§3.3.3); C by grid search (§3.3.4); threshold 0.
+// random negatives (§3.3.3), at most max_negatives (then weighted as for
+// LinearLearnerParams::imbalance); C by grid search (§3.3.4); threshold 0.
 std::unique_ptr<Classifier> train_svm_undersample(const Dataset &train, const Dataset &valid,
                                                   const LinearLearnerParams &p, LinearLearnerReport *report = nullptr);
 

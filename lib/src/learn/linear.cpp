@@ -56,5 +56,17 @@ LinearModel Standardizer::to_raw(const std::vector<double> &ws, double bias_feat
     return m;
 }
 
+std::vector<double> Standardizer::from_raw(const LinearModel &m, double bias_feature) const {
+    const size_t n = mu.size();
+    std::vector<double> ws(n + 1, 0.0);
+    double b = m.b;
+    for (size_t k = 0; k < n && k < m.w.size(); ++k) {
+        ws[k] = static_cast<double>(m.w[k]) * sigma[k];
+        b += static_cast<double>(m.w[k]) * mu[k];
+    }
+    ws[n] = b / bias_feature;
+    return ws;
+}
+
 } // namespace learn
 } // namespace afm

@@ -26,6 +26,10 @@ struct Standardizer {
     // A model over standardised features (weights ws, one more for a bias
     // feature of constant value bias_feature) as a model over raw features.
     LinearModel to_raw(const std::vector<double> &ws, double bias_feature = 1.0) const;
+    // The inverse: a raw model m as standardised weights (bias weight last,
+    // for a bias feature of value bias_feature); to_raw(from_raw(m)) == m up
+    // to rounding.
+    std::vector<double> from_raw(const LinearModel &m, double bias_feature = 1.0) const;
 };
 
 } // namespace learn

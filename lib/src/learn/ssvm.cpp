@@ -60,10 +60,14 @@ struct Plane {
     double loss = 0;       // mean Δ
 };
 
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
 // The most violated 1-slack constraint at raw model m, and the evaluation of
-// m on the training scenes (threshold 0) as a by-product of scoring them.
+// m on the training scenes (threshold 0) as a by-product of scoring them;
+// the time spent in each step is added to it.
 Plane most_violated(const Dataset &train, const Standardizer &z, const LinearModel &m, const SsvmParams &p,
-                    Counts *eval) {
+                    Counts *eval, SsvmIteration &it) {
     const int n = train.dims();
     Plane pl;
     pl.g.assign(n + 1, 0.0);
@@ -71,8 +75,11 @@ Plane most_violated(const Dataset &train, const Standardizer &z, const LinearMod
     std::vector<uint32_t> neg_index;
     for (size_t s = 0; s < train.size(); ++s) {
         const SceneData &sd = train.scene(s);
+        auto t = Clock::now();
         scores.resize(sd.count());
         train.score(s, m.w.data(), m.b, scores.data(), p.nthreads);
+        it.t_score += since(t);
+        t = Clock::now();
         if (eval) {
             int dims[4];
             afm_pose_iter_dims(sd.it.get(), dims, nullptr);
@@ -95,7 +102,10 @@ Plane most_violated(const Dataset &train, const Standardizer &z, const LinearMod
         F1Argmax r = f1_argmax(pos.data(), pos.size(), neg.data(), neg.size());
         for (uint32_t &c : r.chosen)
             c = neg_index[c]; // back to pose indices
+        it.t_argmax += since(t);
+        t = Clock::now();
         add_constraint(train, s, r, kappa, z, p.bias_feature, pl.g);
+        it.t_plane += since(t);
         pl.loss += r.loss;
     }
     const double scale = 1.0 / std::max<size_t>(1, train.size());
@@ -119,7 +129,14 @@ SsvmResult train_ssvm(const Dataset &train, const Dataset &valid, const SsvmPara
     const auto t0 = std::chrono::steady_clock::now();
     const int n = train.dims();
     const Standardizer z = Standardizer::fit(train);
-    std::vector<double> ws(n + 1, 0.0); // standardised weights, bias last
+    // w₀, the centre of the regulariser (0 without a warm start).
+    std::vector<double> w0(n + 1, 0.0);
+    if (p.init) {
+        w0 = z.from_raw(*p.init, p.bias_feature);
+        for (double &v : w0)
+            v *= p.init_scale;
+    }
+    std::vector<double> ws = w0; // standardised weights, bias last
     std::vector<Plane> planes;
     Eigen::VectorXd alpha;
     SsvmResult result;
@@ -138,13 +155,13 @@ SsvmResult train_ssvm(const Dataset &train, const Dataset &valid, const SsvmPara
                 gram(a, b) = gram(b, a) = dot(planes[a].g, planes[b].g);
         Eigen::VectorXd delta(k);
         for (int a = 0; a < k; ++a)
-            delta[a] = planes[a].loss;
+            delta[a] = planes[a].loss - dot(w0, planes[a].g);
         const int old = static_cast<int>(alpha.size());
         alpha.conservativeResize(k);
         for (int a = old; a < k; ++a)
             alpha[a] = 0;
         solve_dual(gram, delta, p.c, alpha);
-        std::fill(ws.begin(), ws.end(), 0.0);
+        ws = w0;
         for (int a = 0; a < k; ++a)
             for (int j = 0; j <= n; ++j)
                 ws[j] += alpha[a] * planes[a].g[j];
@@ -154,20 +171,28 @@ SsvmResult train_ssvm(const Dataset &train, const Dataset &valid, const SsvmPara
         SsvmIteration it;
         it.iteration = iter;
         it.model = z.to_raw(ws, p.bias_feature);
-        Plane pl = most_violated(train, z, it.model, p, &it.train);
+        Plane pl = most_violated(train, z, it.model, p, &it.train, it);
         it.violation = pl.loss - dot(ws, pl.g);
         it.loss = pl.loss;
         double slack = slack_of();
+        auto t = Clock::now();
         if (valid.size() > 0)
             it.valid = evaluate_linear(valid, it.model, 0.0f, p.tolerance, p.nthreads);
+        it.t_valid = since(t);
         const bool done = it.violation <= slack + p.epsilon;
+        t = Clock::now();
         if (!done) {
             planes.push_back(std::move(pl));
             solve();
             slack = slack_of();
         }
+        it.t_qp = since(t);
+        double d2 = 0;
+        for (int j = 0; j <= n; ++j)
+            d2 += (ws[j] - w0[j]) * (ws[j] - w0[j]);
+        it.norm = std::sqrt(d2);
         it.slack = slack;
-        it.objective = 0.5 * dot(ws, ws) + p.c * slack;
+        it.objective = 0.5 * d2 + p.c * slack;
         it.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         result.history.push_back(it);
         if (progress)

@@ -32,6 +32,15 @@ struct SsvmParams {
     // below every negative, and with a bias as costly as any weight the
     // cutting planes creep there in thousands of tiny steps.
     double bias_feature = 100.0;
+    // Warm start: regularise towards w₀ = init_scale · init instead of 0,
+    // i.e. min ½‖w − w₀‖² + C ξ in standardised space (biased regularisation;
+    // the cutting planes are the same, the QP's losses become Δ_k − w₀·g_k
+    // and w = w₀ + Σ α_k g_k). Iteration 0 then evaluates w₀ itself, so model
+    // selection can never do worse on the validation rooms than the start.
+    // NULL: w₀ = 0, the plain S-SVM. init is a raw model (LinearModel over
+    // raw features, decision at 0: fold a threshold into its bias).
+    const LinearModel *init = nullptr;
+    double init_scale = 1.0;
 };
 
 struct SsvmIteration {
@@ -40,8 +49,14 @@ struct SsvmIteration {
     double slack = 0;     // ξ
     double violation = 0; // of the constraint added, before the QP
     double loss = 0;      // mean Δ of the most violated labellings
+    double norm = 0;      // ‖w − w₀‖ after the QP (standardised; 0 = collapsed onto w₀)
     Counts train, valid;  // evaluation at threshold 0 of the model this iteration started with
     double seconds = 0;   // since training started
+    // Where this iteration's time went: scoring the training poses, the
+    // argmax (with splitting the scores by class and evaluating them on the
+    // training rooms), summing features into the new plane, the QP, and
+    // evaluating on the validation rooms.
+    double t_score = 0, t_argmax = 0, t_plane = 0, t_qp = 0, t_valid = 0;
     LinearModel model;    // the model this iteration started with
 };
 
