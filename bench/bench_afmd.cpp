@@ -174,10 +174,10 @@ void plan_round_trip(benchmark::State &state) {
         client.publish("AFM_SCAN", &m);
         std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
-    const auto &a = walk().front().origin, &b = walk().back().origin;
+    const auto &a = walk().front().origin;
     afm::plan_request_t q{};
     q.frame = "map";
-    q.start_x = a[0], q.start_y = a[1], q.goal_x = b[0], q.goal_y = b[1];
+    q.start_x = a[0], q.start_y = a[1];
     q.strategy = afm::plan_request_t::STRATEGY_AUTO;
     q.w = -1, q.path_threshold = -1, q.robot_radius = -1;
     int64_t id = 1;
@@ -190,10 +190,19 @@ void plan_round_trip(benchmark::State &state) {
             client.handleTimeout(10);
         return got;
     };
-    // Wait until the map is up and the plan succeeds (the scans take a while).
+    // Wait until the map is up, then take the farthest camera stop a path
+    // reaches from the first (stops are free floor, but the robot's radius
+    // may not fit at every one).
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(300);
-    while (!(ask(1000) && reply.status == afm::plan_reply_t::STATUS_OK) && std::chrono::steady_clock::now() < deadline)
-        std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    bool ok = false;
+    while (!ok && std::chrono::steady_clock::now() < deadline) {
+        for (size_t k = walk().size() - 1; k > 0 && !ok; --k) {
+            q.goal_x = walk()[k].origin[0], q.goal_y = walk()[k].origin[1];
+            ok = ask(1000) && reply.status == afm::plan_reply_t::STATUS_OK;
+        }
+        if (!ok)
+            std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    }
     if (reply.status != afm::plan_reply_t::STATUS_OK) {
         afmd::Daemon::stop();
         t.join();
@@ -215,7 +224,7 @@ void echo_udpm(benchmark::State &state) {
         state.SkipWithError(("no private network namespace (" + g_netns_error + "): not measured").c_str());
         return;
     }
-    const size_t request = size_t(state.range(0)), reply = size_t(state.range(1));
+    const size_t request = 128, reply = 512;
     const std::string url = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304";
     std::string error;
     auto echo = afm_lcm::Echo::start(url, afm_lcm::kPingChannel, afm_lcm::kPongChannel, reply, &error);
@@ -242,7 +251,7 @@ const bool registered = [] {
     benchmark::RegisterBenchmark("lcm_rt/afmd_plan/128/512", plan_round_trip)
         ->UseRealTime()->Unit(benchmark::kMicrosecond)->Iterations(200);
     benchmark::RegisterBenchmark("lcm_rt/echo_udpm/128/512", echo_udpm)
-        ->Args({128, 512})->UseRealTime()->Unit(benchmark::kMicrosecond)->Iterations(200);
+        ->UseRealTime()->Unit(benchmark::kMicrosecond)->Iterations(200);
     afm_bench::peer("lcm_rt/afmd_plan/128/512", "lcm_rt/echo_udpm/128/512");
     return true;
 }();
