@@ -44,6 +44,10 @@ const char kUsage[] =
     "      --max-range M          sensor range for scans that give none (default 8)\n"
     "      --octree-resolution M  OctoMap voxel edge (default 0.05)\n"
     "      --robot-radius M       obstacle inflation for planning (default 0.3)\n"
+    "      --social-cost KIND     planning's social cost: proxemic (an oriented Gaussian\n"
+    "                             round each predicted person; default, it keeps\n"
+    "                             robots farther from people, docs/planning.md) or\n"
+    "                             affordance (eq. 7.1 on the likelihood grids)\n"
     "      --bounds-quantum M     grow the map's box in blocks of M metres, so that a\n"
     "                             growing map is updated in place (default 1)\n"
     "      --floor Z              the floor's height, metres (default: estimated)\n"
@@ -74,7 +78,7 @@ const Option kOptions[] = {{"model", true},          {"config", true},          
                            {"frame", true},          {"state-dir", true},        {"snapshot-period", true},
                            {"publish-period", true}, {"scan-queue", true},       {"request-queue", true},
                            {"max-scan-points", true}, {"max-range", true},       {"octree-resolution", true},
-                           {"robot-radius", true},   {"bounds-quantum", true},   {"floor", true},   {"threads", true},  {"write-map", true},          {"dds", false},
+                           {"robot-radius", true},   {"bounds-quantum", true},  {"social-cost", true},   {"floor", true},   {"threads", true},  {"write-map", true},          {"dds", false},
                            {"dds-domain", true},     {"quiet", false},           {"help", false}};
 
 bool number(const std::string &s, double lo, double hi, double &out) {
@@ -124,6 +128,13 @@ bool apply(Config &c, const std::string &name, const std::string &value, std::st
     else if (name == "max-range") { if (!num(0.1, 1000)) return false; c.max_range = v; }
     else if (name == "octree-resolution") { if (!num(0.01, 0.5)) return false; c.octree_resolution = v; }
     else if (name == "robot-radius") { if (!num(0, 5)) return false; c.robot_radius = v; }
+    else if (name == "social-cost") {
+        if (value != "proxemic" && value != "affordance") {
+            err = "social-cost is proxemic or affordance, got '" + value + "'";
+            return false;
+        }
+        c.social_cost = value;
+    }
     else if (name == "bounds-quantum") { if (!num(0, 100)) return false; c.bounds_quantum = v; }
     else if (name == "floor") { if (!num(-1e4, 1e4)) return false; c.floor_z = v; }
     else if (name == "threads") { if (!num(0, 256)) return false; c.threads = static_cast<int>(v); }

@@ -25,6 +25,7 @@ struct Config {
     double max_range = 8.0;             // metres, for scans that give none
     double octree_resolution = 0.05;    // metres
     double robot_radius = 0.3;          // metres, obstacle inflation for planning
+    std::string social_cost = "proxemic"; // or "affordance" (eq. 7.1 on the likelihood grids)
     double bounds_quantum = 1.0;        // metres: the map's box grows in blocks this big
     double floor_z = NAN;               // metres; NaN: estimated from the scans
     int threads = 0;                    // inference threads (0: every core)

@@ -67,7 +67,7 @@ bool make_dirs(const std::string &path) {
 
 Daemon::Daemon(const Config &c)
     : cfg_(c), scans_(static_cast<size_t>(c.scan_queue)), requests_(static_cast<size_t>(c.request_queue)),
-      answers_(c.frame), started_(Clock::now()) {
+      answers_(c.frame, c.social_cost == "proxemic"), started_(Clock::now()) {
     stop_ = false; // a new daemon runs until the next stop()
     afm_model_t *m = nullptr;
     if (afm_model_load(c.model.c_str(), &m) != AFM_OK)

@@ -24,16 +24,17 @@ template <typename Reply> Reply reply_for(int64_t id, int32_t status, const std:
 
 bool finite(double v) { return std::isfinite(v); }
 
-// The social cost grid g_S of eq. 7.1 for the named affordances (empty:
-// sitting-working when the map has it, else every affordance).
-int social_of(const View &v, const std::vector<std::string> &names, int combine, afm_grid_t &out,
+// The social cost g_S for the named affordances (empty: sitting-working
+// when the map has it, else every affordance): eq. 7.1 on their likelihood
+// grids, or the proxemic cost round their skeletons.
+int social_of(const View &v, const std::vector<std::string> &names, bool proxemic, int combine, afm_grid_t &out,
               std::string &unknown) {
-    std::vector<afm_grid_t> grids;
+    std::vector<size_t> which;
     if (names.empty()) {
         const int sw = v.find("sitting-working");
         for (size_t i = 0; i < v.names.size(); ++i)
             if (sw < 0 || static_cast<int>(i) == sw)
-                grids.push_back(v.likelihood[i]->g);
+                which.push_back(i);
     }
     for (const std::string &n : names) {
         const int i = v.find(n);
@@ -41,8 +42,17 @@ int social_of(const View &v, const std::vector<std::string> &names, int combine,
             unknown = n;
             return AFM_ENOTFOUND;
         }
-        grids.push_back(v.likelihood[static_cast<size_t>(i)]->g);
+        which.push_back(static_cast<size_t>(i));
     }
+    if (proxemic) {
+        std::vector<afm_map_skeleton_t> people;
+        for (size_t i : which)
+            people.insert(people.end(), v.skeletons[i].begin(), v.skeletons[i].end());
+        return afm_plan_proxemic_cost(people.data(), people.size(), nullptr, &v.obstacles.g, &out);
+    }
+    std::vector<afm_grid_t> grids;
+    for (size_t i : which)
+        grids.push_back(v.likelihood[i]->g);
     return afm_plan_social_cost(grids.data(), grids.size(), combine, AFM_PLAN_SOCIAL_MAX, &v.obstacles.g, &out);
 }
 
@@ -117,7 +127,7 @@ afm::plan_reply_t Requests::plan(const View *view, const afm::plan_request_t &q)
     std::string unknown;
     const std::vector<std::string> names(q.affordances.begin(), q.affordances.end());
     const int combine = q.combine == afm::plan_request_t::COMBINE_SUM ? AFM_PLAN_COMBINE_SUM : AFM_PLAN_COMBINE_MAX;
-    int rc = social_of(*view, names, combine, social.g, unknown);
+    int rc = social_of(*view, names, proxemic_, combine, social.g, unknown);
     if (rc == AFM_ENOTFOUND)
         return reply_for<PlanReply>(id, PlanReply::STATUS_UNKNOWN_AFFORDANCE, "the map has no affordance '" + unknown + "'");
     if (rc != AFM_OK)

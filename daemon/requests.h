@@ -26,7 +26,11 @@ namespace afmd {
 
 class Requests {
   public:
-    explicit Requests(std::string frame) : frame_(std::move(frame)) {}
+    // proxemic: the social cost is an oriented Gaussian round each skeleton
+    // of the named affordances (afm_plan_proxemic_cost), which served better
+    // than eq. 7.1's likelihood in afm-sim (docs/planning.md); otherwise
+    // eq. 7.1 on their likelihood grids.
+    Requests(std::string frame, bool proxemic) : frame_(std::move(frame)), proxemic_(proxemic) {}
     ~Requests();
 
     // view may be null (no map yet: STATUS_NO_MAP).
@@ -47,6 +51,7 @@ class Requests {
         afm_navigator_t *nav;
     };
     std::string frame_;
+    bool proxemic_;
     std::deque<Task> tasks_;
 };
 

@@ -16,6 +16,7 @@ tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 set +e
 "$bin/afmd" >/dev/null 2>&1; [ $? -eq 2 ] || { echo "afmd without --model should exit 2"; exit 1; }
 "$bin/afmd" --model "$model" --scan-queue 0 >/dev/null 2>&1; [ $? -eq 2 ] || { echo "a bad setting should exit 2"; exit 1; }
+"$bin/afmd" --model "$model" --social-cost bogus >/dev/null 2>&1; [ $? -eq 2 ] || { echo "a bad --social-cost should exit 2"; exit 1; }
 printf 'model = %s\nbogus = 1\n' "$model" > "$tmp/bad.conf"
 msg=$("$bin/afmd" --config "$tmp/bad.conf" 2>&1); rc=$?
 set -e
