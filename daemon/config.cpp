@@ -41,7 +41,10 @@ const char kUsage[] =
     "                             beyond (default 4)\n"
     "      --request-queue N      requests waiting; beyond, STATUS_BUSY (default 32)\n"
     "      --max-scan-points N    reject larger scans (default 2000000)\n"
-    "      --max-range M          sensor range for scans that give none (default 8)\n"
+    "      --max-range M          points farther from the sensor are dropped (counted);\n"
+    "                             a scan's own max_range may only lower it (default 8)\n"
+    "      --max-extent M         refuse scans whose sensor is farther than M metres\n"
+    "                             from the map's origin (default 50)\n"
     "      --octree-resolution M  OctoMap voxel edge (default 0.05)\n"
     "      --robot-radius M       obstacle inflation for planning (default 0.3)\n"
     "      --social-cost KIND     planning's social cost: proxemic (an oriented Gaussian\n"
@@ -77,7 +80,7 @@ const Option kOptions[] = {{"model", true},          {"config", true},          
                            {"recv-buf-size", true},  {"lcm-queue", true},        {"channel-prefix", true},
                            {"frame", true},          {"state-dir", true},        {"snapshot-period", true},
                            {"publish-period", true}, {"scan-queue", true},       {"request-queue", true},
-                           {"max-scan-points", true}, {"max-range", true},       {"octree-resolution", true},
+                           {"max-scan-points", true}, {"max-range", true},  {"max-extent", true},       {"octree-resolution", true},
                            {"robot-radius", true},   {"bounds-quantum", true},  {"social-cost", true},   {"floor", true},   {"threads", true},  {"write-map", true},          {"dds", false},
                            {"dds-domain", true},     {"quiet", false},           {"help", false}};
 
@@ -126,6 +129,7 @@ bool apply(Config &c, const std::string &name, const std::string &value, std::st
     else if (name == "request-queue") { if (!num(1, 100000)) return false; c.request_queue = static_cast<int>(v); }
     else if (name == "max-scan-points") { if (!num(1, 1e9)) return false; c.max_scan_points = static_cast<int64_t>(v); }
     else if (name == "max-range") { if (!num(0.1, 1000)) return false; c.max_range = v; }
+    else if (name == "max-extent") { if (!num(1, 1500)) return false; c.max_extent = v; }
     else if (name == "octree-resolution") { if (!num(0.01, 0.5)) return false; c.octree_resolution = v; }
     else if (name == "robot-radius") { if (!num(0, 5)) return false; c.robot_radius = v; }
     else if (name == "social-cost") {

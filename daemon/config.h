@@ -22,7 +22,8 @@ struct Config {
     int scan_queue = 4;                 // scans waiting for the worker (oldest dropped)
     int request_queue = 32;             // requests waiting (beyond: STATUS_BUSY)
     int64_t max_scan_points = 2000000;  // a scan with more is rejected
-    double max_range = 8.0;             // metres, for scans that give none
+    double max_range = 8.0;             // metres from the sensor; farther points are dropped
+    double max_extent = 50.0;           // metres: sensors farther from the origin are refused
     double octree_resolution = 0.05;    // metres
     double robot_radius = 0.3;          // metres, obstacle inflation for planning
     std::string social_cost = "proxemic"; // or "affordance" (eq. 7.1 on the likelihood grids)

@@ -24,17 +24,23 @@ std::string scan_from_message(const afm::scan_t &m, const ScanLimits &lim, Scan 
             return "sensor_orientation is not finite";
     if (!std::isfinite(m.max_range))
         return "max_range is not finite";
+    for (int i = 0; i < 3; ++i)
+        if (std::fabs(m.sensor_position[i]) > lim.max_extent)
+            return "sensor_position is more than " + std::to_string(lim.max_extent) +
+                   " m from the map's origin (--max-extent)";
     Scan s;
     s.utime = m.utime;
     for (int i = 0; i < 3; ++i)
         s.origin[i] = m.sensor_position[i];
-    s.max_range = m.max_range;
+    s.max_range = m.max_range > 0 ? std::min<double>(m.max_range, lim.max_range) : lim.max_range;
+    const double r2 = s.max_range * s.max_range;
     s.xyz.reserve(3 * n);
     int64_t bad = 0;
     for (size_t i = 0; i < n; ++i) {
-        if (!std::isfinite(m.x[i]) || !std::isfinite(m.y[i]) || !std::isfinite(m.z[i]) || std::fabs(m.x[i]) > 1e5f ||
-            std::fabs(m.y[i]) > 1e5f || std::fabs(m.z[i]) > 1e5f) {
-            ++bad; // NaN, infinite or absurd (100 km): dropped, counted
+        const double dx = m.x[i] - s.origin[0], dy = m.y[i] - s.origin[1], dz = m.z[i] - s.origin[2];
+        if (!std::isfinite(m.x[i]) || !std::isfinite(m.y[i]) || !std::isfinite(m.z[i]) ||
+            !(dx * dx + dy * dy + dz * dz <= r2)) {
+            ++bad; // NaN, infinite or out of range: dropped, counted
             continue;
         }
         s.xyz.push_back(m.x[i]);

@@ -19,14 +19,20 @@ namespace afmd {
 struct ScanLimits {
     std::string frame = "map";
     int64_t max_points = 2000000;
+    double max_range = 8.0;    // metres from the sensor; a scan's own max_range may only lower it
+    double max_extent = 50.0;  // metres: the sensor must be within this of the map frame's origin
 };
 
 // A decoded scan_t checked for use: the frame is the map's, at least one
 // point, no more than max_points, x/y/z of equal length, every coordinate
 // and the sensor's position finite, the orientation finite (the points are
-// already in the map frame; the orientation is informative). Points that
-// are not finite are counted in *bad_points and skipped; a scan whose every
-// point is bad is refused. Returns "" and fills out, or the reason.
+// already in the map frame; the orientation is informative), the sensor
+// within max_extent of the origin. Points that are not finite, or farther
+// from the sensor than the range (the scan's max_range when it is > 0 and
+// smaller, else lim.max_range), are counted in *bad_points and skipped —
+// a far point would otherwise grow the map without bound, and OctoMap's keys
+// wrap beyond ±1638 m at 5 cm; a scan whose every point is bad is refused.
+// out.max_range is the range used. Returns "" and fills out, or the reason.
 std::string scan_from_message(const afm::scan_t &m, const ScanLimits &lim, Scan &out, int64_t *bad_points);
 
 // The affordance grid message of affordance a of map (likelihood scaled by

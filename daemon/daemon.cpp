@@ -224,6 +224,8 @@ void Daemon::integrate(ScanJob &job) {
     ScanLimits lim;
     lim.frame = cfg_.frame;
     lim.max_points = cfg_.max_scan_points;
+    lim.max_range = cfg_.max_range;
+    lim.max_extent = cfg_.max_extent;
     Scan scan;
     int64_t bad = 0;
     const std::string why = scan_from_message(job.msg, lim, scan, &bad);

@@ -228,11 +228,15 @@ TEST(Afmd, BadScansAreRefusedAndBadPointsCounted) {
     afm::scan_t some = room_scans()[0];
     some.x[0] = INFINITY;
     some.z[1] = NAN;
+    some.x[2] = 3277.3f; // beyond the range; OctoMap's keys would wrap it onto the room
     h.publish("AFM_SCAN", some);
-    ASSERT_TRUE(h.wait([&] { return h.have_status && h.status.scans_processed + h.status.scans_rejected >= 3; }, 120));
-    EXPECT_EQ(h.status.scans_rejected, 2);
+    afm::scan_t far = room_scans()[0];
+    far.sensor_position[0] = 1500; // beyond --max-extent
+    h.publish("AFM_SCAN", far);
+    ASSERT_TRUE(h.wait([&] { return h.have_status && h.status.scans_processed + h.status.scans_rejected >= 4; }, 120));
+    EXPECT_EQ(h.status.scans_rejected, 3);
     EXPECT_EQ(h.status.scans_processed, 1);
-    EXPECT_GE(h.status.points_rejected, nan.npoints + 2);
+    EXPECT_GE(h.status.points_rejected, nan.npoints + 3);
     EXPECT_NE(h.status.last_error.find("scan"), std::string::npos);
 }
 

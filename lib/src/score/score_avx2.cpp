@@ -16,8 +16,14 @@ bool avx2_available() {
     return ok;
 }
 
+// The engine's functions are compiled for the instruction set (GCC's pragma;
+// clang ignores it and has its own); they run only where the CPU has it.
+#if defined(__clang__)
+#pragma clang attribute push(__attribute__((target("avx2,fma"))), apply_to = function)
+#else
 #pragma GCC push_options
 #pragma GCC target("avx2,fma")
+#endif
 namespace avx2_engine {
 namespace {
 using Vec = __m256;
@@ -35,7 +41,11 @@ int rows(const Row &r, int) {
     return 1;
 }
 } // namespace avx2_engine
+#if defined(__clang__)
+#pragma clang attribute pop
+#else
 #pragma GCC pop_options
+#endif
 
 int score_rows_avx2(const Row &r, int max_rows) { return avx2_engine::rows(r, max_rows); }
 

@@ -16,8 +16,14 @@ bool avx512_available() {
     return ok;
 }
 
+// The engine's functions are compiled for the instruction set (GCC's pragma;
+// clang ignores it and has its own); they run only where the CPU has it.
+#if defined(__clang__)
+#pragma clang attribute push(__attribute__((target("avx512f"))), apply_to = function)
+#else
 #pragma GCC push_options
 #pragma GCC target("avx512f")
+#endif
 namespace avx512_engine {
 namespace {
 using Vec = __m512;
@@ -41,7 +47,11 @@ int rows(const Row &r, int max_rows) {
     }
 }
 } // namespace avx512_engine
+#if defined(__clang__)
+#pragma clang attribute pop
+#else
 #pragma GCC pop_options
+#endif
 
 int score_rows_avx512(const Row &r, int max_rows) { return avx512_engine::rows(r, max_rows); }
 
