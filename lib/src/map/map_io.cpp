@@ -27,7 +27,6 @@ namespace {
 
 const char kGridMagic[] = "afm-grid 1";
 const char kSkeletonsFormat[] = "afm-skeletons 1";
-const char *const kLayerNames[AFM_MAP_LAYER_COUNT] = {"likelihood", "score", "theta", "z"};
 constexpr size_t kMaxGridCells = size_t{1} << 28;
 
 template <typename T> std::string num(T v) {
