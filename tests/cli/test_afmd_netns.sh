@@ -34,7 +34,7 @@ start=$(echo "$stops" | awk '{print $1}'); goal=$(echo "$stops" | awk '{print $N
 pid=$!
 ctl status -t 10 | grep -q "^state no-map"
 lcm-logplayer --lcm-url="$url" --speed=2 "$log"
-ctl wait --scans 5 -t 120
+ctl wait --scans 5 -t 900 # minutes under SAN=1
 ctl plan --start "$start" --goal "$goal" --png "$tmp/plan.png" | tee "$tmp/plan.txt"
 grep -q "status 0" "$tmp/plan.txt"
 [ -s "$tmp/plan.png" ]
@@ -48,9 +48,12 @@ ctl status | tee "$tmp/status.txt"
 grep -q "^state ready" "$tmp/status.txt"
 grep -q "scans: 5 received" "$tmp/status.txt"
 
-kill -TERM "$pid"; wait "$pid"; rc=$?; pid=
-[ $rc -eq 0 ] || { echo "afmd exited $rc on SIGTERM"; tail "$tmp/afmd.log"; exit 1; }
-grep -q "snapshot (stopping)" "$tmp/afmd.log"
+kill -TERM "$pid"; rc=0; wait "$pid" || rc=$?; pid=
+[ $rc -eq 0 ] || { echo "afmd exited $rc on SIGTERM"; tail -n 40 "$tmp/afmd.log"; exit 1; }
+# The last snapshot is the stopping one, or a periodic one when nothing
+# changed since (a slow build, e.g. SAN=1, passes the 30 s period).
+grep -Eq "snapshot \((stopping|periodic)\)" "$tmp/afmd.log" || { echo "no snapshot written"; tail "$tmp/afmd.log"; exit 1; }
+grep -q "stopped:" "$tmp/afmd.log"
 cp "$tmp/state/map.ot" "$tmp/good.ot"
 
 # SIGKILL at random moments while snapshots are written every 0.1 s; the
@@ -59,7 +62,7 @@ for i in 1 2 3 4 5; do
   "$bin/afmd" --model "$model" --lcm-url "$url" --state-dir "$tmp/state" --snapshot-period 0.1 \
     > "$tmp/kill$i.log" 2>&1 &
   pid=$!
-  ctl wait --scans 0 -t 30 -q || { cat "$tmp/kill$i.log"; exit 1; }
+  ctl wait --scans 0 -t 300 -q || { cat "$tmp/kill$i.log"; exit 1; } # restoring takes a while under SAN
   lcm-logplayer --lcm-url="$url" --speed=8 "$log" &
   sleep "0.$((RANDOM % 9 + 1))"
   kill -9 "$pid"; wait "$pid" 2>/dev/null || true; pid=
@@ -68,7 +71,8 @@ for i in 1 2 3 4 5; do
 done
 "$bin/afmd" --model "$model" --lcm-url "$url" --state-dir "$tmp/state" > "$tmp/last.log" 2>&1 &
 pid=$!
-ctl wait --scans 0 -t 30 -q
-kill -TERM "$pid"; wait "$pid"; pid=
+ctl wait --scans 0 -t 300 -q || { cat "$tmp/last.log"; exit 1; }
+kill -TERM "$pid"; rc=0; wait "$pid" || rc=$?; pid=
+[ $rc -eq 0 ] || { echo "afmd exited $rc on SIGTERM"; tail -n 40 "$tmp/last.log"; exit 1; }
 grep -q "restored" "$tmp/last.log"
 echo "afmd over udpm: answered, stopped cleanly, survived 5 SIGKILLs"
