@@ -202,6 +202,8 @@ void Daemon::refuse_busy(const Request &r) {
         reply.request_id = p->request_id;
         reply.status = afm::plan_reply_t::STATUS_BUSY;
         reply.message = msg;
+        reply.strategy = -1;
+        reply.shortest_length = reply.min_distraction_length = -1;
         lcm_->publish(channel("PLAN_REPLY"), &reply);
     } else if (auto *s = std::get_if<afm::search_request_t>(&r)) {
         afm::search_reply_t reply{};
@@ -216,6 +218,8 @@ void Daemon::refuse_busy(const Request &r) {
         reply.request_id = h->request_id;
         reply.status = afm::plan_reply_t::STATUS_BUSY;
         reply.message = msg;
+        reply.strategy = -1;
+        reply.shortest_length = reply.min_distraction_length = -1;
         lcm_->publish(channel("PLAN_REPLY"), &reply);
     }
 }

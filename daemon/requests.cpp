@@ -22,6 +22,17 @@ template <typename Reply> Reply reply_for(int64_t id, int32_t status, const std:
     return r;
 }
 
+// plan_reply_t.lcm: strategy -1 unless OK, candidate lengths -1 when not planned.
+template <> PlanReply reply_for<PlanReply>(int64_t id, int32_t status, const std::string &msg) {
+    PlanReply r{};
+    r.request_id = id;
+    r.status = status;
+    r.message = msg;
+    r.strategy = -1;
+    r.shortest_length = r.min_distraction_length = -1;
+    return r;
+}
+
 bool finite(double v) { return std::isfinite(v); }
 
 // The social cost g_S for the named affordances (empty: sitting-working
@@ -177,7 +188,7 @@ afm::plan_reply_t Requests::plan(const View *view, const afm::plan_request_t &q)
         afm_navigator_destroy(tasks_.front().nav);
         tasks_.pop_front();
     }
-    tasks_.push_back({id, {goal[0], goal[1]}, np.w, nav});
+    tasks_.push_back({id, {goal[0], goal[1]}, np.w, nav, r.strategy});
     return r;
 }
 
@@ -226,7 +237,7 @@ afm::plan_reply_t Requests::humans(const View *view, const afm::human_detection_
         return reply_for<PlanReply>(id, PlanReply::STATUS_INTERNAL, afm_error_detail());
     PlanReply r = reply_for<PlanReply>(id, PlanReply::STATUS_OK, "replanned around the people detected");
     fill_path(r, path.p);
-    r.strategy = afm::plan_request_t::STRATEGY_AUTO;
+    r.strategy = task->strategy; // the task's path, replanned
     return r;
 }
 

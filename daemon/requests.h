@@ -49,6 +49,7 @@ class Requests {
         double goal[2];
         double w;
         afm_navigator_t *nav;
+        int8_t strategy; // of the path the task follows
     };
     std::string frame_;
     bool proxemic_;

@@ -279,6 +279,10 @@ TEST(Afmd, MapsTheRoomAndAnswersEveryRequestOnce) {
     EXPECT_EQ(h.plans[5][0].status, +afm::plan_reply_t::STATUS_BAD_REQUEST);
     EXPECT_EQ(h.plans[0][0].status, +afm::plan_reply_t::STATUS_BAD_REQUEST);
     EXPECT_EQ(h.plans[6][0].status, +afm::plan_reply_t::STATUS_WRONG_FRAME);
+    EXPECT_EQ(h.plans[2][0].strategy, -1); // plan_reply_t.lcm: -1 unless OK
+    EXPECT_EQ(h.plans[2][0].shortest_length, -1.0f);
+    EXPECT_TRUE(ok.strategy == afm::plan_request_t::STRATEGY_SHORTEST ||
+                ok.strategy == afm::plan_request_t::STRATEGY_MIN_DISTRACTION);
 
     // A human detection on task 1 replans it (Alg. 3).
     afm::human_detection_t d{};
@@ -294,6 +298,7 @@ TEST(Afmd, MapsTheRoomAndAnswersEveryRequestOnce) {
     h.publish("AFM_HUMANS", d);
     ASSERT_TRUE(h.wait([&] { return h.plans.count(11) && h.plans.count(12); }, 30));
     EXPECT_EQ(h.plans[11][0].status, +afm::plan_reply_t::STATUS_OK) << h.plans[11][0].message;
+    EXPECT_EQ(h.plans[11][0].strategy, ok.strategy); // the task's path, replanned
     EXPECT_EQ(h.plans[12][0].status, +afm::plan_reply_t::STATUS_UNKNOWN_PLAN);
 
     afm::search_request_t s{};

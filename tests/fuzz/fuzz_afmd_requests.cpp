@@ -26,7 +26,7 @@
 //   AFM_FUZZ_WRITE_SEEDS=tests/fuzz/seeds/afmd_requests build/fuzz/fuzz_afmd_requests
 // writes the seeds (valid requests encoded with the generated C++ types) and
 // exits; AFM_FUZZ_VERBOSE=1 prints each record's reply statuses, and
-// AFM_FUZZ_STRICT=1 adds the reply contract afmd does not keep yet (below).
+// AFM_FUZZ_STRICT=0 leaves out the strategy contract (below).
 #include "fuzz_afmd_common.h"
 
 #include "../lcm/lcmtypes_samples.h"
@@ -39,6 +39,7 @@
 #include <cmath>
 #include <memory>
 #include <set>
+#include <string>
 
 namespace {
 
@@ -156,11 +157,10 @@ bool inside(const afmd::View &v, float x, float y) {
     return afm_grid_cell_of(&v.obstacles.g, x, y, &ix, &iy) == AFM_OK;
 }
 
-// AFM_FUZZ_STRICT=1 also checks what plan_reply_t.lcm says of strategy:
-// -1 when status != STATUS_OK, else STRATEGY_SHORTEST or
-// STRATEGY_MIN_DISTRACTION. Off by default: afmd does not do it yet (error
-// replies carry 0, replans STRATEGY_AUTO).
-bool g_strict = false;
+// Also checked: what plan_reply_t.lcm says of strategy: -1 when status !=
+// STATUS_OK, else STRATEGY_SHORTEST or STRATEGY_MIN_DISTRACTION.
+// AFM_FUZZ_STRICT=0 turns it off.
+bool g_strict = true;
 
 void check_plan_reply(const afmd::View *view, int64_t id, const afm::plan_reply_t &r) {
     if (g_strict && (r.status == afm::plan_reply_t::STATUS_OK
@@ -371,7 +371,7 @@ template <class Reply> void say(size_t i, const char *what, const Reply &none, c
 
 extern "C" int LLVMFuzzerInitialize(int *, char ***) {
     g_verbose = std::getenv("AFM_FUZZ_VERBOSE") != nullptr;
-    g_strict = std::getenv("AFM_FUZZ_STRICT") != nullptr;
+    g_strict = !(std::getenv("AFM_FUZZ_STRICT") && std::string(std::getenv("AFM_FUZZ_STRICT")) == "0");
     g_office = make_office();
     if (const char *dir = std::getenv("AFM_FUZZ_WRITE_SEEDS")) {
         write_seeds(dir);
