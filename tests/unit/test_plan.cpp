@@ -272,6 +272,26 @@ TEST(Plan, HeuristicSavesExpansionsInOpenSpace) {
     afm_path_free(&p);
 }
 
+TEST(Plan, BidirectionalSearchSettlesFewerCellsUnderASocialCost) {
+    // A uniform social cost makes every metre cost 6 at w = 1, so the octile
+    // heuristic (1 per metre) barely guides: one-sided A* would settle
+    // nearly Dijkstra's disc; from both ends, two discs of half the radius.
+    Grid obst(200, 200, 0.05, 0, 0, 0.0f), soc(200, 200, 0.05, 0, 0, 5.0f);
+    Planner pl(afm_planner_create(&obst.g, &soc.g));
+    ASSERT_TRUE(pl);
+    const double s[2] = {2.5, 5.0}, t[2] = {7.5, 5.0};
+    afm_path_t p{};
+    ASSERT_EQ(afm_planner_plan(pl.get(), s, t, 1.0, &p), AFM_OK);
+    EXPECT_NEAR(p.cost, 6.0 * 5.0, 1e-9);
+    const size_t both = afm_planner_expanded(pl.get());
+    double c;
+    ASSERT_EQ(afm_planner_costs(pl.get(), s, t, 1, 1.0, &c), AFM_OK);
+    EXPECT_NEAR(c, p.cost, 1e-9);
+    const size_t dijkstra = afm_planner_expanded(pl.get());
+    EXPECT_LT(both, dijkstra * 6 / 10) << both << " cells expanded from both ends, " << dijkstra << " by Dijkstra";
+    afm_path_free(&p);
+}
+
 TEST(Plan, SocialCostBendsThePathAndWeightZeroIgnoresIt) {
     // A 3 m corridor-free room with a costly band across the straight line.
     Grid obst(60, 40, 0.05, 0, 0, 0.0f), soc(60, 40, 0.05, 0, 0, 0.0f);

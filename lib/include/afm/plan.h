@@ -22,7 +22,8 @@
  * found to x, h(x) 31/32 of the octile distance to the goal in metres —
  * admissible and consistent because every metre costs at least 1 (g_S ≥ 0,
  * w ≥ 0); the 1/32 off lets the open list be buckets without a heap — and
- * A* returns a path of minimal C. w = 0 gives the shortest path
+ * A* returns a path of minimal C. With w > 0 the search runs from both ends
+ * (bidirectional A*, the same minimal C). w = 0 gives the shortest path
  * (§7.5: "set to 0 if just the shortest path is required"), w = 1 the
  * thesis's minimum-distraction path (§7.5: "set to 1").
  * Moves are 8-connected; a diagonal move is allowed only when both cells it

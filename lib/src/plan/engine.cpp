@@ -9,7 +9,8 @@
 // (Dinitz's rule) and buckets are plain FIFO arrays: O(1) per push and pop
 // and exact. Only when w is so large that the ring would need more than
 // 2^16 buckets are there fewer, wider ones, the lowest a 4-ary heap. On a million
-// cells this is about twice as fast as a binary heap.
+// cells this is about twice as fast as a binary heap. With a social cost
+// (w > 0) a path is searched from both ends at once (search_both).
 #include "plan/planner_impl.h"
 
 #include "common/internal.h"
@@ -19,6 +20,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <type_traits>
 
 namespace afm {
 namespace plan {
@@ -28,6 +30,7 @@ constexpr double kSqrt2 = 1.4142135623730951;
 constexpr int kDx[8] = {1, -1, 0, 0, 1, -1, 1, -1};
 constexpr int kDy[8] = {0, 0, 1, -1, 1, 1, -1, -1};
 constexpr size_t kMaxBuckets = 1 << 16;
+template <int d> using Dir = std::integral_constant<int, d>;
 
 // Heap order: the smallest f first; among equal f, the largest g (the node
 // nearer the goal), which expands fewer cells on plateaus. Every key is a
@@ -102,20 +105,20 @@ Engine::Engine(const afm_grid_t &obstacles, const afm_grid_t *social) {
     ox_ = obstacles.origin_x;
     oy_ = obstacles.origin_y;
     const size_t n = size_t(nx_) * size_t(ny_), np = size_t(W_) * size_t(ny_ + 2);
-    nodes_.assign(np, Node{0.0, kBlocked, 0.0f});
+    nodes_.assign(np, Node{{0.0, 0.0}, {kBlocked, kBlocked}, 0.0f, {0, 0}});
     obst_cells_.resize(n);
     for (int iy = 0; iy < ny_; ++iy)
         for (int ix = 0; ix < nx_; ++ix) {
             const size_t i = size_t(iy) * size_t(nx_) + size_t(ix);
             const bool free = cell_free(obstacles.cells[i]);
-            nodes_[size_t(iy + 1) * size_t(W_) + size_t(ix + 1)].stamp = free ? 0u : kBlocked;
+            Node &nd = nodes_[size_t(iy + 1) * size_t(W_) + size_t(ix + 1)];
+            nd.stamp[0] = nd.stamp[1] = free ? 0u : kBlocked;
             obst_cells_[i] = free ? 0.0f : 1.0f;
         }
     obst_view_ = obstacles;
     obst_view_.cells = obst_cells_.data();
     social_view_ = obst_view_;
     set_social(social);
-    parent_.resize(np);
 }
 
 void Engine::set_social(const afm_grid_t *social) {
@@ -166,8 +169,9 @@ void Engine::begin() {
     expanded_ = 0;
     if (gen_ >= 0x7ffffffdu) { // stamps would wrap: start again from clean stamps
         for (Node &n : nodes_)
-            if (n.stamp != kBlocked)
-                n.stamp = 0;
+            for (uint32_t &st : n.stamp)
+                if (st != kBlocked)
+                    st = 0;
         gen_ = 0;
     }
     ++gen_;
@@ -210,6 +214,16 @@ class FifoQueue {
             i_ = 0;
             ++cur_;
         }
+    }
+    bool empty() const { return queued_ == 0; }
+    // A lower bound on every key still queued (the queue must not be empty).
+    double lower() {
+        while (i_ >= b_[cur_ & mask_].size()) {
+            b_[cur_ & mask_].clear();
+            i_ = 0;
+            ++cur_;
+        }
+        return double(cur_) / inv_;
     }
 
   private:
@@ -276,6 +290,22 @@ template <typename Item> class HeapQueue {
 // far more on a million cells.
 constexpr double kEps = 0.03125;
 
+// How many FIFO buckets (a power of two) a search at weight w needs: a push
+// lands at most c_max (the dearest step) plus the heuristic's growth ahead
+// of the key just popped, in buckets of the least reduced step cost.
+size_t Engine::fifo_buckets(double w, bool heuristic) const {
+    const double c_max = res_ * kSqrt2 * (1.0 + w * AFM_PLAN_SOCIAL_MAX);
+    const double ahead = c_max + (heuristic ? (1.0 - kEps) * res_ * kSqrt2 : 0.0);
+    const double delta = heuristic ? kEps * res_ : res_;
+    const double nb = std::ceil(ahead / delta) + 2;
+    if (!(nb <= double(kMaxBuckets)))
+        return kMaxBuckets + 1;
+    size_t K = 1;
+    while (double(K) < nb)
+        K <<= 1;
+    return K;
+}
+
 // One search from s. With heuristic it is A* towards t and stops when t is
 // settled; without, Dijkstra that stops once n_targets nodes marked in
 // target_mask are settled. Every move from u to v costs
@@ -286,13 +316,9 @@ void Engine::search(uint32_t s, uint32_t t, bool heuristic, const uint8_t *targe
     // land: c_max, plus ℓ_max for the heuristic's growth.
     const double c_max = res_ * kSqrt2 * (1.0 + w * AFM_PLAN_SOCIAL_MAX);
     const double hscale = heuristic ? 1.0 - kEps : 0.0;
-    const double ahead = c_max + hscale * res_ * kSqrt2;
     const double delta = heuristic ? kEps * res_ : res_; // the least reduced step cost
-    const double nb = std::ceil(ahead / delta) + 2;
-    if (nb <= double(kMaxBuckets)) {
-        size_t K = 1;
-        while (double(K) < nb)
-            K <<= 1;
+    const size_t K = fifo_buckets(w, heuristic);
+    if (K <= kMaxBuckets) {
         FifoQueue q(fifo_, delta, K);
         if (heuristic)
             run<true>(q, hscale, s, t, target_mask, n_targets, w);
@@ -322,7 +348,6 @@ void Engine::run(Queue &q, double hscale, uint32_t s, uint32_t t, const uint8_t 
     const double h_straight = hscale * res_, h_diag = hscale * (kSqrt2 - 1.0) * res_;
     const int tx = int(t % uint32_t(W)), ty = int(t / uint32_t(W));
     Node *nodes = nodes_.data();
-    uint8_t *parent = parent_.data();
     auto h = [&](int x, int y) -> double {
         if (!kHeuristic)
             return 0.0;
@@ -332,16 +357,16 @@ void Engine::run(Queue &q, double hscale, uint32_t s, uint32_t t, const uint8_t 
 
     const double f0 = h(int(s % uint32_t(W)), int(s / uint32_t(W)));
     q.start(f0);
-    nodes[s].g = 0.0;
-    nodes[s].stamp = open;
+    nodes[s].g[0] = 0.0;
+    nodes[s].stamp[0] = open;
     q.push(f0, 0.0f, s);
     size_t settled_targets = 0;
     uint32_t u;
     while (q.pop(&u)) {
         Node &nu = nodes[u];
-        if (nu.stamp == closed)
+        if (nu.stamp[0] == closed)
             continue; // a stale entry: u was settled through a cheaper one
-        nu.stamp = closed;
+        nu.stamp[0] = closed;
         ++expanded_;
         if (kHeuristic) {
             if (u == t)
@@ -349,44 +374,172 @@ void Engine::run(Queue &q, double hscale, uint32_t s, uint32_t t, const uint8_t 
         } else if (target_mask[u] && ++settled_targets == n_targets) {
             return;
         }
-        const double gu = nu.g;
+        const double gu = nu.g[0];
         const double su = nu.social;
         const int ux = int(u % uint32_t(W)), uy = int(u / uint32_t(W));
         // Which neighbours are blocked, for the corner-cutting rule.
-        unsigned blocked_bits = 0;
-        for (int d = 0; d < 4; ++d)
-            blocked_bits |= unsigned(nodes[uint32_t(int(u) + off[d])].stamp == kBlocked) << d;
-        for (int d = 0; d < 8; ++d) {
-            const uint32_t v = uint32_t(int(u) + off[d]);
-            Node &nv = nodes[v];
-            if (nv.stamp >= closed) // closed in this query, or blocked
-                continue;
+        const unsigned blocked_bits = unsigned(nodes[u + 1].stamp[0] == kBlocked) |
+                                      unsigned(nodes[u - 1].stamp[0] == kBlocked) << 1 |
+                                      unsigned(nodes[u + uint32_t(W)].stamp[0] == kBlocked) << 2 |
+                                      unsigned(nodes[u - uint32_t(W)].stamp[0] == kBlocked) << 3;
+        // One move in direction d (kDx/kDy; off[d] in the padded grid).
+        // Spelled out for each d so that the offsets, lengths and the
+        // corner test are constants: about a fifth faster than a loop.
+        auto relax = [&](auto dir) {
+            constexpr int d = decltype(dir)::value;
             // Diagonal d = 4..7 passes between the cells of x-move (d & 1)
             // and y-move 2 + ((d >> 1) & 1): no corner cutting.
-            if (d >= 4 && (blocked_bits & ((1u << (d & 1)) | (1u << (2 + ((d >> 1) & 1))))))
-                continue;
+            if constexpr (d >= 4)
+                if (blocked_bits & ((1u << (d & 1)) | (1u << (2 + ((d >> 1) & 1)))))
+                    return;
+            const uint32_t v = uint32_t(int(u) + off[d]);
+            Node &nv = nodes[v];
+            if (nv.stamp[0] >= closed) // closed in this query, or blocked
+                return;
             const double gv = gu + len[d] * (1.0 + hw * (su + double(nv.social)));
-            if (nv.stamp == open && gv >= nv.g)
-                continue;
-            nv.g = gv;
-            nv.stamp = open;
-            parent[v] = uint8_t(d);
+            if (nv.stamp[0] == open && gv >= nv.g[0])
+                return;
+            nv.g[0] = gv;
+            nv.stamp[0] = open;
+            nv.parent[0] = uint8_t(d);
             q.push(gv + h(ux + kDx[d], uy + kDy[d]), float(gv), v);
-        }
+        };
+        relax(Dir<0>()), relax(Dir<1>()), relax(Dir<2>()), relax(Dir<3>());
+        relax(Dir<4>()), relax(Dir<5>()), relax(Dir<6>()), relax(Dir<7>());
     }
 }
 
+// Bidirectional A* (Ikeda et al. 1994; Goldberg & Harrelson 2005): one
+// search from s on the potential p(v) = (1 − kEps)·(octile(v, t) −
+// octile(v, s))/2 and one from t on −p, taking turns by the lower key. With
+// both, every step's reduced cost is at least kEps·ℓ, so each side keeps the
+// exact FIFO buckets of search(). μ is the cheapest s–t path seen where the
+// two meet; once the two lowest keys add up to μ no path can be cheaper
+// (the reduced costs of both sides are those of one graph). When the
+// social cost makes the heuristic weak, A* from one side settles a disc
+// around s that reaches t; the two sides settle two discs of half the
+// radius between them: about half the cells.
+uint32_t Engine::search_both(uint32_t s, uint32_t t, double w) {
+    begin();
+    const uint32_t open = 2 * gen_, closed = 2 * gen_ + 1;
+    const int W = W_;
+    const int off[8] = {1, -1, W, -W, W + 1, W - 1, -W + 1, -W - 1};
+    const double len[8] = {res_, res_, res_, res_, res_ * kSqrt2, res_ * kSqrt2, res_ * kSqrt2, res_ * kSqrt2};
+    const double hw = 0.5 * w;
+    const double hs = 0.5 * (1.0 - kEps) * res_, hd = 0.5 * (1.0 - kEps) * (kSqrt2 - 1.0) * res_;
+    const int sx = int(s % uint32_t(W)), sy = int(s / uint32_t(W));
+    const int tx = int(t % uint32_t(W)), ty = int(t / uint32_t(W));
+    auto octile = [&](int dx, int dy) {
+        dx = std::abs(dx), dy = std::abs(dy);
+        return hs * double(std::max(dx, dy)) + hd * double(std::min(dx, dy));
+    };
+    auto potential = [&](int x, int y) { return octile(x - tx, y - ty) - octile(x - sx, y - sy); };
+
+    // Each side's pushes land as far ahead as one-sided A*'s: its potential
+    // changes by at most (1 − kEps)·ℓ per step, as the heuristic does.
+    const double delta = kEps * res_;
+    const size_t K = fifo_buckets(w, true);
+    // The keys are the reduced distances from s, g + p(v) − p(s), and to t,
+    // g − p(v) + p(t), with p(t) = −p(s): both start at 0 and never fall.
+    const double shift = potential(sx, sy);
+    FifoQueue qf(fifo_, delta, K), qb(fifo_b_, delta, K);
+    Node *const nodes = nodes_.data();
+    FifoQueue *const queue[2] = {&qf, &qb};
+    for (int side = 0; side < 2; ++side) {
+        const uint32_t root = side ? t : s;
+        nodes[root].g[side] = 0.0;
+        nodes[root].stamp[side] = open;
+        queue[side]->start(0.0);
+        queue[side]->push(0.0, 0.0f, root);
+    }
+    double mu = std::numeric_limits<double>::infinity();
+    uint32_t meet = s == t ? s : kNone;
+    if (s == t)
+        mu = 0;
+    // Settles the lowest node of one side (a compile-time constant, so that
+    // the side's fields and the sign of its potential are too).
+    auto expand = [&](auto side_constant) {
+        constexpr int side = decltype(side_constant)::value, other = 1 - side;
+        constexpr double sign = side ? -1.0 : 1.0; // side 1 searches on −p
+        uint32_t u = 0;
+        queue[side]->pop(&u);
+        Node &nu = nodes[u];
+        if (nu.stamp[side] == closed)
+            return; // a stale entry
+        nu.stamp[side] = closed;
+        ++expanded_;
+        const double gu = nu.g[side], su = nu.social;
+        const int ux = int(u % uint32_t(W)), uy = int(u / uint32_t(W));
+        const unsigned blocked_bits = unsigned(nodes[u + 1].stamp[side] == kBlocked) |
+                                      unsigned(nodes[u - 1].stamp[side] == kBlocked) << 1 |
+                                      unsigned(nodes[u + uint32_t(W)].stamp[side] == kBlocked) << 2 |
+                                      unsigned(nodes[u - uint32_t(W)].stamp[side] == kBlocked) << 3;
+        auto relax = [&](auto dir) {
+            constexpr int d = decltype(dir)::value;
+            if constexpr (d >= 4)
+                if (blocked_bits & ((1u << (d & 1)) | (1u << (2 + ((d >> 1) & 1)))))
+                    return;
+            const uint32_t v = uint32_t(int(u) + off[d]);
+            Node &nv = nodes[v];
+            if (nv.stamp[side] >= closed)
+                return;
+            const double gv = gu + len[d] * (1.0 + hw * (su + double(nv.social)));
+            if (nv.stamp[side] == open && gv >= nv.g[side])
+                return;
+            nv.g[side] = gv;
+            nv.stamp[side] = open;
+            nv.parent[side] = uint8_t(d);
+            const uint32_t os = nv.stamp[other];
+            if ((os == open || os == closed) && gv + nv.g[other] < mu) {
+                mu = gv + nv.g[other];
+                meet = v;
+            }
+            queue[side]->push(gv + sign * potential(ux + kDx[d], uy + kDy[d]) - shift, float(gv), v);
+        };
+        relax(Dir<0>()), relax(Dir<1>()), relax(Dir<2>()), relax(Dir<3>());
+        relax(Dir<4>()), relax(Dir<5>()), relax(Dir<6>()), relax(Dir<7>());
+    };
+    while (!qf.empty() && !qb.empty()) {
+        // μ in reduced terms is μ − p(s) + p(t); the margin covers the
+        // rounding of the bucket bounds, so that no cheaper path is missed.
+        const double lf = qf.lower(), lb = qb.lower();
+        if (lf + lb >= mu - 2 * shift + 1e-9 * (1.0 + mu))
+            break;
+        if (lf <= lb)
+            expand(Dir<0>());
+        else
+            expand(Dir<1>());
+    }
+    return meet;
+}
+
 bool Engine::plan(uint32_t s, uint32_t t, double w, afm_path_t *path) {
-    search(s, t, true, nullptr, 0, w);
-    if (nodes_[t].stamp != 2 * gen_ + 1)
-        return false;
     const int W = W_;
     const int off[8] = {1, -1, W, -W, W + 1, W - 1, -W + 1, -W - 1};
     std::vector<uint32_t> nodes;
-    for (uint32_t v = t; v != s; v = uint32_t(int(v) - off[parent_[v]]))
-        nodes.push_back(v);
-    nodes.push_back(s);
-    std::reverse(nodes.begin(), nodes.end());
+    // Bidirectional when a social cost weakens the heuristic; with w = 0 the
+    // octile heuristic is nearly exact and one side expands fewer cells.
+    if (w > 0 && fifo_buckets(w, true) <= kMaxBuckets) {
+        const uint32_t m = search_both(s, t, w);
+        if (m == kNone)
+            return false;
+        for (uint32_t v = m; v != s; v = uint32_t(int(v) - off[nodes_[v].parent[0]]))
+            nodes.push_back(v);
+        nodes.push_back(s);
+        std::reverse(nodes.begin(), nodes.end());
+        for (uint32_t v = m; v != t;) {
+            v = uint32_t(int(v) - off[nodes_[v].parent[1]]);
+            nodes.push_back(v);
+        }
+    } else {
+        search(s, t, true, nullptr, 0, w);
+        if (nodes_[t].stamp[0] != 2 * gen_ + 1)
+            return false;
+        for (uint32_t v = t; v != s; v = uint32_t(int(v) - off[nodes_[v].parent[0]]))
+            nodes.push_back(v);
+        nodes.push_back(s);
+        std::reverse(nodes.begin(), nodes.end());
+    }
     double *xy = static_cast<double *>(std::malloc(nodes.size() * 2 * sizeof(double)));
     if (!xy)
         throw std::bad_alloc();
@@ -423,7 +576,7 @@ void Engine::costs(uint32_t s, const uint32_t *targets, size_t n, double w, doub
         begin();
     const uint32_t closed = 2 * gen_ + 1;
     for (size_t i = 0; i < n; ++i)
-        out[i] = nodes_[targets[i]].stamp == closed ? nodes_[targets[i]].g : std::numeric_limits<double>::infinity();
+        out[i] = nodes_[targets[i]].stamp[0] == closed ? nodes_[targets[i]].g[0] : std::numeric_limits<double>::infinity();
 }
 
 

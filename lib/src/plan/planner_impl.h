@@ -56,38 +56,46 @@ class Engine {
     int ny() const { return ny_; }
 
   private:
-    // Per-node search state and the social cost, together so that a move
-    // touches one 16-byte record. stamp: 2·gen = open in this query (g
-    // valid), 2·gen + 1 = closed, kBlocked = never enterable; anything else
-    // = not seen in this query.
+    // Per-node search state of both directions of search (0 from the
+    // start, 1 from the goal; only bidirectional A* uses 1) and the social
+    // cost, together so that a move, and the check where the two searches
+    // meet, touch one 32-byte record. stamp: 2·gen = open in this query
+    // (g valid), 2·gen + 1 = closed, kBlocked = never enterable; anything
+    // else = not seen in this query. parent: the direction index 0..7 of
+    // the move into the node.
     struct Node {
-        double g;
-        uint32_t stamp;
+        double g[2];
+        uint32_t stamp[2];
         float social;
+        uint8_t parent[2];
     };
     static constexpr uint32_t kBlocked = 0xffffffffu;
+    static constexpr uint32_t kNone = 0xffffffffu;
     struct Item {
         double f;
         float g; // only orders equal f (deeper first); never part of a cost
         uint32_t node;
     };
     void begin();
+    size_t fifo_buckets(double w, bool heuristic) const;
+    // Bidirectional A* from s and t at once; returns the meeting node, or
+    // kNone when t cannot be reached. Only for the bucket-queue case.
+    uint32_t search_both(uint32_t s, uint32_t t, double w);
     void search(uint32_t s, uint32_t t, bool heuristic, const uint8_t *target_mask, size_t n_targets, double w);
     template <bool kHeuristic, typename Queue>
     void run(Queue &q, double hscale, uint32_t s, uint32_t t, const uint8_t *target_mask, size_t n_targets,
              double w);
     void node_xy(uint32_t node, double *x, double *y) const;
-    bool blocked(uint32_t node) const { return nodes_[node].stamp == kBlocked; }
+    bool blocked(uint32_t node) const { return nodes_[node].stamp[0] == kBlocked; }
 
     int nx_, ny_, W_;
     double res_, ox_, oy_;
-    std::vector<Node> nodes_;         // padded; the border is kBlocked
-    std::vector<uint8_t> parent_;     // direction index 0..7 of the move into the node
+    std::vector<Node> nodes_; // padded; the border is kBlocked
     std::vector<float> obst_cells_, social_cells_; // unpadded, for the views
     afm_grid_t obst_view_, social_view_;
     // The open list, reused across queries (engine.cpp): buckets of node
     // indices, or, for very large w, buckets of items and a heap.
-    std::vector<std::vector<uint32_t>> fifo_;
+    std::vector<std::vector<uint32_t>> fifo_, fifo_b_;
     std::vector<std::vector<Item>> buckets_;
     std::vector<Item> heap_;
     uint32_t gen_ = 0;
