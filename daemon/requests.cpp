@@ -203,6 +203,8 @@ afm::plan_reply_t Requests::humans(const View *view, const afm::human_detection_
         return reply_for<PlanReply>(id, PlanReply::STATUS_BAD_REQUEST, "unknown center");
     if (d.center == afm::human_detection_t::CENTER_PERSONS && d.npersons <= 0)
         return reply_for<PlanReply>(id, PlanReply::STATUS_BAD_REQUEST, "center is CENTER_PERSONS but no person");
+    if (std::isnan(d.sensor_range) || d.sensor_range > 1000)
+        return reply_for<PlanReply>(id, PlanReply::STATUS_BAD_REQUEST, "sensor_range must be a number <= 1000 m");
     for (int i = 0; i < d.npersons; ++i)
         if (!std::isfinite(d.person_x[static_cast<size_t>(i)]) || !std::isfinite(d.person_y[static_cast<size_t>(i)]))
             return reply_for<PlanReply>(id, PlanReply::STATUS_BAD_REQUEST, "a person's position is not finite");
@@ -220,13 +222,15 @@ afm::plan_reply_t Requests::humans(const View *view, const afm::human_detection_
         return reply_for<PlanReply>(id, PlanReply::STATUS_START_OUTSIDE, "the robot is outside the map");
     Path path;
     int rc = AFM_OK;
+    // sensor_range <= 0: the navigator's default (afm_navigator_params_default).
+    const double range = d.sensor_range > 0 ? d.sensor_range : 0.0;
     if (d.center == afm::human_detection_t::CENTER_ROBOT) {
-        rc = afm_navigator_detect(task->nav, robot, nullptr, &path.p);
+        rc = afm_navigator_detect_within(task->nav, robot, nullptr, range, &path.p);
     } else {
         for (int i = 0; i < d.npersons && rc == AFM_OK; ++i) {
             afm_path_free(&path.p);
             const double c[2] = {d.person_x[static_cast<size_t>(i)], d.person_y[static_cast<size_t>(i)]};
-            rc = afm_navigator_detect(task->nav, robot, c, &path.p);
+            rc = afm_navigator_detect_within(task->nav, robot, c, range, &path.p);
         }
     }
     if (rc == AFM_ENOTFOUND)

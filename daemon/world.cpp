@@ -6,11 +6,13 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 namespace afmd {
 
@@ -27,6 +29,21 @@ bool same_grid(const afm_scene_info_t &a, const afm_scene_info_t &b) {
            a.origin[0] == b.origin[0] && a.origin[1] == b.origin[1] && a.origin[2] == b.origin[2];
 }
 
+// The box, map frame, of the centres of the columns marked in mask.
+void changed_extent(const afm_scene_info_t &g, const std::vector<uint8_t> &mask, double lo[2], double hi[2]) {
+    int x0 = g.nx, x1 = -1, y0 = g.ny, y1 = -1;
+    for (int y = 0; y < g.ny; ++y)
+        for (int x = 0; x < g.nx; ++x)
+            if (mask[static_cast<size_t>(y) * static_cast<size_t>(g.nx) + static_cast<size_t>(x)]) {
+                x0 = std::min(x0, x), x1 = std::max(x1, x);
+                y0 = std::min(y0, y), y1 = std::max(y1, y);
+            }
+    lo[0] = g.origin[0] + (x0 + 0.5) * g.resolution;
+    hi[0] = g.origin[0] + (x1 + 0.5) * g.resolution;
+    lo[1] = g.origin[1] + (y0 + 0.5) * g.resolution;
+    hi[1] = g.origin[1] + (y1 + 0.5) * g.resolution;
+}
+
 } // namespace
 
 WorldParams::WorldParams() {
@@ -38,30 +55,6 @@ World::World(const afm_model_t *model, const WorldParams &p)
     : model_(model), p_(p), tree_(std::make_unique<octomap::OcTree>(p.octree_resolution)) {}
 
 World::~World() = default;
-
-bool changed_box(const afm_scene_t *a, const afm_scene_t *b, double lo[2], double hi[2]) {
-    afm_scene_info_t g;
-    afm_scene_info(a, &g);
-    const uint8_t *oa = afm_scene_occupancy(a), *ob = afm_scene_occupancy(b);
-    const float *da = afm_scene_distance(a), *db = afm_scene_distance(b);
-    const float *na = afm_scene_normals(a), *nb = afm_scene_normals(b);
-    int x0 = g.nx, x1 = -1, y0 = g.ny, y1 = -1;
-    size_t v = 0;
-    for (int z = 0; z < g.nz; ++z)
-        for (int y = 0; y < g.ny; ++y)
-            for (int x = 0; x < g.nx; ++x, ++v)
-                if (oa[v] != ob[v] || da[v] != db[v] || std::memcmp(na + 3 * v, nb + 3 * v, 3 * sizeof(float)) != 0) {
-                    x0 = std::min(x0, x), x1 = std::max(x1, x);
-                    y0 = std::min(y0, y), y1 = std::max(y1, y);
-                }
-    if (x1 < 0)
-        return false;
-    lo[0] = g.origin[0] + (x0 + 0.5) * g.resolution;
-    hi[0] = g.origin[0] + (x1 + 0.5) * g.resolution;
-    lo[1] = g.origin[1] + (y0 + 0.5) * g.resolution;
-    hi[1] = g.origin[1] + (y1 + 0.5) * g.resolution;
-    return true;
-}
 
 Update World::integrate(const Scan &scan) {
     Update u;
@@ -106,18 +99,25 @@ void World::rebuild(Update &u) {
     if (map_ && scene_) {
         afm_scene_info(scene_.get(), &go);
         if (same_grid(gn, go)) {
-            double lo[2], hi[2];
-            if (!changed_box(scene_.get(), scene.get(), lo, hi)) {
+            // Rescore around the columns that changed only: a scan changes
+            // voxels here and there over the room, and one box round all of
+            // them would be most of the map.
+            std::vector<uint8_t> mask(static_cast<size_t>(gn.nx) * static_cast<size_t>(gn.ny));
+            size_t changed = 0;
+            if (afm_scene_changed_columns(scene_.get(), scene.get(), mask.data(), &changed) != AFM_OK)
+                fail("scene comparison");
+            if (changed == 0) {
                 scene_.swap(scene); // same features everywhere: the map stands
                 u.ms_map = ms_since(t0);
                 return;
             }
-            double rlo[2], rhi[2];
-            afm_map_dirty_region(map_.get(), lo, hi, rlo, rhi);
-            const int rc = afm_map_update(map_.get(), scene.get(), rlo, rhi);
+            size_t rescored = 0;
+            const int rc = afm_map_update_columns(map_.get(), scene.get(), mask.data(), &rescored);
             if (rc == AFM_OK) {
-                std::copy(rlo, rlo + 2, u.region_min);
-                std::copy(rhi, rhi + 2, u.region_max);
+                changed_extent(gn, mask, u.region_min, u.region_max);
+                afm_grid_t l;
+                afm_map_layer(map_.get(), 0, AFM_MAP_LIKELIHOOD, &l);
+                u.rescored_fraction = static_cast<double>(rescored) / (static_cast<double>(l.nx) * l.ny);
                 done = true;
             } else if (rc != AFM_EMISMATCH) {
                 map_.reset(); // ENOMEM may leave it half updated: infer anew below, or have none

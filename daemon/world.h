@@ -40,7 +40,11 @@ struct WorldParams {
 struct Update {
     bool changed = false;   // the map changed (else nothing to publish)
     bool full = false;      // recomputed everywhere (first scan, grid grew, floor moved)
-    double region_min[2] = {0, 0}, region_max[2] = {0, 0}; // rescored rectangle, map frame, when !full
+    // When !full: the box round the (x, y) columns that changed (map frame;
+    // the poses within the features' reach of them were rescored), and the
+    // share of the map's cells rescored.
+    double region_min[2] = {0, 0}, region_max[2] = {0, 0};
+    double rescored_fraction = 0;
     double ms_octree = 0, ms_scene = 0, ms_map = 0;
 };
 
@@ -54,7 +58,11 @@ class World {
 
     // Inserts the scan into the OctoMap (rays from its origin, so that free
     // space clears) and brings the scene and map up to date. Throws
-    // std::runtime_error on failure; the world is unchanged then.
+    // std::runtime_error on failure. The scene and map are then the last
+    // good ones, never half updated (a map whose update ran out of memory
+    // is dropped and inferred anew); the OctoMap keeps the scan, since
+    // OctoMap cannot take an insertion back, and the next scan's rebuild
+    // starts from the whole OctoMap, so nothing is lost or counted twice.
     Update integrate(const Scan &scan);
 
     bool has_map() const { return map_ != nullptr; }
@@ -88,11 +96,6 @@ class World {
     std::unique_ptr<afm_map_t, MapDeleter> map_;
     uint64_t scans_ = 0;
 };
-
-// The bounding box, in the map frame, of every voxel whose occupancy,
-// normal or distance differs between two scenes on the same grid; false
-// when none does.
-bool changed_box(const afm_scene_t *a, const afm_scene_t *b, double lo[2], double hi[2]);
 
 } // namespace afmd
 

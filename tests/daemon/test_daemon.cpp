@@ -293,12 +293,22 @@ TEST(Afmd, MapsTheRoomAndAnswersEveryRequestOnce) {
     d.sensor_range = -1;
     d.center = afm::human_detection_t::CENTER_ROBOT;
     h.publish("AFM_HUMANS", d);
+    d.request_id = 13; // the detection's own range
+    d.sensor_range = 5;
+    h.publish("AFM_HUMANS", d);
+    d.request_id = 14;
+    d.sensor_range = NAN;
+    h.publish("AFM_HUMANS", d);
+    d.sensor_range = -1;
     d.request_id = 12;
     d.plan_request_id = 999;
     h.publish("AFM_HUMANS", d);
-    ASSERT_TRUE(h.wait([&] { return h.plans.count(11) && h.plans.count(12); }, 30));
+    ASSERT_TRUE(h.wait([&] { return h.plans.count(11) && h.plans.count(12) && h.plans.count(13) && h.plans.count(14); }, 30));
     EXPECT_EQ(h.plans[11][0].status, +afm::plan_reply_t::STATUS_OK) << h.plans[11][0].message;
     EXPECT_EQ(h.plans[11][0].strategy, ok.strategy); // the task's path, replanned
+    EXPECT_EQ(h.plans[13][0].status, +afm::plan_reply_t::STATUS_OK) << h.plans[13][0].message;
+    EXPECT_EQ(h.plans[14][0].status, +afm::plan_reply_t::STATUS_BAD_REQUEST);
+    EXPECT_NE(h.plans[14][0].message.find("sensor_range"), std::string::npos) << h.plans[14][0].message;
     EXPECT_EQ(h.plans[12][0].status, +afm::plan_reply_t::STATUS_UNKNOWN_PLAN);
 
     afm::search_request_t s{};

@@ -7,7 +7,7 @@
 //
 // An input is up to kScans records (fuzz_afmd_common.h), each one scan_t
 // buffer, integrated in order into one fresh World: the second scan onwards
-// takes the update-in-place path (changed_box, afm_map_update) and every
+// takes the update-in-place path (afm_scene_changed_columns, afm_map_update_columns) and every
 // input reproduces alone. To keep a scan to tens of milliseconds the world is
 // small, not afmd's: scans over kMaxPoints points are refused as afmd
 // refuses those over --max-scan-points, rays end at kMaxRange (a scan's
@@ -132,6 +132,8 @@ void integrate(afmd::World &world, const afmd::Scan &scan, KeySet &keys) {
         die("integrate says the map changed, but there is no map");
     if (!u.full && !(u.region_min[0] <= u.region_max[0] && u.region_min[1] <= u.region_max[1]))
         die("an update in place with an empty rectangle");
+    if (!u.full && !(u.rescored_fraction > 0 && u.rescored_fraction <= 1))
+        die("an update in place rescored a share of the map outside (0, 1]", std::to_string(u.rescored_fraction));
     // Daemon::publish_map.
     const afm_map_t *map = world.map();
     for (size_t a = 0; a < afm_map_count(map); ++a)

@@ -308,6 +308,137 @@ TEST(Map, RegionUpdateEqualsFullRecompute) {
     EXPECT_FALSE(same_bits(v_old, v_new, static_cast<size_t>(d[0]) * d[1] * d[2]));
 }
 
+// The changed columns against a voxel-by-voxel comparison of the arrays.
+TEST(Map, ChangedColumnsAreTheColumnsWhereAnyVoxelDiffers) {
+    std::vector<float> before = fixtures::small_room(), after = before;
+    fixtures::add_box(after, 0.52, 0.42, 0.02, 1.08, 0.98, 0.46, 0.02);
+    fixtures::Cloud c0 = fixtures::make_cloud(before), c1 = fixtures::make_cloud(after);
+    fixtures::Scene s0 = fixtures::make_scene(c0.get()), s1 = fixtures::make_scene(c1.get());
+    afm_scene_info_t g;
+    afm_scene_info(s0.get(), &g);
+    std::vector<uint8_t> mask(size_t(g.nx) * g.ny, 7);
+    size_t n = 0;
+    ASSERT_EQ(afm_scene_changed_columns(s0.get(), s1.get(), mask.data(), &n), AFM_OK) << afm_error_detail();
+    size_t want_n = 0;
+    for (int y = 0; y < g.ny; ++y)
+        for (int x = 0; x < g.nx; ++x) {
+            bool differs = false;
+            for (int z = 0; z < g.nz; ++z) {
+                const size_t v = x + size_t(g.nx) * (y + size_t(g.ny) * z);
+                differs = differs || afm_scene_occupancy(s0.get())[v] != afm_scene_occupancy(s1.get())[v] ||
+                          afm_scene_distance(s0.get())[v] != afm_scene_distance(s1.get())[v] ||
+                          std::memcmp(afm_scene_normals(s0.get()) + 3 * v, afm_scene_normals(s1.get()) + 3 * v,
+                                      3 * sizeof(float)) != 0;
+            }
+            EXPECT_EQ(mask[size_t(y) * g.nx + x], differs ? 1 : 0) << x << ", " << y;
+            want_n += differs;
+        }
+    EXPECT_EQ(n, want_n);
+    EXPECT_GT(n, 0u);
+    EXPECT_LT(n, mask.size());
+    ASSERT_EQ(afm_scene_changed_columns(s0.get(), s0.get(), mask.data(), &n), AFM_OK);
+    EXPECT_EQ(n, 0u);
+    // Another grid, and NULLs, are refused with a detail.
+    std::vector<float> bigger = before;
+    fixtures::add_box(bigger, 4.5, 0.5, 0.02, 5.0, 1.0, 0.5, 0.02);
+    fixtures::Cloud c2 = fixtures::make_cloud(bigger);
+    fixtures::Scene s2 = fixtures::make_scene(c2.get());
+    EXPECT_EQ(afm_scene_changed_columns(s0.get(), s2.get(), mask.data(), &n), AFM_EMISMATCH);
+    EXPECT_NE(std::string(afm_error_detail()).find("grids differ"), std::string::npos);
+    EXPECT_EQ(afm_scene_changed_columns(s0.get(), nullptr, mask.data(), &n), AFM_EINVAL);
+    EXPECT_EQ(afm_scene_changed_columns(s0.get(), s1.get(), nullptr, &n), AFM_EINVAL);
+}
+
+// dirty_rects against brute force on random masks: the rectangles are
+// disjoint, made of whole tiles, cover every column within reach of a
+// change, and hold no tile without a change within reach.
+TEST(Map, DirtyRectanglesCoverTheReachOfEveryChangeAndNoMore) {
+    std::mt19937 rng(5);
+    for (int trial = 0; trial < 300; ++trial) {
+        const int nx = 1 + int(rng() % 40), ny = 1 + int(rng() % 40), reach = int(rng() % 7), tile = 1 + int(rng() % 9);
+        const double density = (rng() % 4 == 0) ? 0.2 : 0.01;
+        std::vector<uint8_t> mask(size_t(nx) * ny, 0);
+        for (uint8_t &m : mask)
+            m = std::uniform_real_distribution<double>(0, 1)(rng) < density;
+        const auto rects = afm::map::dirty_rects(mask.data(), nx, ny, reach, tile);
+        std::vector<int> cover(mask.size(), 0);
+        for (const auto &r : rects) {
+            ASSERT_LE(0, r.x0);
+            ASSERT_LE(r.x0, r.x1);
+            ASSERT_LT(r.x1, nx);
+            ASSERT_LE(0, r.y0);
+            ASSERT_LE(r.y0, r.y1);
+            ASSERT_LT(r.y1, ny);
+            EXPECT_EQ(r.x0 % tile, 0);
+            EXPECT_EQ(r.y0 % tile, 0);
+            EXPECT_TRUE((r.x1 + 1) % tile == 0 || r.x1 == nx - 1);
+            EXPECT_TRUE((r.y1 + 1) % tile == 0 || r.y1 == ny - 1);
+            for (int y = r.y0; y <= r.y1; ++y)
+                for (int x = r.x0; x <= r.x1; ++x)
+                    ++cover[size_t(y) * nx + x];
+        }
+        auto near_change = [&](int x0, int y0, int x1, int y1) { // any change within reach of the box
+            for (int y = std::max(0, y0 - reach); y <= std::min(ny - 1, y1 + reach); ++y)
+                for (int x = std::max(0, x0 - reach); x <= std::min(nx - 1, x1 + reach); ++x)
+                    if (mask[size_t(y) * nx + x])
+                        return true;
+            return false;
+        };
+        for (int y = 0; y < ny; ++y)
+            for (int x = 0; x < nx; ++x) {
+                const int c = cover[size_t(y) * nx + x];
+                ASSERT_LE(c, 1) << "trial " << trial << ": rectangles overlap at " << x << ", " << y;
+                if (near_change(x, y, x, y)) {
+                    ASSERT_EQ(c, 1) << "trial " << trial << ": " << x << ", " << y << " is within reach of a change";
+                }
+            }
+        for (int ty = 0; ty * tile < ny; ++ty)
+            for (int tx = 0; tx * tile < nx; ++tx) {
+                const int x0 = tx * tile, y0 = ty * tile;
+                const int x1 = std::min(nx, x0 + tile) - 1, y1 = std::min(ny, y0 + tile) - 1;
+                if (cover[size_t(y0) * nx + x0]) {
+                    EXPECT_TRUE(near_change(x0, y0, x1, y1)) << "trial " << trial << ": tile " << tx << ", " << ty;
+                }
+            }
+    }
+}
+
+// Changes in two far corners: the update by columns rescores two patches,
+// not the box around both, and still equals a full recompute bit for bit.
+TEST(Map, ColumnUpdateOfScatteredChangesEqualsFullRecompute) {
+    std::vector<float> before = fixtures::small_room(), after = before;
+    fixtures::add_box(after, 0.32, 0.32, 0.02, 0.58, 0.58, 0.46, 0.02);
+    fixtures::add_box(after, 3.02, 2.42, 0.02, 3.28, 2.68, 0.46, 0.02);
+    fixtures::Cloud c0 = fixtures::make_cloud(before), c1 = fixtures::make_cloud(after);
+    fixtures::Scene s0 = fixtures::make_scene(c0.get()), s1 = fixtures::make_scene(c1.get());
+    Model model = model_with_positives(s0.get());
+    Map map = infer(model.get(), s0.get());
+    afm_scene_info_t g;
+    afm_scene_info(s0.get(), &g);
+    std::vector<uint8_t> mask(size_t(g.nx) * g.ny);
+    ASSERT_EQ(afm_scene_changed_columns(s0.get(), s1.get(), mask.data(), nullptr), AFM_OK);
+    size_t rescored = 0;
+    ASSERT_EQ(afm_map_update_columns(map.get(), s1.get(), mask.data(), &rescored), AFM_OK) << afm_error_detail();
+    Map full = infer(model.get(), s1.get());
+    expect_same_map(map.get(), full.get());
+    afm_grid_t l;
+    afm_map_layer(map.get(), 0, AFM_MAP_LIKELIHOOD, &l);
+    EXPECT_GT(rescored, 0u);
+    EXPECT_LT(rescored, size_t(l.nx) * l.ny) << "two corners should not rescore the whole room";
+    // Nothing changed: nothing rescored, the map stands.
+    std::fill(mask.begin(), mask.end(), uint8_t(0));
+    ASSERT_EQ(afm_map_update_columns(map.get(), s1.get(), mask.data(), &rescored), AFM_OK);
+    EXPECT_EQ(rescored, 0u);
+    expect_same_map(map.get(), full.get());
+    // Every column marked: the whole map, as afm_map_update over everything.
+    std::fill(mask.begin(), mask.end(), uint8_t(1));
+    Map again = infer(model.get(), s0.get());
+    ASSERT_EQ(afm_map_update_columns(again.get(), s1.get(), mask.data(), &rescored), AFM_OK);
+    EXPECT_EQ(rescored, size_t(l.nx) * l.ny);
+    expect_same_map(again.get(), full.get());
+    EXPECT_EQ(afm_map_update_columns(map.get(), s1.get(), nullptr, &rescored), AFM_EINVAL);
+}
+
 // A rectangle reaching past the map on every side rescores every pose,
 // the border rows and columns included.
 TEST(Map, UpdateBeyondTheEdgesEqualsFullRecompute) {

@@ -150,6 +150,18 @@ TEST(PlanContext, FollowsTheShortestPathAndReplansOnDetection) {
     EXPECT_GT(re.max_y(), 8.9) << "the replanned path takes the corridor";
     EXPECT_LT(social_on(re.p, soc), 1e-9);
 
+    // A detection's own range: 3.5 m from the robot reaches (6.35, 2.05);
+    // <= 0 is the navigator's 3 m.
+    Path wider;
+    ASSERT_EQ(afm_navigator_detect_within(nav.get(), robot, nullptr, 3.5, &wider.p), AFM_OK) << afm_error_detail();
+    ASSERT_EQ(afm_navigator_cost(nav.get(), &cost), AFM_OK);
+    EXPECT_EQ(cost.cells[20 * 100 + 63], 10.0f) << "(6.35, 2.05) is 3.3 m away: within 3.5 m";
+    EXPECT_EQ(cost.cells[10 * 100 + 64], 0.0f) << "(6.45, 1.05), in the work space, is 3.54 m away";
+    Path bad;
+    EXPECT_EQ(afm_navigator_detect_within(nav.get(), robot, nullptr, NAN, &bad.p), AFM_EINVAL);
+    EXPECT_EQ(afm_navigator_detect_within(nav.get(), robot, nullptr, 2e3, &bad.p), AFM_EINVAL);
+    EXPECT_EQ(bad.p.xy, nullptr);
+
     // Errors: a detection before any task, a robot inside a wall.
     Nav fresh(afm_navigator_create(&obst.g, &soc.g, nullptr));
     Path none;

@@ -100,6 +100,18 @@ AFM_API int afm_map_infer(const afm_model_t *model, const afm_scene_t *scene, co
 AFM_API int afm_map_update(afm_map_t *map, const afm_scene_t *scene, const double region_min[2],
                            const double region_max[2]);
 
+/* afm_map_update for scattered changes: `changed` marks the scene's (x, y)
+ * columns that changed (nx·ny bytes of the scene's grid, as
+ * afm_scene_changed_columns gives them against the scene the map holds).
+ * Every pose within the models' reach of a marked column is rescored, in
+ * rectangles of tiles around the changes rather than one box around all of
+ * them, so that a few changes far apart rescore little; the map equals
+ * afm_map_infer on the new scene bit for bit. *rescored (may be NULL)
+ * receives the number of the map's (x, y) cells rescored. Returns as
+ * afm_map_update. */
+AFM_API int afm_map_update_columns(afm_map_t *map, const afm_scene_t *scene, const uint8_t *changed,
+                                   size_t *rescored);
+
 /* Frees a map. A no-op on NULL. */
 AFM_API void afm_map_destroy(afm_map_t *map);
 

@@ -281,6 +281,13 @@ AFM_API int afm_navigator_start(afm_navigator_t *nav, const double start[2], con
 AFM_API int afm_navigator_detect(afm_navigator_t *nav, const double robot[2], const double center[2],
                                  afm_path_t *path);
 
+/* afm_navigator_detect with this detection's sensor range in metres instead
+ * of params.sensor_range (range <= 0: params.sensor_range), for detectors
+ * whose range varies (afmd's human_detection_t.sensor_range). A NaN or a
+ * range over 1000 m is AFM_EINVAL. */
+AFM_API int afm_navigator_detect_within(afm_navigator_t *nav, const double robot[2], const double center[2],
+                                        double range, afm_path_t *path);
+
 /* The navigator's current cost map (the g_S revealed so far in
  * AFM_NAV_SHORTEST mode, the whole g_S in AFM_NAV_GPMD mode, zero before
  * a task), as a view owned by the navigator, valid until its next call.

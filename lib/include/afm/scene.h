@@ -113,6 +113,14 @@ AFM_API const float *afm_scene_normals(const afm_scene_t *scene);
  * Owned by the scene. */
 AFM_API const float *afm_scene_distance(const afm_scene_t *scene);
 
+/* Which (x, y) columns differ between two scenes of the same grid:
+ * mask[iy·nx + ix] = 1 where any voxel of column (ix, iy) differs in
+ * occupancy, distance or normal, else 0 (the caller's nx·ny bytes). *changed
+ * (may be NULL) receives the number of columns marked. This is what
+ * afm_map_update_columns takes. Returns 0, AFM_EINVAL or AFM_EMISMATCH (the
+ * grids differ in size, origin or resolution). */
+AFM_API int afm_scene_changed_columns(const afm_scene_t *a, const afm_scene_t *b, uint8_t *mask, size_t *changed);
+
 /* Finds the voxel containing point p (metres). Writes its indices to ijk[3]
  * and returns 0, or returns AFM_ERANGE when p lies outside the grid (ijk then
  * holds the nearest voxel, clamped to the grid). */

@@ -52,6 +52,16 @@ namespace map {
 // (x, y) layers there.
 void reduce(Layer &L, const afm_pose_iter_t *it, const std::vector<float> &scores, const afm_scene_info_t &g);
 
+// A rectangle of scene (x, y) columns, bounds inclusive.
+struct ColumnRect {
+    int x0, y0, x1, y1;
+};
+
+// Disjoint rectangles of tile × tile columns (clipped to the nx × ny grid)
+// that cover every column within `reach` columns (Chebyshev distance) of a
+// column marked in mask (nx·ny bytes, row-major).
+std::vector<ColumnRect> dirty_rects(const uint8_t *mask, int nx, int ny, int reach, int tile);
+
 // Rebuilds the positives and the skeleton map from the volume.
 void extract(Layer &L, const afm_map_params_t &p, const afm_scene_info_t &g);
 

@@ -9,6 +9,7 @@
 #include "score/score_impl.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 using afm::fail;
@@ -60,25 +61,100 @@ double reach_of(const afm_pose_iter &it, double res) {
     return (r + 1) * res;
 }
 
-// Scores the iterators' poses (one per layer) and reduces them into the layers.
-void score_and_reduce(afm_map &m, const afm_scene_t *scene, const std::vector<const afm_pose_iter_t *> &its) {
-    std::vector<std::vector<float>> scores(its.size());
+// One block of poses to score: the iterator and the layer it reduces into.
+struct Block {
+    size_t layer;
+    const afm_pose_iter_t *it;
+};
+
+// Scores the blocks' poses in one batch and reduces each into its layer;
+// then refreshes the positives, skeletons and collisions of every layer.
+void score_and_reduce(afm_map &m, const afm_scene_t *scene, const std::vector<Block> &blocks) {
+    std::vector<std::vector<float>> scores(blocks.size());
     std::vector<afm::score::Job> jobs;
-    for (size_t a = 0; a < its.size(); ++a) {
-        scores[a].resize(its[a]->count);
-        jobs.push_back({its[a], m.layers[a].model.weights, m.layers[a].model.bias, scores[a].data()});
+    for (size_t k = 0; k < blocks.size(); ++k) {
+        const Layer &L = m.layers[blocks[k].layer];
+        scores[k].resize(blocks[k].it->count);
+        jobs.push_back({blocks[k].it, L.model.weights, L.model.bias, scores[k].data()});
     }
     afm::score::score_jobs(*scene, jobs, m.params.nthreads);
-    for (size_t a = 0; a < its.size(); ++a) {
-        afm::map::reduce(m.layers[a], its[a], scores[a], m.scene);
-        afm::map::extract(m.layers[a], m.params, m.scene);
-        afm::map::check_collisions(m.layers[a], m.params, scene);
+    for (size_t k = 0; k < blocks.size(); ++k)
+        afm::map::reduce(m.layers[blocks[k].layer], blocks[k].it, scores[k], m.scene);
+    for (Layer &L : m.layers) {
+        afm::map::extract(L, m.params, m.scene);
+        afm::map::check_collisions(L, m.params, scene);
     }
 }
 
 bool same_grid(const afm_scene_info_t &a, const afm_scene_info_t &b) {
     return a.nx == b.nx && a.ny == b.ny && a.nz == b.nz && a.resolution == b.resolution &&
            a.origin[0] == b.origin[0] && a.origin[1] == b.origin[1] && a.origin[2] == b.origin[2];
+}
+
+// The tile edge, in columns, of afm_map_update_columns' rectangles: small
+// enough to follow scattered changes, large enough that each rectangle's
+// iterators and rows are worth setting up (0.8 m at 0.1 m voxels).
+constexpr int kUpdateTile = 8;
+
+// The checks every update makes before touching the map: the scene's grid
+// must be the map's. Returns the scene's facts.
+afm_scene_info_t check_update(const afm_map &map, const afm_scene_t *scene, const char *fn) {
+    afm_scene_info_t g;
+    if (afm_scene_info(scene, &g) != AFM_OK)
+        fail(AFM_EINVAL, "%s: %s", fn, afm_error_detail());
+    if (!same_grid(g, map.scene))
+        fail(AFM_EMISMATCH, "%s: the scene's grid (%d x %d x %d) is not the map's (%d x %d x %d)", fn, g.nx, g.ny,
+             g.nz, map.scene.nx, map.scene.ny, map.scene.nz);
+    return g;
+}
+
+// Rescores every pose whose centre lies in one of the rectangles {xmin,
+// ymin, xmax, ymax} (metres; clipped to the map's region) on the new scene.
+// Returns the number of (x, y) cells rescored. Everything that can fail on
+// bad input is checked before any layer is touched; a failure after that is
+// out of memory.
+size_t update_rects(afm_map &map, const afm_scene_t *scene, const std::vector<std::array<double, 4>> &rects) {
+    afm_scene_info_t g;
+    afm_scene_info(scene, &g);
+    const Layer &L0 = map.layers.front();
+    std::vector<afm::map::IterPtr> owned;
+    std::vector<Block> blocks;
+    size_t cells = 0;
+    for (const auto &r : rects) {
+        // Clip the rectangle to the map's own region, so that the new
+        // iterator's poses are a block of the map's.
+        double lo[2], hi[2];
+        bool empty = false;
+        for (int a = 0; a < 2; ++a) {
+            const double c0 = g.origin[a] + (L0.first[a] + 0.5) * g.resolution;
+            const double c1 = c0 + (L0.dims[a] - 1) * g.resolution;
+            // Half a voxel of slack: the iterator takes the centres inside
+            // [lo, hi], and c0, c1 computed here may round just inside them.
+            lo[a] = std::max(r[a], c0 - 0.49 * g.resolution);
+            hi[a] = std::min(r[2 + a], c1 + 0.49 * g.resolution);
+            empty = empty || lo[a] > hi[a];
+        }
+        if (empty)
+            continue; // nothing of the map inside
+        for (size_t a = 0; a < map.layers.size(); ++a) {
+            const Layer &L = map.layers[a];
+            owned.push_back(make_iter(L, scene, lo, hi));
+            const afm_pose_iter &it = *owned.back();
+            if (it.first[2] != L.first[2] || it.dims[2] != L.dims[2])
+                fail(AFM_EMISMATCH, "map update: the floor moved (torso levels from voxel %d, were %d)", it.first[2],
+                     L.first[2]);
+            if (it.count == 0)
+                continue;
+            blocks.push_back({a, &it});
+            if (a == 0)
+                cells += static_cast<size_t>(it.dims[0]) * static_cast<size_t>(it.dims[1]);
+        }
+    }
+    if (blocks.empty())
+        return 0;
+    score_and_reduce(map, scene, blocks);
+    map.scene.floor_z = g.floor_z;
+    return cells;
 }
 
 } // namespace
@@ -113,7 +189,7 @@ int afm_map_infer(const afm_model_t *model, const afm_scene_t *scene, const doub
         if (n == 0)
             fail(AFM_EINVAL, "afm_map_infer: the model has no affordance");
         m->layers.resize(n);
-        std::vector<const afm_pose_iter_t *> its;
+        std::vector<Block> blocks;
         for (size_t a = 0; a < n; ++a) {
             Layer &L = m->layers[a];
             if (afm_model_get(model, a, &L.model) != AFM_OK)
@@ -132,9 +208,9 @@ int afm_map_infer(const afm_model_t *model, const afm_scene_t *scene, const doub
             for (auto &layer : L.layers)
                 layer.assign(cells, 0.0f);
             L.reach = reach_of(*L.it, m->scene.resolution);
-            its.push_back(L.it.get());
+            blocks.push_back({a, L.it.get()});
         }
-        score_and_reduce(*m, scene, its);
+        score_and_reduce(*m, scene, blocks);
         *out = m.release();
     });
 }
@@ -145,40 +221,32 @@ int afm_map_update(afm_map_t *map, const afm_scene_t *scene, const double region
         if (!map || !scene || !region_min || !region_max)
             fail(AFM_EINVAL, "afm_map_update: NULL argument");
         check_region(region_min, region_max, "afm_map_update");
-        afm_scene_info_t g;
-        if (afm_scene_info(scene, &g) != AFM_OK)
-            fail(AFM_EINVAL, "afm_map_update: %s", afm_error_detail());
-        if (!same_grid(g, map->scene))
-            fail(AFM_EMISMATCH, "afm_map_update: the scene's grid (%d x %d x %d) is not the map's (%d x %d x %d)",
-                 g.nx, g.ny, g.nz, map->scene.nx, map->scene.ny, map->scene.nz);
-        // Clip the rectangle to the map's own region, so that the new
-        // iterator's poses are a block of the map's.
-        const Layer &L0 = map->layers.front();
-        double lo[2], hi[2];
-        for (int a = 0; a < 2; ++a) {
-            const double c0 = g.origin[a] + (L0.first[a] + 0.5) * g.resolution;
-            const double c1 = c0 + (L0.dims[a] - 1) * g.resolution;
-            // Half a voxel of slack: the iterator takes the centres inside
-            // [lo, hi], and c0, c1 computed here may round just inside them.
-            lo[a] = std::max(region_min[a], c0 - 0.49 * g.resolution);
-            hi[a] = std::min(region_max[a], c1 + 0.49 * g.resolution);
-            if (lo[a] > hi[a])
-                return; // nothing of the map inside
+        check_update(*map, scene, "afm_map_update");
+        update_rects(*map, scene, {{region_min[0], region_min[1], region_max[0], region_max[1]}});
+    });
+}
+
+int afm_map_update_columns(afm_map_t *map, const afm_scene_t *scene, const uint8_t *changed, size_t *rescored) {
+    return afm::guard([&] {
+        if (!map || !scene || !changed)
+            fail(AFM_EINVAL, "afm_map_update_columns: NULL argument");
+        const afm_scene_info_t g = check_update(*map, scene, "afm_map_update_columns");
+        double reach = 0;
+        for (const Layer &L : map->layers)
+            reach = std::max(reach, L.reach);
+        // Columns within reach of a change, to the voxel (reach is measured
+        // between voxel centres, so whole voxels).
+        const int r = static_cast<int>(std::ceil(reach / g.resolution - 1e-9));
+        std::vector<std::array<double, 4>> rects;
+        for (const afm::map::ColumnRect &c : afm::map::dirty_rects(changed, g.nx, g.ny, r, kUpdateTile)) {
+            // The centres of the rectangle's columns, with a quarter voxel to spare.
+            const double q = 0.25 * g.resolution;
+            rects.push_back({g.origin[0] + (c.x0 + 0.5) * g.resolution - q, g.origin[1] + (c.y0 + 0.5) * g.resolution - q,
+                             g.origin[0] + (c.x1 + 0.5) * g.resolution + q, g.origin[1] + (c.y1 + 0.5) * g.resolution + q});
         }
-        std::vector<afm::map::IterPtr> owned;
-        std::vector<const afm_pose_iter_t *> its;
-        for (Layer &L : map->layers) {
-            owned.push_back(make_iter(L, scene, lo, hi));
-            const afm_pose_iter &it = *owned.back();
-            if (it.first[2] != L.first[2] || it.dims[2] != L.dims[2])
-                fail(AFM_EMISMATCH, "afm_map_update: the floor moved (torso levels from voxel %d, were %d)",
-                     it.first[2], L.first[2]);
-            its.push_back(&it);
-        }
-        // Everything that can fail on bad input has been checked; a failure
-        // from here on is out of memory, before any layer is touched.
-        score_and_reduce(*map, scene, its);
-        map->scene.floor_z = g.floor_z;
+        const size_t cells = update_rects(*map, scene, rects);
+        if (rescored)
+            *rescored = cells;
     });
 }
 

@@ -147,11 +147,20 @@ extern "C" int afm_navigator_start(afm_navigator_t *nav, const double start[2], 
 
 extern "C" int afm_navigator_detect(afm_navigator_t *nav, const double robot[2], const double center[2],
                                     afm_path_t *path) {
+    return afm_navigator_detect_within(nav, robot, center, 0.0, path);
+}
+
+extern "C" int afm_navigator_detect_within(afm_navigator_t *nav, const double robot[2], const double center[2],
+                                           double range, afm_path_t *path) {
     return afm::guard([&] {
         if (!nav || !robot || !path)
             afm::fail(AFM_EINVAL, "afm_navigator_detect: NULL argument");
         if (!nav->started)
             afm::fail(AFM_EINVAL, "afm_navigator_detect: no task started (call afm_navigator_start first)");
+        if (std::isnan(range) || range > 1e3)
+            afm::fail(AFM_EINVAL, "afm_navigator_detect: sensor range %g m, expected a value <= 1000 (<= 0: the "
+                                  "navigator's own)",
+                      range);
         if (!center)
             center = robot;
         if (!std::isfinite(center[0]) || !std::isfinite(center[1]))
@@ -161,7 +170,7 @@ extern "C" int afm_navigator_detect(afm_navigator_t *nav, const double robot[2],
         if (nav->mode == AFM_NAV_SHORTEST) {
             // Line 10: the affordance cost of every cell within sensor range.
             const afm_grid_t &g = e.obstacles();
-            const double r = nav->params.sensor_range, r2 = r * r;
+            const double r = range > 0 ? range : nav->params.sensor_range, r2 = r * r;
             const double fx0 = std::floor((center[0] - r - g.origin_x) / g.resolution);
             const double fy0 = std::floor((center[1] - r - g.origin_y) / g.resolution);
             const int x0 = int(std::max(0.0, std::min(double(g.nx), fx0)));
