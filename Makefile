@@ -10,6 +10,8 @@
 #   make fuzz FUZZ_SECONDS=30    run the libFuzzer harnesses (clang)
 #   SAN=1           build with AddressSanitizer + UndefinedBehaviorSanitizer
 #                   (into build/san/ so it never mixes with the normal build)
+#   SAN=thread      build with ThreadSanitizer into build/tsan/ (the daemon's
+#                   threads: make SAN=thread test-daemon)
 #
 # A plain GNU Makefile: the project is one library and a handful of programs,
 # and every dependency comes from Debian with pkg-config files (or, for
@@ -19,6 +21,10 @@ SAN ?= 0
 ifeq ($(SAN),1)
 BUILD ?= build/san
 SANFLAGS := -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
+OPT := -O1 -g
+else ifeq ($(SAN),thread)
+BUILD ?= build/tsan
+SANFLAGS := -fsanitize=thread -fno-omit-frame-pointer
 OPT := -O1 -g
 else
 BUILD ?= build

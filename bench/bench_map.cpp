@@ -3,7 +3,8 @@
 // with afm_map_infer, beside the dense multiply-add yardstick doing the same
 // number of multiply-adds (ratio = share of peak arithmetic); and the update
 // after a 1 m x 1 m change: the square itself, and the square grown by the
-// skeleton's reach (every pose whose features can see the change).
+// skeleton's reach (every pose whose features can see the change); and two
+// changes far apart, rescored in tiles round each or in one box round both.
 #include "bench_util.h"
 #include "dense_fma.h"
 #include "rooms.h"
@@ -101,6 +102,40 @@ void update_square(benchmark::State &state, bool grown) {
     state.SetLabel(grown ? "poses within the features' reach of the square" : "poses in the square");
 }
 
+// Two changes of 0.5 m x 0.5 m at opposite corners of the room (two chairs
+// moved): one box round both grown by the reach (afm_map_update, what afmd
+// did before), against the tiles round each (afm_map_update_columns).
+void update_two_corners(benchmark::State &state, bool columns) {
+    static afm_map_t *m = [] {
+        afm_map_t *mm = nullptr;
+        if (afm_map_infer(model(), room().scene, nullptr, nullptr, nullptr, &mm) != AFM_OK)
+            afm_bench::die("infer: %s", afm_error_detail());
+        return mm;
+    }();
+    afm_scene_info_t g;
+    afm_scene_info(room().scene, &g);
+    std::vector<uint8_t> mask(static_cast<size_t>(g.nx) * static_cast<size_t>(g.ny), 0);
+    const double squares[2][2] = {{1.5, 1.5}, {8.0, 8.0}}; // lower-left corners, metres
+    for (const auto &sq : squares)
+        for (int y = 0; y < g.ny; ++y)
+            for (int x = 0; x < g.nx; ++x) {
+                const double cx = g.origin[0] + (x + 0.5) * g.resolution, cy = g.origin[1] + (y + 0.5) * g.resolution;
+                if (cx >= sq[0] && cx < sq[0] + 0.5 && cy >= sq[1] && cy < sq[1] + 0.5)
+                    mask[static_cast<size_t>(y) * static_cast<size_t>(g.nx) + static_cast<size_t>(x)] = 1;
+            }
+    double lo[2] = {1.5, 1.5}, hi[2] = {8.5, 8.5};
+    if (afm_map_dirty_region(m, lo, hi, lo, hi) != AFM_OK)
+        afm_bench::die("dirty region: %s", afm_error_detail());
+    size_t rescored = 0;
+    for (auto _ : state) {
+        const int rc = columns ? afm_map_update_columns(m, room().scene, mask.data(), &rescored)
+                               : afm_map_update(m, room().scene, lo, hi);
+        if (rc != AFM_OK)
+            afm_bench::die("update: %s", afm_error_detail());
+    }
+    state.SetLabel(columns ? "tiles round each change" : "one box round both");
+}
+
 const bool registered = [] {
     benchmark::RegisterBenchmark("map/afm_1thread/room10x10", infer_room, 1)
         ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
@@ -113,6 +148,11 @@ const bool registered = [] {
         ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
     benchmark::RegisterBenchmark("map_update/afm/square1m_with_reach", update_square, true)
         ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
+    benchmark::RegisterBenchmark("map_update/afm_columns/two_corners", update_two_corners, true)
+        ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
+    benchmark::RegisterBenchmark("map_update/afm_box/two_corners", update_two_corners, false)
+        ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
+    afm_bench::peer("map_update/afm_columns/two_corners", "map_update/afm_box/two_corners");
     return true;
 }();
 
