@@ -1,0 +1,241 @@
+// afm-test: a trained model on labelled rooms it never saw, with the
+// thesis's protocol (§3.4.2): scores maxed over z, a predicted (x, y, θ)
+// is a true positive when a ground-truth skeleton stands at that x, y
+// within ±π/6, and a ground-truth cell counts as found when a prediction
+// stands there. The model is used as it will be on a robot: its weights,
+// bias and threshold, nothing tuned on the test rooms.
+#include "afm/afm.h"
+#include "learn/dataset.h"
+#include "learn/metrics.h"
+
+#include <getopt.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace {
+
+const char kUsage[] =
+    "usage: afm-test -m MODEL [options] ROOM_DIR...\n"
+    "\n"
+    "Tests a trained model on labelled rooms (each ROOM_DIR with room.ply or\n"
+    "room.pcd and labels.json with expanded poses, as afm-synth and afm-label\n"
+    "write them) with the thesis's protocol: scores maxed over z; a predicted\n"
+    "(x, y, theta) is a true positive when a ground-truth skeleton stands at\n"
+    "that x, y within +-30 degrees. Prints precision, recall and F1 per room\n"
+    "and affordance at the model's own threshold, and pooled over the rooms;\n"
+    "and where the ground truth ranks: the best score of a ground-truth pose\n"
+    "(best@truth; the threshold is on stderr) and the share of all poses\n"
+    "scoring above it (above).\n"
+    "\n"
+    "options:\n"
+    "  -m, --model FILE       the model (afm-train's output, e.g. data/models/default.afm)\n"
+    "  -a, --affordance NAME  test this affordance of the model (repeatable; default all)\n"
+    "      --csv FILE         the rows as CSV: room, affordance, predicted, tp, truth,\n"
+    "                         found, precision, recall, f1, best_truth, above\n"
+    "      --threads N        threads for scoring (default 0 = all cores)\n"
+    "  -q, --quiet            no progress on stderr\n"
+    "  -h, --help             show this help\n"
+    "\n"
+    "exit status: 0 on success, 1 when a file cannot be used, 2 on bad usage.\n";
+
+[[noreturn]] void usage_error(const std::string &msg) {
+    std::fprintf(stderr, "afm-test: %s\n(afm-test --help for usage)\n", msg.c_str());
+    std::exit(2);
+}
+
+[[noreturn]] void die(const std::string &msg) {
+    std::fprintf(stderr, "afm-test: %s\n", msg.c_str());
+    std::exit(1);
+}
+
+struct SceneDeleter {
+    void operator()(afm_scene_t *s) const { afm_scene_destroy(s); }
+};
+struct LabelsDeleter {
+    void operator()(afm_labels_t *l) const { afm_labels_destroy(l); }
+};
+struct ModelDeleter {
+    void operator()(afm_model_t *m) const { afm_model_destroy(m); }
+};
+
+struct Room {
+    std::string dir;
+    std::unique_ptr<afm_scene_t, SceneDeleter> scene;
+    std::unique_ptr<afm_labels_t, LabelsDeleter> labels;
+};
+
+struct Row {
+    std::string room, affordance;
+    afm::learn::Counts counts;
+    // Where the ground truth ranks: the best score of a ground-truth pose,
+    // and the share of all poses scoring above it (NaN without truth). A
+    // model that ranks the right poses first but misses its threshold on a
+    // new kind of scan shows a high best score and a small share.
+    double best_truth = NAN, above = NAN;
+};
+
+// One affordance of the model on one room.
+void test_room(const afm_model_affordance_t &a, const Room &r, int threads, Row &row) {
+    afm_pose_grid_t g;
+    afm_pose_grid_default(&g);
+    g.theta_steps = a.theta_steps;
+    g.z_levels = a.z_levels;
+    afm::learn::Dataset d(a.skeleton, &g, &a.layout);
+    d.add(r.scene.get(), r.labels.get(), r.dir);
+    const afm::learn::SceneData &sd = d.scene(0);
+    std::vector<float> scores(sd.count());
+    d.score(0, a.weights, a.bias, scores.data(), threads);
+    int dims[4];
+    afm_pose_iter_dims(sd.it.get(), dims, nullptr);
+    row.counts = afm::learn::evaluate(dims, scores.data(), sd.positive.data(), a.threshold, M_PI / 6);
+    if (sd.positives.empty())
+        return;
+    float best = -INFINITY;
+    for (uint32_t i : sd.positives)
+        best = std::max(best, scores[i]);
+    size_t above = 0;
+    for (float v : scores)
+        above += v > best;
+    row.best_truth = best;
+    row.above = static_cast<double>(above) / static_cast<double>(scores.size());
+}
+
+void print_row(const Row &r) {
+    const afm::learn::Counts &c = r.counts;
+    std::printf("%-24s %-17s %9llu %9llu %9llu %6.3f %6.3f %6.3f %11.4g %9.2g\n", r.room.c_str(),
+                r.affordance.c_str(), static_cast<unsigned long long>(c.predicted),
+                static_cast<unsigned long long>(c.truth), static_cast<unsigned long long>(c.found), c.precision(),
+                c.recall(), c.f1(), r.best_truth, r.above);
+}
+
+std::string base_name(const std::string &dir) {
+    std::string d = dir;
+    while (d.size() > 1 && d.back() == '/')
+        d.pop_back();
+    const size_t slash = d.rfind('/');
+    return slash == std::string::npos ? d : d.substr(slash + 1);
+}
+
+} // namespace
+
+int main(int argc, char **argv) {
+    std::string model_path, csv_path;
+    std::vector<std::string> only;
+    int threads = 0;
+    bool quiet = false;
+    static const option longs[] = {{"model", required_argument, nullptr, 'm'},
+                                   {"affordance", required_argument, nullptr, 'a'},
+                                   {"csv", required_argument, nullptr, 'C'},
+                                   {"threads", required_argument, nullptr, 'T'},
+                                   {"quiet", no_argument, nullptr, 'q'},
+                                   {"help", no_argument, nullptr, 'h'},
+                                   {nullptr, 0, nullptr, 0}};
+    for (int c; (c = getopt_long(argc, argv, "m:a:qh", longs, nullptr)) != -1;) {
+        switch (c) {
+        case 'm': model_path = optarg; break;
+        case 'a': only.push_back(optarg); break;
+        case 'C': csv_path = optarg; break;
+        case 'T': {
+            char *end = nullptr;
+            const long v = std::strtol(optarg, &end, 10);
+            if (end == optarg || *end || v < 0 || v > 1024)
+                usage_error(std::string("--threads needs a count in [0, 1024], got '") + optarg + "'");
+            threads = static_cast<int>(v);
+            break;
+        }
+        case 'q': quiet = true; break;
+        case 'h': std::fputs(kUsage, stdout); return 0;
+        default: usage_error("unknown option");
+        }
+    }
+    if (model_path.empty())
+        usage_error("no model (-m FILE)");
+    if (optind >= argc)
+        usage_error("no room directory");
+
+    afm_model_t *raw = nullptr;
+    if (afm_model_load(model_path.c_str(), &raw) != AFM_OK)
+        die(afm_error_detail());
+    std::unique_ptr<afm_model_t, ModelDeleter> model(raw);
+    std::vector<afm_model_affordance_t> affordances;
+    for (size_t k = 0; k < afm_model_count(model.get()); ++k) {
+        afm_model_affordance_t a;
+        afm_model_get(model.get(), k, &a);
+        bool wanted = only.empty();
+        for (const std::string &n : only)
+            wanted = wanted || n == a.skeleton.name;
+        if (wanted)
+            affordances.push_back(a);
+    }
+    for (const std::string &n : only) {
+        bool known = false;
+        for (const auto &a : affordances)
+            known = known || n == a.skeleton.name;
+        if (!known)
+            usage_error(model_path + " has no affordance '" + n + "'");
+    }
+
+    std::vector<Room> rooms;
+    for (int i = optind; i < argc; ++i) {
+        if (!quiet)
+            std::fprintf(stderr, "afm-test: loading %s\n", argv[i]);
+        afm_scene_t *s = nullptr;
+        afm_labels_t *l = nullptr;
+        if (afm_labels_load_room(argv[i], nullptr, &s, &l) != AFM_OK)
+            die(afm_error_detail());
+        Room r;
+        r.dir = argv[i];
+        r.scene.reset(s);
+        r.labels.reset(l);
+        rooms.push_back(std::move(r));
+    }
+
+    std::printf("%-24s %-17s %9s %9s %9s %6s %6s %6s %11s %9s\n", "room", "affordance", "predicted", "truth", "found",
+                "P", "R", "F1", "best@truth", "above");
+    std::vector<Row> rows;
+    for (const auto &a : affordances) {
+        if (!quiet)
+            std::fprintf(stderr, "afm-test: %s: threshold %g\n", a.skeleton.name, double(a.threshold));
+        Row pooled{"(all rooms)", a.skeleton.name, {}};
+        for (const Room &r : rooms) {
+            if (!quiet)
+                std::fprintf(stderr, "afm-test: %s on %s\n", a.skeleton.name, r.dir.c_str());
+            Row row{base_name(r.dir), a.skeleton.name, {}};
+            try {
+                test_room(a, r, threads, row);
+            } catch (const std::exception &e) {
+                die(r.dir + ": " + a.skeleton.name + ": " + e.what());
+            }
+            pooled.counts += row.counts;
+            print_row(row);
+            rows.push_back(row);
+        }
+        if (rooms.size() > 1) {
+            print_row(pooled);
+            rows.push_back(pooled);
+        }
+    }
+    if (!csv_path.empty()) {
+        FILE *f = std::fopen(csv_path.c_str(), "w");
+        if (!f)
+            die(csv_path + ": " + std::strerror(errno));
+        std::fprintf(f, "room,affordance,predicted,tp,truth,found,precision,recall,f1,best_truth,above\n");
+        for (const Row &r : rows)
+            std::fprintf(f, "%s,%s,%llu,%llu,%llu,%llu,%.6f,%.6f,%.6f,%.6g,%.6g\n", r.room.c_str(), r.affordance.c_str(),
+                         static_cast<unsigned long long>(r.counts.predicted),
+                         static_cast<unsigned long long>(r.counts.tp), static_cast<unsigned long long>(r.counts.truth),
+                         static_cast<unsigned long long>(r.counts.found), r.counts.precision(), r.counts.recall(),
+                         r.counts.f1(), r.best_truth, r.above);
+        if (std::fclose(f) != 0)
+            die(csv_path + ": " + std::strerror(errno));
+    }
+    return 0;
+}
