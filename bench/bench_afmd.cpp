@@ -7,6 +7,9 @@
 //                                   updated where it changed
 //   afmd/world_revisit/office7      the same scans again once the room is
 //                                   mapped: what a robot pays in steady state
+//   afmd/world_same_view/office7    one stop's scan again and again, once the
+//                                   OctoMap has settled there: a robot that
+//                                   stands and looks
 //   lcm_rt/afmd_plan/<req>/<reply>  a plan request to afmd over udpm:// and
 //                                   its reply, paired with the bare LCM echo
 //                                   of the same sizes (lcm_rt/echo_udpm/...)
@@ -139,6 +142,30 @@ void walk_scans(benchmark::State &state, bool revisit) {
     state.counters["rescored"] = mean(rescored);
 }
 
+// The scan of one stop repeated: the first 10 settle the OctoMap (a voxel
+// seen the same way each time only gains confidence), then every repeat is
+// timed.
+void same_view(benchmark::State &state) {
+    afmd::World w(model(), afmd::WorldParams());
+    for (const afmd::Scan &s : walk())
+        w.integrate(s);
+    const afmd::Scan &scan = walk()[walk().size() / 2];
+    for (int i = 0; i < 10; ++i)
+        w.integrate(scan);
+    size_t unchanged = 0;
+    double octree = 0;
+    for (auto _ : state) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const afmd::Update u = w.integrate(scan);
+        state.SetIterationTime(ms_since(t0));
+        unchanged += !u.changed;
+        octree += u.ms_octree;
+    }
+    state.counters["points"] = scan.xyz.size() / 3.0;
+    state.counters["unchanged"] = static_cast<double>(unchanged);
+    state.counters["octree_ms"] = benchmark::Counter(octree, benchmark::Counter::kAvgIterations);
+}
+
 // A plan round trip to an afmd running in this process (its own lcm_t and
 // threads) over udpm://.
 void plan_round_trip(benchmark::State &state) {
@@ -257,6 +284,8 @@ const bool registered = [] {
     benchmark::RegisterBenchmark("afmd/world_new_view/office7", walk_scans, false)
         ->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(20);
     benchmark::RegisterBenchmark("afmd/world_revisit/office7", walk_scans, true)
+        ->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(20);
+    benchmark::RegisterBenchmark("afmd/world_same_view/office7", same_view)
         ->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(20);
     benchmark::RegisterBenchmark("lcm_rt/afmd_plan/128/512", plan_round_trip)
         ->UseRealTime()->Unit(benchmark::kMicrosecond)->Iterations(200);

@@ -52,7 +52,24 @@ WorldParams::WorldParams() {
 }
 
 World::World(const afm_model_t *model, const WorldParams &p)
-    : model_(model), p_(p), tree_(std::make_unique<octomap::OcTree>(p.octree_resolution)) {}
+    : model_(model), p_(p), tree_(std::make_unique<octomap::OcTree>(p.octree_resolution)) {
+    tree_->enableChangeDetection(true);
+}
+
+// Whether the set of occupied leaves differs from what it was at the last
+// resetChangeDetection: OctoMap lists the leaves created since (occupied
+// ones count) and those whose occupancy flipped (a flip back erases the
+// entry).
+bool World::occupied_set_changed() const {
+    for (auto it = tree_->changedKeysBegin(), end = tree_->changedKeysEnd(); it != end; ++it) {
+        if (!it->second)
+            return true; // flipped
+        const octomap::OcTreeNode *n = tree_->search(it->first);
+        if (n && tree_->isNodeOccupied(n))
+            return true; // new and occupied
+    }
+    return false;
+}
 
 World::~World() = default;
 
@@ -73,8 +90,17 @@ Update World::integrate(const Scan &scan) {
                             range, true, true);
     tree_->updateInnerOccupancy();
     ++scans_;
+    // The scene is a function of the occupied leaves only: when none
+    // appeared or went, the scene and the map stand (a robot that keeps
+    // looking at what it has seen pays for the insertion alone).
+    const bool changed = occupied_set_changed();
+    tree_->resetChangeDetection();
     u.ms_octree = ms_since(t0);
+    if (!changed && !stale_ && scene_)
+        return u;
+    stale_ = true; // until a rebuild succeeds: then the scene is the OctoMap's again
     rebuild(u);
+    stale_ = false;
     return u;
 }
 
@@ -163,6 +189,7 @@ bool World::load(const std::string &path) {
         throw std::runtime_error(path + ": resolution " + std::to_string(tree->getResolution()) + " m, afmd runs at " +
                                  std::to_string(p_.octree_resolution) + " m");
     // Build everything from the loaded tree before replacing the current one.
+    tree->enableChangeDetection(true);
     std::unique_ptr<octomap::OcTree> old = std::move(tree_);
     tree_ = std::move(tree);
     auto old_scene = std::move(scene_);
@@ -176,6 +203,7 @@ bool World::load(const std::string &path) {
         map_ = std::move(old_map);
         throw;
     }
+    stale_ = false;
     return true;
 }
 

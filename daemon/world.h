@@ -82,6 +82,7 @@ class World {
 
   private:
     void rebuild(Update &u);
+    bool occupied_set_changed() const;
 
     const afm_model_t *model_;
     WorldParams p_;
@@ -95,6 +96,9 @@ class World {
     std::unique_ptr<afm_scene_t, SceneDeleter> scene_;
     std::unique_ptr<afm_map_t, MapDeleter> map_;
     uint64_t scans_ = 0;
+    // A rebuild failed since the OctoMap last changed: the scene is not
+    // the OctoMap's, so the next scan rebuilds even if it changes nothing.
+    bool stale_ = false;
 };
 
 } // namespace afmd

@@ -439,6 +439,45 @@ TEST(Map, ColumnUpdateOfScatteredChangesEqualsFullRecompute) {
     EXPECT_EQ(afm_map_update_columns(map.get(), s1.get(), nullptr, &rescored), AFM_EINVAL);
 }
 
+// The scene's extent (its points' bounding box, which a map of the whole
+// scene covers) can move by less than a voxel on the same grid: then an
+// update in place would keep the old extent where a fresh inference takes
+// the new one, so it is refused and the caller infers anew.
+TEST(Map, UpdateRefusesAMovedExtentOnTheSameGrid) {
+    // A floor to x = 3.92 and a table; then a box to x = 3.97, past the
+    // column centre at 3.95 but not past the grid's last voxel.
+    std::vector<float> before;
+    const double f_lo[2] = {0.02, 0.02}, f_hi[2] = {3.92, 2.98};
+    fixtures::add_plane(before, 2, 0.02, f_lo, f_hi, 0.02);
+    fixtures::add_box(before, 1.02, 1.02, 0.02, 2.58, 1.78, 0.76, 0.02);
+    std::vector<float> after = before;
+    fixtures::add_box(after, 3.93, 1.42, 0.02, 3.97, 1.58, 0.46, 0.01);
+    fixtures::Cloud c0 = fixtures::make_cloud(before), c1 = fixtures::make_cloud(after);
+    fixtures::Scene s0 = fixtures::make_scene(c0.get()), s1 = fixtures::make_scene(c1.get());
+    afm_scene_info_t g0, g1;
+    afm_scene_info(s0.get(), &g0);
+    afm_scene_info(s1.get(), &g1);
+    ASSERT_EQ(g0.nx, g1.nx);
+    ASSERT_EQ(g0.ny, g1.ny);
+    ASSERT_EQ(g0.origin[0], g1.origin[0]);
+    ASSERT_LT(g0.bounds_max[0], 3.95);
+    ASSERT_GT(g1.bounds_max[0], 3.95);
+    Model model = random_model({0.5f, 0.5f});
+    Map map = infer(model.get(), s0.get()), copy = infer(model.get(), s0.get());
+    std::vector<uint8_t> mask(size_t(g0.nx) * g0.ny, 1);
+    EXPECT_EQ(afm_map_update_columns(map.get(), s1.get(), mask.data(), nullptr), AFM_EMISMATCH);
+    EXPECT_NE(std::string(afm_error_detail()).find("extent"), std::string::npos) << afm_error_detail();
+    const double lo[2] = {-100, -100}, hi[2] = {100, 100};
+    EXPECT_EQ(afm_map_update(map.get(), s1.get(), lo, hi), AFM_EMISMATCH);
+    expect_same_map(map.get(), copy.get());
+    // A map of a region keeps its region: the update is fine there.
+    const double rlo[2] = {0.5, 0.5}, rhi[2] = {2.5, 2.5};
+    afm_map_t *m = nullptr;
+    ASSERT_EQ(afm_map_infer(model.get(), s0.get(), rlo, rhi, nullptr, &m), AFM_OK) << afm_error_detail();
+    Map region(m);
+    EXPECT_EQ(afm_map_update(region.get(), s1.get(), lo, hi), AFM_OK) << afm_error_detail();
+}
+
 // A rectangle reaching past the map on every side rescores every pose,
 // the border rows and columns included.
 TEST(Map, UpdateBeyondTheEdgesEqualsFullRecompute) {

@@ -40,6 +40,7 @@ struct Layer {
 struct afm_map {
     afm_map_params_t params{};
     afm_scene_info_t scene{};       // the geometry the map was built on
+    bool whole = false;             // inferred over the whole scene (no region): its region is the scene's extent
     std::vector<afm::map::Layer> layers;
 };
 

@@ -105,6 +105,19 @@ afm_scene_info_t check_update(const afm_map &map, const afm_scene_t *scene, cons
     if (!same_grid(g, map.scene))
         fail(AFM_EMISMATCH, "%s: the scene's grid (%d x %d x %d) is not the map's (%d x %d x %d)", fn, g.nx, g.ny,
              g.nz, map.scene.nx, map.scene.ny, map.scene.nz);
+    // A map of the whole scene covers the poses over the scene's extent,
+    // the bounding box of its points, which can move by less than a voxel
+    // on the same grid: then the map would keep the old extent where a
+    // fresh inference takes the new one.
+    if (map.whole) {
+        const Layer &L0 = map.layers.front();
+        const afm::map::IterPtr it = make_iter(L0, scene, nullptr, nullptr);
+        for (int a = 0; a < 2; ++a)
+            if (it->first[a] != L0.first[a] || it->dims[a] != L0.dims[a])
+                fail(AFM_EMISMATCH, "%s: the scene's extent moved (poses from column %d, %d of them along %c; the map "
+                                    "has %d from %d)",
+                     fn, it->first[a], it->dims[a], "xy"[a], L0.dims[a], L0.first[a]);
+    }
     return g;
 }
 
@@ -183,6 +196,7 @@ int afm_map_infer(const afm_model_t *model, const afm_scene_t *scene, const doub
         else
             afm_map_params_default(&m->params);
         check_params(m->params);
+        m->whole = region_min == nullptr;
         if (afm_scene_info(scene, &m->scene) != AFM_OK)
             fail(AFM_EINVAL, "afm_map_infer: %s", afm_error_detail());
         const size_t n = afm_model_count(model);

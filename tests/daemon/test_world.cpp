@@ -1,0 +1,138 @@
+// afmd's World against its own definition: after any sequence of scans
+// the map it keeps up to date in place (rescored round changed columns,
+// left alone when no occupied voxel appeared or went) equals, bit for bit,
+// the map a fresh World infers from a snapshot of the same OctoMap.
+#include "world.h"
+
+#include "afm/afm.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+namespace {
+
+const char kModel[] = "data/models/default.afm";
+
+struct ModelDeleter {
+    void operator()(afm_model_t *m) const { afm_model_destroy(m); }
+};
+
+afm_model_t *model() {
+    static std::unique_ptr<afm_model_t, ModelDeleter> m = [] {
+        afm_model_t *mm = nullptr;
+        EXPECT_EQ(afm_model_load(kModel, &mm), AFM_OK) << afm_error_detail();
+        return std::unique_ptr<afm_model_t, ModelDeleter>(mm);
+    }();
+    return m.get();
+}
+
+// The stop scans of a small synthetic office.
+std::vector<afmd::Scan> scans() {
+    afm_synth_params_t p;
+    afm_synth_params_default(&p);
+    p.kind = AFM_ROOM_OFFICE;
+    p.seed = 5;
+    p.room_min = p.room_max = 4.0;
+    p.keep_stop_scans = 1;
+    p.voxel = 0.05;
+    afm_synth_room_t *room = afm_synth_room_create(&p);
+    EXPECT_NE(room, nullptr) << afm_error_detail();
+    size_t stops = 0;
+    afm_synth_room_camera_path(room, &stops);
+    std::vector<afmd::Scan> out;
+    for (size_t i = 0; i < stops && out.size() < 4; ++i) {
+        afm_cloud_t *c = nullptr;
+        if (afm_synth_room_stop_scan(room, i, &c) != AFM_OK)
+            continue;
+        afmd::Scan s;
+        afm_cloud_sensor_origin(c, s.origin);
+        s.xyz.assign(afm_cloud_points(c), afm_cloud_points(c) + 3 * afm_cloud_size(c));
+        s.max_range = 4.5;
+        out.push_back(std::move(s));
+        afm_cloud_destroy(c);
+    }
+    afm_synth_room_destroy(room);
+    return out;
+}
+
+void expect_same_map(const afm_map_t *a, const afm_map_t *b, const std::string &when) {
+    ASSERT_EQ(afm_map_count(a), afm_map_count(b)) << when;
+    for (size_t k = 0; k < afm_map_count(a); ++k) {
+        int da[3], db[3];
+        const float *va = afm_map_volume(a, k, da), *vb = afm_map_volume(b, k, db);
+        ASSERT_EQ(std::memcmp(da, db, sizeof da), 0) << when;
+        EXPECT_EQ(std::memcmp(va, vb, sizeof(float) * size_t(da[0]) * da[1] * da[2]), 0)
+            << when << ": volume of " << afm_map_name(a, k);
+        const afm_map_skeleton_t *sa, *sb;
+        size_t na, nb;
+        afm_map_skeletons(a, k, &sa, &na);
+        afm_map_skeletons(b, k, &sb, &nb);
+        ASSERT_EQ(na, nb) << when;
+        EXPECT_EQ(std::memcmp(sa, sb, na * sizeof *sa), 0) << when;
+    }
+}
+
+// A fresh World from a snapshot of w's OctoMap: everything inferred anew.
+void expect_same_as_fresh(const afmd::World &w, const std::string &when) {
+    char dir[] = "/tmp/afm-world-XXXXXX";
+    ASSERT_NE(mkdtemp(dir), nullptr);
+    const std::string path = std::string(dir) + "/map.ot";
+    w.save(path);
+    afmd::World fresh(model(), afmd::WorldParams());
+    ASSERT_TRUE(fresh.load(path));
+    std::remove(path.c_str());
+    rmdir(dir);
+    ASSERT_TRUE(w.has_map() && fresh.has_map()) << when;
+    expect_same_map(w.map(), fresh.map(), when);
+}
+
+TEST(World, MapKeptInPlaceEqualsAFreshInference) {
+    const std::vector<afmd::Scan> walk = scans();
+    ASSERT_GE(walk.size(), 3u);
+    afmd::World w(model(), afmd::WorldParams());
+    int in_place = 0;
+    for (size_t i = 0; i < walk.size(); ++i) {
+        const afmd::Update u = w.integrate(walk[i]);
+        in_place += u.changed && !u.full;
+        expect_same_as_fresh(w, "after scan " + std::to_string(i));
+    }
+    // The walk again: the room is known, the map is updated in place.
+    for (size_t i = 0; i < walk.size(); ++i) {
+        const afmd::Update u = w.integrate(walk[i]);
+        in_place += u.changed && !u.full;
+    }
+    expect_same_as_fresh(w, "after the walk twice");
+    EXPECT_GT(in_place, 0) << "some scan should have updated the map in place";
+}
+
+// One view seen again and again settles: no occupied voxel appears or goes,
+// and the scene and map are left alone — yet they are still the OctoMap's.
+TEST(World, ASettledViewChangesNothingAndTheMapStillHolds) {
+    const std::vector<afmd::Scan> walk = scans();
+    ASSERT_GE(walk.size(), 2u);
+    afmd::World w(model(), afmd::WorldParams());
+    for (const afmd::Scan &s : walk)
+        w.integrate(s);
+    int unchanged = 0;
+    for (int i = 0; i < 12; ++i) {
+        const afmd::Update u = w.integrate(walk[1]);
+        if (!u.changed) {
+            ++unchanged;
+            EXPECT_EQ(u.ms_scene, 0.0) << "no scene should be built when nothing changed";
+            EXPECT_EQ(u.ms_map, 0.0);
+        }
+    }
+    EXPECT_GT(unchanged, 0) << "the same view, twelve times, should settle";
+    expect_same_as_fresh(w, "after the settled view");
+    // A new view still changes the map.
+    const afmd::Update u = w.integrate(walk[0]);
+    (void)u;
+    expect_same_as_fresh(w, "after a view again");
+}
+
+} // namespace
