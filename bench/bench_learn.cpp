@@ -246,10 +246,13 @@ Rooms &rooms() {
 
 constexpr int kSsvmIterations = 10;
 
+// state.range(0): 0 = plain cutting planes (SsvmParams' default), 1 = with
+// the line search, here from w = 0 (where it stalls: docs/results.md).
 void ssvm_training(benchmark::State &state) {
     const afm::learn::Dataset train = rooms().dataset("standing-working");
     const afm::learn::Dataset none(train.skeleton(), nullptr, nullptr);
     afm::learn::SsvmParams p;
+    p.line_search = state.range(0) != 0;
     p.max_iterations = kSsvmIterations;
     p.epsilon = 0; // run every iteration
     p.nthreads = 1;
@@ -263,10 +266,11 @@ void ssvm_training(benchmark::State &state) {
         rss = probe.rss_mb();
         heap = probe.heap_mb();
     }
-    double t_score = 0, t_argmax = 0, t_plane = 0, t_qp = 0;
+    double t_score = 0, t_argmax = 0, t_line = 0, t_plane = 0, t_qp = 0;
     for (const afm::learn::SsvmIteration &it : r.history) {
         t_score += it.t_score;
         t_argmax += it.t_argmax;
+        t_line += it.t_line;
         t_plane += it.t_plane;
         t_qp += it.t_qp;
     }
@@ -274,16 +278,19 @@ void ssvm_training(benchmark::State &state) {
     state.counters["ms/iteration"] = r.history.empty() ? 0 : 1e3 * r.history.back().seconds / n;
     state.counters["score_ms/iteration"] = 1e3 * t_score / n;
     state.counters["argmax_ms/iteration"] = 1e3 * t_argmax / n;
+    state.counters["line_ms/iteration"] = 1e3 * t_line / n;
     state.counters["plane_ms/iteration"] = 1e3 * t_plane / n;
     state.counters["qp_ms/iteration"] = 1e3 * t_qp / n;
     state.counters["peak_rss_MB"] = rss;
     state.counters["peak_heap_MB"] = heap;
     state.counters["poses"] = static_cast<double>(train.poses());
     std::fprintf(stderr,
-                 "bench_learn: S-SVM on %llu poses (%llu positive), %zu iterations: training F1 %.3f at the last; "
-                 "peak RSS +%.1f MB, C++ heap +%.1f MB\n",
+                 "bench_learn: S-SVM on %llu poses (%llu positive), %zu iterations: training F1 %.3f, objective %.5g, "
+                 "gap %.3g at the last; peak RSS +%.1f MB, C++ heap +%.1f MB\n",
                  static_cast<unsigned long long>(train.poses()), static_cast<unsigned long long>(train.positives()),
-                 r.history.size(), r.history.empty() ? 0.0 : r.history.back().train.f1(), rss, heap);
+                 r.history.size(), r.history.empty() ? 0.0 : r.history.back().train.f1(),
+                 r.history.empty() ? 0.0 : r.history.back().objective, r.history.empty() ? 0.0 : r.history.back().gap,
+                 rss, heap);
 }
 
 void liblinear_svm(benchmark::State &state) {
@@ -320,7 +327,9 @@ const bool registered = [] {
         ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
     afm_bench::peer("ssvm_argmax/afm_sorted/1k_pos_1M_neg", "ssvm_argmax/alg2_quadratic/1k_pos_1M_neg");
     benchmark::RegisterBenchmark("ssvm_train/afm_1thread/4rooms_standing_10it", ssvm_training)
-        ->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(1);
+        ->Arg(0)->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(1);
+    benchmark::RegisterBenchmark("ssvm_train/afm_1thread/4rooms_standing_10it_line_search", ssvm_training)
+        ->Arg(1)->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(1);
     benchmark::RegisterBenchmark("linear_svm/liblinear_l2dual/4rooms_standing_50k", liblinear_svm)
         ->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(1);
     return true;

@@ -56,3 +56,32 @@ TEST(CuttingPlaneQp, OneConstraintHasTheClosedForm) {
     solve_dual(gram, delta, 0.1, alpha);
     EXPECT_NEAR(alpha[0], 0.1, 1e-9);
 }
+
+TEST(CuttingPlaneQp, DualObjectiveMeetsThePrimalOfTheWorkingSet) {
+    // The returned dual is what the S-SVM's duality gap subtracts: it must be
+    // the QP's optimum, i.e. equal to the primal ½‖w‖² + C·max(0, max_k Δ_k − w·v_k)
+    // at w = Σ α_k v_k (strong duality), up to the solver's tolerance.
+    std::mt19937 rng(11);
+    std::normal_distribution<double> g(0, 1);
+    for (int trial = 0; trial < 20; ++trial) {
+        const int k = 1 + trial % 8, d = 6;
+        Eigen::MatrixXd v(k, d);
+        for (int i = 0; i < k; ++i)
+            for (int j = 0; j < d; ++j)
+                v(i, j) = g(rng);
+        Eigen::VectorXd delta(k);
+        for (int i = 0; i < k; ++i)
+            delta[i] = std::abs(g(rng));
+        const double c = 0.05 + 0.5 * (trial % 4);
+        Eigen::VectorXd alpha;
+        const double dual = solve_dual(v * v.transpose(), delta, c, alpha);
+        const Eigen::VectorXd w = v.transpose() * alpha;
+        double xi = 0;
+        for (int i = 0; i < k; ++i)
+            xi = std::max(xi, delta[i] - v.row(i).dot(w));
+        const double primal = 0.5 * w.squaredNorm() + c * xi;
+        EXPECT_NEAR(dual, alpha.dot(delta) - 0.5 * w.squaredNorm(), 1e-9) << trial;
+        EXPECT_LE(dual, primal + 1e-9) << trial;
+        EXPECT_NEAR(dual, primal, 1e-6 * (1 + primal)) << trial;
+    }
+}

@@ -26,6 +26,7 @@ struct CurveRow {
     double c = 0;
     int iteration = 0;
     double objective = 0, slack = 0, violation = 0, loss = 0, norm = 0;
+    double risk = 0, dual = 0, gap = 0, lambda = 0; // R(w), the QP's dual, J − dual, the step taken
     double train_f1 = 0, valid_f1 = 0, test_f1 = 0;
     double seconds = 0;
     bool selected = false;
@@ -35,7 +36,8 @@ struct CurveRow {
 void plot_sweep(const std::string &affordance, const std::vector<SweepPoint> &points, const std::string &path);
 
 // Draws the training curve of one S-SVM run (rows of one fold and C): F1 on
-// training, validation and test rooms above, objective and slack below.
+// training, validation and test rooms above; the objective J, the duality
+// gap and the QP's slack below.
 void plot_curve(const std::string &affordance, const std::vector<CurveRow> &rows, const std::string &path);
 
 } // namespace afm_eval

@@ -70,6 +70,9 @@ const char kUsage[] =
     "                           the bias\n"
     "      --ssvm-threshold T   ssvm: 'zero' (default, the S-SVM's own rule) or\n"
     "                           'tune' (the F1-best threshold on the validation rooms)\n"
+    "      --ssvm-plain         ssvm: no line search even with --ssvm-init (the line\n"
+    "                           search runs only from a warm start: from w = 0 it\n"
+    "                           stalls, docs/results.md)\n"
     "      --valid-every K      hold out every K-th training room for validation (default 4)\n"
     "      --csv FILE           the per-fold results as CSV (with --sweep: the\n"
     "                           sweep's rows)\n"
@@ -158,6 +161,7 @@ struct Options {
     std::vector<double> cs;    // -c
     std::string ssvm_init;     // --ssvm-init
     bool ssvm_tune = false;    // --ssvm-threshold tune
+    bool ssvm_plain = false;   // --ssvm-plain
     bool curve = false;
     size_t sweep_cap = 50000;
 };
@@ -245,6 +249,7 @@ Trained train(const std::string &learner, const Dataset &tr, const Dataset &va, 
         p.c = c;
         p.max_iterations = o.iterations;
         p.nthreads = o.threads;
+        p.line_search = !o.ssvm_plain && init != nullptr; // see SsvmParams::line_search
         if (init)
             p.init = &w0;
         std::vector<double> test_f1;
@@ -253,9 +258,9 @@ Trained train(const std::string &learner, const Dataset &tr, const Dataset &va, 
                 test_f1.push_back(evaluate_linear(te, it.model, 0.0f, p.tolerance, o.threads).f1());
             if (!o.quiet)
                 std::fprintf(stderr,
-                             "  C %-6g it %3d  objective %.5g  slack %.4f  |w-w0| %.4g  violation %9.4f  F1 train %.3f  "
-                             "valid %.3f%s  %6.1f s\n",
-                             c, it.iteration, it.objective, it.slack, it.norm, it.violation, it.train.f1(),
+                             "  C %-6g it %3d  objective %.5g  gap %.3g  slack %.4f  |w-w0| %.4g  lambda %.4f  "
+                             "F1 train %.3f  valid %.3f%s  %6.1f s\n",
+                             c, it.iteration, it.objective, it.gap, it.slack, it.norm, it.lambda, it.train.f1(),
                              it.valid.f1(), o.curve ? afm::format("  test %.3f", test_f1.back()).c_str() : "",
                              it.seconds);
         });
@@ -277,6 +282,10 @@ Trained train(const std::string &learner, const Dataset &tr, const Dataset &va, 
                     row.iteration = it.iteration;
                     row.objective = it.objective;
                     row.slack = it.slack;
+                    row.risk = it.risk;
+                    row.dual = it.dual;
+                    row.gap = it.gap;
+                    row.lambda = it.lambda;
                     row.violation = it.violation;
                     row.loss = it.loss;
                     row.norm = it.norm;
@@ -359,7 +368,8 @@ int main(int argc, char **argv) {
         kCurveCsv,
         kPlots,
         kSsvmInit,
-        kSsvmThreshold
+        kSsvmThreshold,
+        kSsvmPlain
     };
     static const option opts[] = {{"folds", required_argument, nullptr, 'k'},
                                   {"fold", required_argument, nullptr, kFold},
@@ -369,6 +379,7 @@ int main(int argc, char **argv) {
                                   {"iterations", required_argument, nullptr, kIterations},
                                   {"ssvm-init", required_argument, nullptr, kSsvmInit},
                                   {"ssvm-threshold", required_argument, nullptr, kSsvmThreshold},
+                                  {"ssvm-plain", no_argument, nullptr, kSsvmPlain},
                                   {"valid-every", required_argument, nullptr, kValidEvery},
                                   {"csv", required_argument, nullptr, kCsv},
                                   {"sweep", required_argument, nullptr, kSweep},
@@ -398,6 +409,7 @@ int main(int argc, char **argv) {
                 usage_error("--ssvm-threshold is 'zero' or 'tune'");
             o.ssvm_tune = std::string(optarg) == "tune";
             break;
+        case kSsvmPlain: o.ssvm_plain = true; break;
         case kValidEvery: valid_every = parse_int(optarg, "--valid-every"); break;
         case kCsv: csv_path = optarg; break;
         case kSweep: sweep = parse_int(optarg, "--sweep"); break;
@@ -483,7 +495,7 @@ int main(int argc, char **argv) {
                                               "recall,f1,accuracy,seconds");
     if (!curve_csv_path.empty())
         curve_csv = open_csv(curve_csv_path, "affordance,fold,c,iteration,objective,slack,violation,loss,norm,"
-                                             "train_f1,valid_f1,test_f1,seconds,selected");
+                                             "train_f1,valid_f1,test_f1,seconds,selected,risk,dual,gap,lambda");
     auto ull = [](uint64_t v) { return static_cast<unsigned long long>(v); };
 
     std::string fold_note;
@@ -624,10 +636,12 @@ int main(int argc, char **argv) {
                     }
                     if (curve_csv) {
                         for (const CurveRow &c : t.curve)
-                            std::fprintf(curve_csv, "%s,%d,%g,%d,%.8g,%.8g,%.8g,%.8g,%.8g,%.4f,%.4f,%.4f,%.2f,%d\n",
+                            std::fprintf(curve_csv,
+                                         "%s,%d,%g,%d,%.8g,%.8g,%.8g,%.8g,%.8g,%.4f,%.4f,%.4f,%.2f,%d,%.8g,%.8g,%.8g,"
+                                         "%.6f\n",
                                          name.c_str(), c.fold, c.c, c.iteration, c.objective, c.slack, c.violation,
                                          c.loss, c.norm, c.train_f1, c.valid_f1, c.test_f1, c.seconds,
-                                         c.selected ? 1 : 0);
+                                         c.selected ? 1 : 0, c.risk, c.dual, c.gap, c.lambda);
                         std::fflush(curve_csv);
                     }
                     if (first_curve.empty())

@@ -80,25 +80,30 @@ void plot_curve(const std::string &affordance, const std::vector<CurveRow> &rows
     f1.series = {tr, va, te, sel};
 
     PlotSpec obj;
-    obj.title = "objective and slack (log scale; a slack under 1e-9 is not drawn)";
+    obj.title = "objective J, gap J - dual, QP slack (log scale; < 1e-9 not drawn)";
     obj.xlabel = "cutting-plane iteration";
     obj.ylabel = "value";
     obj.log_y = true;
     obj.width = 720;
     obj.height = 340;
-    PlotSeries o, x;
-    o.name = "objective";
-    x.name = "slack";
-    o.markers = x.markers = rows.size() <= 80;
+    PlotSeries o, gp, x;
+    o.name = "objective J";
+    gp.name = "gap J - dual";
+    x.name = "QP slack";
+    o.markers = gp.markers = x.markers = rows.size() <= 80;
     o.colour = afm::render::plot_colour(3);
+    gp.colour = afm::render::plot_colour(5);
     x.colour = afm::render::plot_colour(4);
+    auto positive = [](double v) { return v > 1e-9 ? v : NAN; }; // rounding, not a value
     for (const CurveRow &r : rows) {
         o.x.push_back(r.iteration);
-        o.y.push_back(r.objective);
+        o.y.push_back(positive(r.objective));
+        gp.x.push_back(r.iteration);
+        gp.y.push_back(positive(r.gap));
         x.x.push_back(r.iteration);
-        x.y.push_back(r.slack > 1e-9 ? r.slack : NAN); // the QP's rounding, not a slack
+        x.y.push_back(positive(r.slack));
     }
-    obj.series = {o, x};
+    obj.series = {o, gp, x};
     if (!rows.empty()) {
         f1.xmin = obj.xmin = 0;
         f1.xmax = obj.xmax = std::max(1, rows.back().iteration);

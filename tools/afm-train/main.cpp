@@ -62,6 +62,14 @@ const char kUsage[] =
     "                           with its default C grid, threshold folded into the bias\n"
     "      --ssvm-threshold T   ssvm: 'zero' (default) or 'tune' (the F1-best\n"
     "                           threshold on the validation rooms)\n"
+    "      --ssvm-epsilon E     ssvm: stop when the duality gap is at most C*E\n"
+    "                           (default 0.01)\n"
+    "      --ssvm-offset MU     ssvm: cut the next plane at lambda + MU (1 - lambda)\n"
+    "                           along the line search (default 0.1; 0: at the best\n"
+    "                           iterate)\n"
+    "      --ssvm-plain         ssvm: no line search even with --ssvm-init (the line\n"
+    "                           search runs only from a warm start: from w = 0 it\n"
+    "                           stalls, docs/results.md)\n"
     "      --valid-every K      hold out every K-th room (default 4)\n"
     "      --threads N          threads for scoring rooms (default 0 = all cores)\n"
     "  -q, --quiet              no progress on stderr\n"
@@ -129,6 +137,20 @@ struct SsvmOptions {
     int cv = 0;              // --cv K (0: choose C on the validation rooms)
     std::string init;        // --ssvm-init
     bool tune = false;       // --ssvm-threshold tune
+    bool plain = false;      // --ssvm-plain
+    double offset = 0.1;     // --ssvm-offset
+    double epsilon = 0.01;   // --ssvm-epsilon
+
+    SsvmParams params(double c) const {
+        SsvmParams p;
+        p.c = c;
+        p.max_iterations = iterations;
+        p.nthreads = threads;
+        p.line_search = !plain && !init.empty(); // see SsvmParams::line_search
+        p.plane_offset = offset;
+        p.epsilon = epsilon;
+        return p;
+    }
 };
 
 Trained train_ssvm_c(const Dataset &train, const Dataset &valid, std::vector<double> cs, const SsvmOptions &o) {
@@ -150,9 +172,7 @@ Trained train_ssvm_c(const Dataset &train, const Dataset &valid, std::vector<dou
                          c->threshold);
     }
     if (o.cv > 0 && cs.size() > 1) {
-        SsvmParams p;
-        p.max_iterations = o.iterations;
-        p.nthreads = o.threads;
+        SsvmParams p = o.params(1.0);
         if (have_init)
             p.init = &w0;
         if (static_cast<size_t>(o.cv) > train.size())
@@ -167,10 +187,7 @@ Trained train_ssvm_c(const Dataset &train, const Dataset &valid, std::vector<dou
         cs = {cv.points[cv.best].c};
     }
     for (double c : cs) {
-        SsvmParams p;
-        p.c = c;
-        p.max_iterations = o.iterations;
-        p.nthreads = o.threads;
+        SsvmParams p = o.params(c);
         if (have_init)
             p.init = &w0;
         bool slack_positive = false;
@@ -178,17 +195,21 @@ Trained train_ssvm_c(const Dataset &train, const Dataset &valid, std::vector<dou
             slack_positive = slack_positive || it.slack > 1e-9;
             if (!quiet)
                 std::fprintf(stderr,
-                             "  C %-8g it %3d  objective %.5g  slack %.4f  |w-w0| %.4g  violation %9.4f  F1 train %.3f  "
-                             "valid %.3f  %6.1f s\n",
-                             c, it.iteration, it.objective, it.slack, it.norm, it.violation, it.train.f1(),
-                             it.valid.f1(), it.seconds);
+                             "  C %-8g it %3d  objective %.5g  gap %.3g  risk %.4f  slack %.4f  |w-w0| %.4g  "
+                             "lambda %.4f (%d evals)  F1 train %.3f  valid %.3f  %6.1f s (score %.1f line %.1f "
+                             "plane %.1f valid %.1f)\n",
+                             c, it.iteration, it.objective, it.gap, it.risk, it.slack, it.norm, it.lambda,
+                             it.line_evaluations,
+                             it.train.f1(), it.valid.f1(), it.seconds, it.t_score, it.t_line, it.t_plane, it.t_valid);
         });
         const SsvmIteration &b = r.history[r.best];
         const double f1 = valid.size() ? b.valid.f1() : b.train.f1();
         if (!quiet)
             std::fprintf(stderr, "  C %g: best iteration %d, validation F1 %.3f, slack %.4f, |w-w0| %.4g%s%s\n", c,
                          b.iteration, f1, b.slack, b.norm, r.converged ? " (converged)" : "",
-                         slack_positive ? "" : " (slack 0 at every iteration: C does not bind; a larger C gives the same model)");
+                         slack_positive ? ""
+                         : o.plain      ? " (slack 0 at every iteration: C does not bind; a larger C gives the same model)"
+                                        : " (QP slack 0 at every iteration: C acts only through the line search)");
         if (f1 > best.valid_f1) {
             best.valid_f1 = f1;
             best.c = c;
@@ -214,7 +235,8 @@ int main(int argc, char **argv) {
     int iterations = 40, valid_every = 4, threads = 0;
     bool quiet = false;
     SsvmOptions so;
-    enum { kIterations = 256, kValidEvery, kThreads, kCv, kSsvmInit, kSsvmThreshold };
+    enum { kIterations = 256, kValidEvery, kThreads, kCv, kSsvmInit, kSsvmThreshold, kSsvmPlain, kSsvmOffset,
+           kSsvmEpsilon };
     static const option opts[] = {{"out", required_argument, nullptr, 'o'},
                                   {"affordance", required_argument, nullptr, 'a'},
                                   {"learner", required_argument, nullptr, 'l'},
@@ -225,6 +247,9 @@ int main(int argc, char **argv) {
                                   {"cv", required_argument, nullptr, kCv},
                                   {"ssvm-init", required_argument, nullptr, kSsvmInit},
                                   {"ssvm-threshold", required_argument, nullptr, kSsvmThreshold},
+                                  {"ssvm-plain", no_argument, nullptr, kSsvmPlain},
+                                  {"ssvm-offset", required_argument, nullptr, kSsvmOffset},
+                                  {"ssvm-epsilon", required_argument, nullptr, kSsvmEpsilon},
                                   {"quiet", no_argument, nullptr, 'q'},
                                   {"help", no_argument, nullptr, 'h'},
                                   {nullptr, 0, nullptr, 0}};
@@ -248,6 +273,17 @@ int main(int argc, char **argv) {
             if (std::strcmp(optarg, "zero") != 0 && std::strcmp(optarg, "tune") != 0)
                 usage_error("--ssvm-threshold is 'zero' or 'tune'");
             so.tune = std::strcmp(optarg, "tune") == 0;
+            break;
+        case kSsvmPlain: so.plain = true; break;
+        case kSsvmOffset:
+            so.offset = std::atof(optarg);
+            if (!(so.offset >= 0 && so.offset <= 1))
+                usage_error("--ssvm-offset is in [0, 1]");
+            break;
+        case kSsvmEpsilon:
+            so.epsilon = std::atof(optarg);
+            if (!(so.epsilon >= 0))
+                usage_error("--ssvm-epsilon is >= 0");
             break;
         case 'q': quiet = true; break;
         case 'h': std::fputs(kUsage, stdout); return 0;
