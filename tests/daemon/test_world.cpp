@@ -73,7 +73,9 @@ void expect_same_map(const afm_map_t *a, const afm_map_t *b, const std::string &
         afm_map_skeletons(a, k, &sa, &na);
         afm_map_skeletons(b, k, &sb, &nb);
         ASSERT_EQ(na, nb) << when;
-        EXPECT_EQ(std::memcmp(sa, sb, na * sizeof *sa), 0) << when;
+        if (na > 0) { // memcmp must not see NULL, even for 0 bytes
+            EXPECT_EQ(std::memcmp(sa, sb, na * sizeof *sa), 0) << when;
+        }
     }
 }
 

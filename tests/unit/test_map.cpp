@@ -110,11 +110,15 @@ void expect_same_map(const afm_map_t *a, const afm_map_t *b) {
         afm_map_positives(a, k, &sa, &na);
         afm_map_positives(b, k, &sb, &nb);
         ASSERT_EQ(na, nb);
-        EXPECT_EQ(std::memcmp(sa, sb, na * sizeof *sa), 0);
+        if (na > 0) { // memcmp must not see NULL, even for 0 bytes
+            EXPECT_EQ(std::memcmp(sa, sb, na * sizeof *sa), 0);
+        }
         afm_map_skeletons(a, k, &sa, &na);
         afm_map_skeletons(b, k, &sb, &nb);
         ASSERT_EQ(na, nb);
-        EXPECT_EQ(std::memcmp(sa, sb, na * sizeof *sa), 0);
+        if (na > 0) {
+            EXPECT_EQ(std::memcmp(sa, sb, na * sizeof *sa), 0);
+        }
     }
 }
 
