@@ -216,6 +216,12 @@ class FifoQueue {
         }
     }
     bool empty() const { return queued_ == 0; }
+    // The node the next pop returns if it is in the current bucket, else
+    // UINT32_MAX: for prefetching its neighbourhood.
+    uint32_t peek() const {
+        const std::vector<uint32_t> &b = b_[cur_ & mask_];
+        return i_ < b.size() ? b[i_] : UINT32_MAX;
+    }
     // A lower bound on every key still queued (the queue must not be empty).
     double lower() {
         while (i_ >= b_[cur_ & mask_].size()) {
@@ -463,6 +469,14 @@ uint32_t Engine::search_both(uint32_t s, uint32_t t, double w) {
         constexpr double sign = side ? -1.0 : 1.0; // side 1 searches on −p
         uint32_t u = 0;
         queue[side]->pop(&u);
+        // The next node's rows are far apart in memory: fetch them while
+        // this one is expanded.
+        const uint32_t next = queue[side]->peek();
+        if (next != UINT32_MAX) {
+            __builtin_prefetch(&nodes[next - uint32_t(W)]);
+            __builtin_prefetch(&nodes[next]);
+            __builtin_prefetch(&nodes[next + uint32_t(W)]);
+        }
         Node &nu = nodes[u];
         if (nu.stamp[side] == closed)
             return; // a stale entry
