@@ -1,6 +1,7 @@
 // afmd's world (world.h): OctoMap → scene → affordance map.
 #include "world.h"
 
+#include "common/checksum.h"
 #include "io/cloud_impl.h"
 
 #include <fcntl.h>
@@ -52,24 +53,7 @@ WorldParams::WorldParams() {
 }
 
 World::World(const afm_model_t *model, const WorldParams &p)
-    : model_(model), p_(p), tree_(std::make_unique<octomap::OcTree>(p.octree_resolution)) {
-    tree_->enableChangeDetection(true);
-}
-
-// Whether the set of occupied leaves differs from what it was at the last
-// resetChangeDetection: OctoMap lists the leaves created since (occupied
-// ones count) and those whose occupancy flipped (a flip back erases the
-// entry).
-bool World::occupied_set_changed() const {
-    for (auto it = tree_->changedKeysBegin(), end = tree_->changedKeysEnd(); it != end; ++it) {
-        if (!it->second)
-            return true; // flipped
-        const octomap::OcTreeNode *n = tree_->search(it->first);
-        if (n && tree_->isNodeOccupied(n))
-            return true; // new and occupied
-    }
-    return false;
-}
+    : model_(model), p_(p), tree_(std::make_unique<octomap::OcTree>(p.octree_resolution)) {}
 
 World::~World() = default;
 
@@ -90,17 +74,8 @@ Update World::integrate(const Scan &scan) {
                             range, true, true);
     tree_->updateInnerOccupancy();
     ++scans_;
-    // The scene is a function of the occupied leaves only: when none
-    // appeared or went, the scene and the map stand (a robot that keeps
-    // looking at what it has seen pays for the insertion alone).
-    const bool changed = occupied_set_changed();
-    tree_->resetChangeDetection();
     u.ms_octree = ms_since(t0);
-    if (!changed && !stale_ && scene_)
-        return u;
-    stale_ = true; // until a rebuild succeeds: then the scene is the OctoMap's again
     rebuild(u);
-    stale_ = false;
     return u;
 }
 
@@ -113,6 +88,16 @@ void World::rebuild(Update &u) {
         if (std::string(e.what()).find("no occupied") != std::string::npos)
             return; // nothing seen yet: no map
         throw std::runtime_error(std::string("octree: ") + e.what());
+    }
+    // The scene is a function of the occupied voxels alone, which the cloud
+    // lists: when it is the cloud of the scene in hand, scene and map stand
+    // (a robot that keeps looking at what it has seen pays for the
+    // insertion and this check only). The hash is of the last scene built
+    // successfully, so a failed rebuild is never mistaken for the current.
+    const uint64_t hash = afm::fnv1a64(reinterpret_cast<const char *>(cloud.xyz.data()), cloud.xyz.size() * sizeof(float));
+    if (scene_ && map_ && hash == cloud_hash_ && cloud.xyz.size() == cloud_floats_) {
+        u.ms_scene = ms_since(t0);
+        return;
     }
     std::unique_ptr<afm_scene_t, SceneDeleter> scene(afm_scene_create(&cloud, &p_.scene));
     if (!scene)
@@ -134,6 +119,7 @@ void World::rebuild(Update &u) {
                 fail("scene comparison");
             if (changed == 0) {
                 scene_.swap(scene); // same features everywhere: the map stands
+                remember(hash, cloud.xyz.size());
                 u.ms_map = ms_since(t0);
                 return;
             }
@@ -159,6 +145,7 @@ void World::rebuild(Update &u) {
         u.full = true;
     }
     scene_.swap(scene);
+    remember(hash, cloud.xyz.size());
     u.changed = true;
     u.ms_map = ms_since(t0);
 }
@@ -189,11 +176,12 @@ bool World::load(const std::string &path) {
         throw std::runtime_error(path + ": resolution " + std::to_string(tree->getResolution()) + " m, afmd runs at " +
                                  std::to_string(p_.octree_resolution) + " m");
     // Build everything from the loaded tree before replacing the current one.
-    tree->enableChangeDetection(true);
     std::unique_ptr<octomap::OcTree> old = std::move(tree_);
     tree_ = std::move(tree);
     auto old_scene = std::move(scene_);
     auto old_map = std::move(map_);
+    const uint64_t old_hash = cloud_hash_;
+    const size_t old_floats = cloud_floats_;
     try {
         Update u;
         rebuild(u);
@@ -201,9 +189,9 @@ bool World::load(const std::string &path) {
         tree_ = std::move(old);
         scene_ = std::move(old_scene);
         map_ = std::move(old_map);
+        remember(old_hash, old_floats);
         throw;
     }
-    stale_ = false;
     return true;
 }
 

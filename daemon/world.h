@@ -82,7 +82,7 @@ class World {
 
   private:
     void rebuild(Update &u);
-    bool occupied_set_changed() const;
+    void remember(uint64_t hash, size_t floats) { cloud_hash_ = hash, cloud_floats_ = floats; }
 
     const afm_model_t *model_;
     WorldParams p_;
@@ -96,9 +96,10 @@ class World {
     std::unique_ptr<afm_scene_t, SceneDeleter> scene_;
     std::unique_ptr<afm_map_t, MapDeleter> map_;
     uint64_t scans_ = 0;
-    // A rebuild failed since the OctoMap last changed: the scene is not
-    // the OctoMap's, so the next scan rebuilds even if it changes nothing.
-    bool stale_ = false;
+    // The occupied voxels' cloud the scene in hand was built from (FNV-1a
+    // of its bytes, and its length), to skip the rebuild when it is again.
+    uint64_t cloud_hash_ = 0;
+    size_t cloud_floats_ = 0;
 };
 
 } // namespace afmd
