@@ -11,7 +11,7 @@
 #   SAN=1           build with AddressSanitizer + UndefinedBehaviorSanitizer
 #                   (into build/san/ so it never mixes with the normal build)
 #   SAN=thread      build with ThreadSanitizer into build/tsan/ (the daemon's
-#                   threads: make SAN=thread test-daemon)
+#                   threads; how to run it: daemon/README.md, Tests)
 #
 # A plain GNU Makefile: the project is one library and a handful of programs,
 # and every dependency comes from Debian with pkg-config files (or, for
