@@ -10,6 +10,12 @@
 //   afmd/world_same_view/office7    one stop's scan again and again, once the
 //                                   OctoMap has settled there: a robot that
 //                                   stands and looks
+//   octree_insert/afm/office7       one scan of the walk into the OctoMap
+//                                   (insert_scan, all cores, no hysteresis:
+//                                   the same log-odds as OctoMap's own),
+//                                   beside octree_insert/octomap/office7,
+//                                   OctoMap's insertPointCloud (discretized,
+//                                   lazy), and afm_1thread
 //   lcm_rt/afmd_plan/<req>/<reply>  a plan request to afmd over udpm:// and
 //                                   its reply, paired with the bare LCM echo
 //                                   of the same sizes (lcm_rt/echo_udpm/...)
@@ -24,6 +30,7 @@
 
 #include "daemon.h"
 #include "lcm_subscribe.h"
+#include "octree_insert.h"
 #include "world.h"
 
 #include "afm/afm.h"
@@ -32,6 +39,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <chrono>
 #include <memory>
 #include <string>
@@ -119,7 +127,7 @@ void walk_scans(benchmark::State &state, bool revisit) {
         for (size_t i = 1; i < walk().size(); ++i)
             w.integrate(walk()[i]);
     size_t next = 1, full = 0, unchanged = 0;
-    double octree = 0, scene = 0, map = 0, rescored = 0;
+    double octree = 0, scene = 0, map = 0, rescored = 0, flips = 0;
     for (auto _ : state) {
         const auto t0 = std::chrono::steady_clock::now();
         const afmd::Update u = w.integrate(walk()[next]);
@@ -128,6 +136,7 @@ void walk_scans(benchmark::State &state, bool revisit) {
         unchanged += !u.changed;
         octree += u.ms_octree, scene += u.ms_scene, map += u.ms_map;
         rescored += u.full ? 1.0 : u.rescored_fraction;
+        flips += static_cast<double>(u.flips);
         next = next + 1 < walk().size() ? next + 1 : 1;
     }
     state.counters["points"] = points_per_scan();
@@ -140,6 +149,7 @@ void walk_scans(benchmark::State &state, bool revisit) {
     state.counters["scene_ms"] = mean(scene);
     state.counters["map_ms"] = mean(map);
     state.counters["rescored"] = mean(rescored);
+    state.counters["flips"] = mean(flips);
 }
 
 // The scan of one stop repeated: the first 10 settle the OctoMap (a voxel
@@ -256,6 +266,35 @@ void plan_round_trip(benchmark::State &state) {
     t.join();
 }
 
+// Scans of the walk in turn into one OctoMap, each timed with the inner
+// nodes brought up to date after it; threads 0: OctoMap's insertPointCloud.
+void octree_insert(benchmark::State &state, int threads) {
+    octomap::OcTree tree(afmd::WorldParams().octree_resolution);
+    size_t next = 0;
+    for (auto _ : state) {
+        const afmd::Scan &s = walk()[next];
+        octomap::Pointcloud pc;
+        if (threads == 0)
+            for (size_t i = 0; i + 2 < s.xyz.size(); i += 3)
+                pc.push_back(s.xyz[i], s.xyz[i + 1], s.xyz[i + 2]);
+        const auto t0 = std::chrono::steady_clock::now();
+        if (threads == 0) {
+            const octomap::point3d o(static_cast<float>(s.origin[0]), static_cast<float>(s.origin[1]),
+                                     static_cast<float>(s.origin[2]));
+            tree.insertPointCloud(pc, o, s.max_range, true, true);
+        } else {
+            afmd::InsertParams p;
+            p.max_range = s.max_range;
+            p.threads = threads;
+            afmd::insert_scan(tree, s.xyz, s.origin, p);
+        }
+        tree.updateInnerOccupancy();
+        state.SetIterationTime(ms_since(t0));
+        next = (next + 1) % walk().size();
+    }
+    state.counters["points"] = points_per_scan();
+}
+
 void echo_udpm(benchmark::State &state) {
     if (!g_netns_error.empty()) {
         state.SkipWithError(("no private network namespace (" + g_netns_error + "): not measured").c_str());
@@ -287,6 +326,15 @@ const bool registered = [] {
         ->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(20);
     benchmark::RegisterBenchmark("afmd/world_same_view/office7", same_view)
         ->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(20);
+    const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    benchmark::RegisterBenchmark("octree_insert/afm/office7", octree_insert, cores)
+        ->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(40);
+    benchmark::RegisterBenchmark("octree_insert/afm_1thread/office7", octree_insert, 1)
+        ->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(40);
+    benchmark::RegisterBenchmark("octree_insert/octomap/office7", octree_insert, 0)
+        ->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(40);
+    afm_bench::peer("octree_insert/afm/office7", "octree_insert/octomap/office7");
+    afm_bench::peer("octree_insert/afm_1thread/office7", "octree_insert/octomap/office7");
     benchmark::RegisterBenchmark("lcm_rt/afmd_plan/128/512", plan_round_trip)
         ->UseRealTime()->Unit(benchmark::kMicrosecond)->Iterations(200);
     benchmark::RegisterBenchmark("lcm_rt/echo_udpm/128/512", echo_udpm)

@@ -46,6 +46,10 @@ const char kUsage[] =
     "      --max-extent M         refuse scans whose sensor is farther than M metres\n"
     "                             from the map's origin (default 50)\n"
     "      --octree-resolution M  OctoMap voxel edge (default 0.05)\n"
+    "      --occupancy-hysteresis L  log-odds a voxel is pushed past the occupancy\n"
+    "                             threshold when a scan takes it across, so that voxels\n"
+    "                             at the edge of what the views see stop flickering\n"
+    "                             (default 2; 0: OctoMap's own rule)\n"
     "      --robot-radius M       obstacle inflation for planning (default 0.3)\n"
     "      --social-cost KIND     planning's social cost: proxemic (an oriented Gaussian\n"
     "                             round each predicted person; default, it keeps\n"
@@ -80,7 +84,7 @@ const Option kOptions[] = {{"model", true},          {"config", true},          
                            {"recv-buf-size", true},  {"lcm-queue", true},        {"channel-prefix", true},
                            {"frame", true},          {"state-dir", true},        {"snapshot-period", true},
                            {"publish-period", true}, {"scan-queue", true},       {"request-queue", true},
-                           {"max-scan-points", true}, {"max-range", true},  {"max-extent", true},       {"octree-resolution", true},
+                           {"max-scan-points", true}, {"max-range", true},  {"max-extent", true},       {"octree-resolution", true}, {"occupancy-hysteresis", true},
                            {"robot-radius", true},   {"bounds-quantum", true},  {"social-cost", true},   {"floor", true},   {"threads", true},  {"write-map", true},          {"dds", false},
                            {"dds-domain", true},     {"quiet", false},           {"help", false}};
 
@@ -131,6 +135,7 @@ bool apply(Config &c, const std::string &name, const std::string &value, std::st
     else if (name == "max-range") { if (!num(0.1, 1000)) return false; c.max_range = v; }
     else if (name == "max-extent") { if (!num(1, 1500)) return false; c.max_extent = v; }
     else if (name == "octree-resolution") { if (!num(0.01, 0.5)) return false; c.octree_resolution = v; }
+    else if (name == "occupancy-hysteresis") { if (!num(0, 10)) return false; c.occupancy_hysteresis = v; }
     else if (name == "robot-radius") { if (!num(0, 5)) return false; c.robot_radius = v; }
     else if (name == "social-cost") {
         if (value != "proxemic" && value != "affordance") {

@@ -75,6 +75,7 @@ Daemon::Daemon(const Config &c)
     model_.reset(m);
     WorldParams wp;
     wp.octree_resolution = c.octree_resolution;
+    wp.occupancy_hysteresis = static_cast<float>(c.occupancy_hysteresis);
     wp.max_range = c.max_range;
     wp.map.nthreads = c.threads;
     wp.scene.bounds_quantum = c.bounds_quantum;

@@ -1,6 +1,8 @@
 // afmd's world (world.h): OctoMap → scene → affordance map.
 #include "world.h"
 
+#include "octree_insert.h"
+
 #include "common/checksum.h"
 #include "io/cloud_impl.h"
 
@@ -13,6 +15,7 @@
 #include <cstring>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 namespace afmd {
@@ -60,18 +63,16 @@ World::~World() = default;
 Update World::integrate(const Scan &scan) {
     Update u;
     auto t0 = std::chrono::steady_clock::now();
-    octomap::Pointcloud pc;
-    pc.reserve(scan.xyz.size() / 3);
-    for (size_t i = 0; i + 2 < scan.xyz.size(); i += 3)
-        pc.push_back(scan.xyz[i], scan.xyz[i + 1], scan.xyz[i + 2]);
-    const double range = scan.max_range > 0 ? scan.max_range : p_.max_range;
-    // OctoMap's insertPointCloud marks the end points occupied and every
-    // voxel on the rays from the sensor free: a chair that leaves is erased.
-    // discretize: one ray per end voxel, not per point; lazy_eval: inner
-    // nodes are brought up to date once, after every ray.
-    tree_->insertPointCloud(pc, octomap::point3d(static_cast<float>(scan.origin[0]), static_cast<float>(scan.origin[1]),
-                                                 static_cast<float>(scan.origin[2])),
-                            range, true, true);
+    // Rays from the sensor: end voxels hit, the voxels crossed free (a
+    // chair that leaves is erased), as OctoMap's insertPointCloud, with
+    // hysteresis on each voxel's occupancy (octree_insert.h).
+    InsertParams ip;
+    ip.max_range = scan.max_range > 0 ? scan.max_range : p_.max_range;
+    ip.hysteresis = p_.occupancy_hysteresis;
+    ip.threads = p_.map.nthreads > 0 ? p_.map.nthreads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    InsertStats st;
+    insert_scan(*tree_, scan.xyz, scan.origin, ip, &st);
+    u.flips = st.flips;
     tree_->updateInnerOccupancy();
     ++scans_;
     u.ms_octree = ms_since(t0);

@@ -30,6 +30,10 @@ struct Scan {
 struct WorldParams {
     double octree_resolution = 0.05; // metres: half a scene voxel, so normals see surface detail
     double max_range = 8.0;          // metres, default for scans that give none
+    // Log-odds a voxel is pushed past OctoMap's occupancy threshold when a
+    // scan takes it across (octree_insert.h): voxels at the edge of what
+    // the views see stop flickering, and with them the scene and map.
+    float occupancy_hysteresis = 2.0f;
     uint64_t max_points = 20000000;  // occupied finest voxels the map may hold
     afm_scene_params_t scene;        // voxels, floor (afm_scene_params_default)
     afm_map_params_t map;            // threads, suppression (afm_map_params_default)
@@ -45,6 +49,7 @@ struct Update {
     // share of the map's cells rescored.
     double region_min[2] = {0, 0}, region_max[2] = {0, 0};
     double rescored_fraction = 0;
+    size_t flips = 0;       // OctoMap voxels whose occupancy the scan changed
     double ms_octree = 0, ms_scene = 0, ms_map = 0;
 };
 

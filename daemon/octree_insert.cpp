@@ -1,0 +1,278 @@
+// insert_scan (octree_insert.h): OctoMap's discretized insertPointCloud,
+// on a bitmap instead of hash sets, one descent per voxel, on threads,
+// with optional hysteresis.
+#include "octree_insert.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+namespace afmd {
+
+namespace {
+
+using octomap::OcTree;
+using octomap::OcTreeKey;
+using octomap::OcTreeNode;
+using octomap::point3d;
+
+double ms_since(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Runs fn(thread, begin, end) over [0, n) in `threads` contiguous chunks.
+template <class Fn> void parallel_chunks(int threads, size_t n, Fn fn) {
+    const size_t t = static_cast<size_t>(std::max(1, std::min<int>(threads, static_cast<int>(std::max<size_t>(n, 1)))));
+    std::vector<std::thread> pool;
+    for (size_t i = 1; i < t; ++i)
+        pool.emplace_back(fn, i, n * i / t, n * (i + 1) / t);
+    fn(0, 0, n / t);
+    for (auto &th : pool)
+        th.join();
+}
+
+// The keys' box: a bit per voxel of it.
+struct KeyBox {
+    int lo[3] = {0, 0, 0}, n[3] = {0, 0, 0};
+    bool contains(const OcTreeKey &k) const {
+        return k[0] >= lo[0] && k[1] >= lo[1] && k[2] >= lo[2] && k[0] < lo[0] + n[0] && k[1] < lo[1] + n[1] &&
+               k[2] < lo[2] + n[2];
+    }
+    size_t index(const OcTreeKey &k) const {
+        return static_cast<size_t>(k[0] - lo[0]) +
+               static_cast<size_t>(n[0]) * (static_cast<size_t>(k[1] - lo[1]) + static_cast<size_t>(n[1]) * (k[2] - lo[2]));
+    }
+    OcTreeKey key(size_t i) const {
+        const size_t x = i % static_cast<size_t>(n[0]), yz = i / static_cast<size_t>(n[0]);
+        const size_t y = yz % static_cast<size_t>(n[1]), z = yz / static_cast<size_t>(n[1]);
+        return OcTreeKey(static_cast<octomap::key_type>(lo[0] + static_cast<int>(x)),
+                         static_cast<octomap::key_type>(lo[1] + static_cast<int>(y)),
+                         static_cast<octomap::key_type>(lo[2] + static_cast<int>(z)));
+    }
+    size_t cells() const { return static_cast<size_t>(n[0]) * static_cast<size_t>(n[1]) * static_cast<size_t>(n[2]); }
+};
+
+struct Bits {
+    std::vector<uint64_t> w;
+    explicit Bits(size_t cells) : w((cells + 63) / 64, 0) {}
+    void set(size_t i) { w[i >> 6] |= uint64_t{1} << (i & 63); }
+    bool test(size_t i) const { return (w[i >> 6] >> (i & 63)) & 1; }
+};
+
+// Beyond this many voxels in the scan's box (32 MB a bitmap), hash sets.
+constexpr size_t kMaxBoxCells = size_t{1} << 28;
+
+// Where a ray to the centre of end voxel k stops, and whether k itself is
+// hit: OctoMap's computeUpdate, to the float.
+bool ray_end(const OcTree &tree, const point3d &o, const OcTreeKey &k, double max_range, point3d &end) {
+    const point3d p = tree.keyToCoord(k);
+    if (max_range < 0.0 || (p - o).norm() <= max_range) {
+        end = p;
+        return true;
+    }
+    end = o + (p - o).normalized() * static_cast<float>(max_range);
+    return false;
+}
+
+// A voxel to update once the tree has grown to hold it: absent (unknown) or
+// inside a pruned leaf (known, with that leaf's log-odds).
+struct Deferred {
+    OcTreeKey key;
+    float prev;
+    bool known;
+};
+
+// Applies the hysteresis to a known voxel updated from prev; true if its
+// occupancy changed.
+bool settle(OcTreeNode *n, float prev, float thres, float h, float lo, float hi) {
+    const float now = n->getLogOdds();
+    const bool was = prev >= thres, is = now >= thres;
+    if (was == is)
+        return false;
+    if (h > 0)
+        n->setLogOdds(is ? std::min(now + h, hi) : std::max(now - h, lo));
+    return true;
+}
+
+// Adds delta to every voxel of keys (a set: no key twice). Voxels with a
+// leaf at full depth are updated in parallel (distinct leaves, no node
+// created); the others after, one by one, through OcTree::updateNode.
+// Returns the number of known voxels whose occupancy changed.
+size_t update_keys(OcTree &tree, const std::vector<OcTreeKey> &keys, float delta, float h, int threads) {
+    const float thres = tree.getOccupancyThresLog();
+    const float lo = tree.getClampingThresMinLog(), hi = tree.getClampingThresMaxLog();
+    const unsigned depth = tree.getTreeDepth();
+    std::vector<std::vector<Deferred>> deferred(static_cast<size_t>(std::max(threads, 1)));
+    std::vector<size_t> flips(deferred.size(), 0);
+    parallel_chunks(threads, keys.size(), [&](size_t t, size_t b, size_t e) {
+        for (size_t i = b; i < e; ++i) {
+            const OcTreeKey &k = keys[i];
+            OcTreeNode *n = tree.getRoot();
+            unsigned d = 0;
+            for (; n && d < depth; ++d) {
+                if (!tree.nodeHasChildren(n))
+                    break; // a pruned leaf stands for this voxel
+                const unsigned pos = octomap::computeChildIdx(k, static_cast<int>(depth - 1 - d));
+                n = tree.nodeChildExists(n, pos) ? tree.getNodeChild(n, pos) : nullptr;
+            }
+            if (!n) {
+                deferred[t].push_back({k, 0.f, false});
+            } else if (d < depth) {
+                deferred[t].push_back({k, n->getLogOdds(), true});
+            } else {
+                const float prev = n->getLogOdds();
+                tree.updateNodeLogOdds(n, delta); // what updateNode does at the leaf
+                flips[t] += settle(n, prev, thres, h, lo, hi);
+            }
+        }
+    });
+    size_t total = 0;
+    for (size_t t = 0; t < deferred.size(); ++t) {
+        total += flips[t];
+        for (const Deferred &q : deferred[t]) {
+            OcTreeNode *n = tree.updateNode(q.key, delta, true);
+            if (n && q.known)
+                total += settle(n, q.prev, thres, h, lo, hi);
+        }
+    }
+    return total;
+}
+
+// The free and occupied voxels of one scan, as OctoMap's
+// computeDiscreteUpdate finds them, with hash sets: for scans whose box
+// is too large for a bitmap.
+void collect_sparse(const OcTree &tree, const point3d &o, const std::vector<OcTreeKey> &ends, double max_range,
+                    std::vector<OcTreeKey> &free_keys, std::vector<OcTreeKey> &occ_keys, size_t &n_ends) {
+    octomap::KeySet seen, free_set, occ_set;
+    octomap::KeyRay ray;
+    for (const OcTreeKey &k : ends) {
+        if (!seen.insert(k).second)
+            continue;
+        point3d end;
+        const bool hit = ray_end(tree, o, k, max_range, end);
+        if (tree.computeRayKeys(o, end, ray))
+            free_set.insert(ray.begin(), ray.end());
+        if (hit)
+            occ_set.insert(k);
+    }
+    n_ends = seen.size();
+    for (const OcTreeKey &k : free_set)
+        if (!occ_set.count(k))
+            free_keys.push_back(k);
+    occ_keys.assign(occ_set.begin(), occ_set.end());
+}
+
+// The same on a bitmap over the box, the rays cast on threads.
+void collect_dense(const OcTree &tree, const point3d &o, const std::vector<OcTreeKey> &ends, const KeyBox &box,
+                   double max_range, int threads, std::vector<OcTreeKey> &free_keys, std::vector<OcTreeKey> &occ_keys,
+                   size_t &n_ends) {
+    std::vector<OcTreeKey> uniq;
+    Bits seen(box.cells());
+    for (const OcTreeKey &k : ends) {
+        const size_t i = box.index(k);
+        if (!seen.test(i))
+            seen.set(i), uniq.push_back(k);
+    }
+    n_ends = uniq.size();
+    const size_t nt = static_cast<size_t>(std::max(1, threads));
+    std::vector<Bits> free_bits(nt, Bits(0));
+    std::vector<std::vector<OcTreeKey>> outside(nt); // ray voxels off the box: never expected, kept exact
+    std::vector<uint8_t> hit(uniq.size(), 0);
+    parallel_chunks(threads, uniq.size(), [&](size_t t, size_t b, size_t e) {
+        Bits bits(box.cells());
+        octomap::KeyRay ray;
+        for (size_t i = b; i < e; ++i) {
+            point3d end;
+            hit[i] = ray_end(tree, o, uniq[i], max_range, end);
+            if (!tree.computeRayKeys(o, end, ray))
+                continue;
+            for (const OcTreeKey &k : ray) {
+                if (box.contains(k))
+                    bits.set(box.index(k));
+                else
+                    outside[t].push_back(k);
+            }
+        }
+        free_bits[t] = std::move(bits);
+    });
+    // The occupied end voxels win over free ones (OctoMap's rule).
+    Bits occ(box.cells());
+    for (size_t i = 0; i < uniq.size(); ++i)
+        if (hit[i]) {
+            occ.set(box.index(uniq[i]));
+            occ_keys.push_back(uniq[i]);
+        }
+    std::vector<uint64_t> &f = free_bits[0].w;
+    for (size_t t = 1; t < nt; ++t)
+        for (size_t w = 0; w < f.size(); ++w)
+            f[w] |= free_bits[t].w[w];
+    for (size_t w = 0; w < f.size(); ++w) {
+        uint64_t bits = f[w] & ~occ.w[w];
+        while (bits) {
+            const int b = __builtin_ctzll(bits);
+            bits &= bits - 1;
+            free_keys.push_back(box.key(w * 64 + static_cast<size_t>(b)));
+        }
+    }
+    octomap::KeySet extra;
+    for (const auto &v : outside)
+        for (const OcTreeKey &k : v)
+            if (extra.insert(k).second)
+                free_keys.push_back(k);
+}
+
+} // namespace
+
+void insert_scan(OcTree &tree, const std::vector<float> &xyz, const double origin[3], const InsertParams &p,
+                 InsertStats *stats) {
+    if (!(p.hysteresis >= 0) || p.threads < 1)
+        throw std::invalid_argument("insert_scan: hysteresis must be >= 0 and threads >= 1");
+    auto t0 = std::chrono::steady_clock::now();
+    const point3d o(static_cast<float>(origin[0]), static_cast<float>(origin[1]), static_cast<float>(origin[2]));
+    OcTreeKey ko;
+    if (!tree.coordToKeyChecked(o, ko))
+        throw std::runtime_error("sensor origin (" + std::to_string(origin[0]) + ", " + std::to_string(origin[1]) +
+                                 ", " + std::to_string(origin[2]) + ") m is outside the OctoMap's range");
+    // Every ray runs from the origin's voxel to an end voxel, so the box of
+    // those holds them all (a voxel of margin for rounding at its faces).
+    std::vector<OcTreeKey> ends;
+    ends.reserve(xyz.size() / 3);
+    int lo[3] = {ko[0], ko[1], ko[2]}, hi[3] = {ko[0], ko[1], ko[2]};
+    for (size_t i = 0; i + 2 < xyz.size(); i += 3) {
+        OcTreeKey k;
+        if (!tree.coordToKeyChecked(point3d(xyz[i], xyz[i + 1], xyz[i + 2]), k))
+            continue;
+        ends.push_back(k);
+        for (int a = 0; a < 3; ++a)
+            lo[a] = std::min<int>(lo[a], k[a]), hi[a] = std::max<int>(hi[a], k[a]);
+    }
+    KeyBox box;
+    for (int a = 0; a < 3; ++a) {
+        box.lo[a] = std::max(lo[a] - 1, 0);
+        box.n[a] = std::min(hi[a] + 1, 65535) - box.lo[a] + 1;
+    }
+    std::vector<OcTreeKey> free_keys, occ_keys;
+    size_t n_ends = 0;
+    if (box.cells() <= kMaxBoxCells) {
+        collect_dense(tree, o, ends, box, p.max_range, p.threads, free_keys, occ_keys, n_ends);
+    } else {
+        collect_sparse(tree, o, ends, p.max_range, free_keys, occ_keys, n_ends);
+    }
+    const double ms_rays = ms_since(t0);
+    t0 = std::chrono::steady_clock::now();
+    size_t flips = update_keys(tree, free_keys, tree.getProbMissLog(), p.hysteresis, p.threads);
+    flips += update_keys(tree, occ_keys, tree.getProbHitLog(), p.hysteresis, p.threads);
+    if (stats) {
+        stats->end_voxels = n_ends;
+        stats->free = free_keys.size();
+        stats->occupied = occ_keys.size();
+        stats->flips = flips;
+        stats->ms_rays = ms_rays;
+        stats->ms_update = ms_since(t0);
+    }
+}
+
+} // namespace afmd

@@ -1,0 +1,55 @@
+// Integrating one scan into afmd's OctoMap: OctoMap's own sensor model
+// (insertPointCloud, discretized: one ray per end voxel) computed faster,
+// on several threads, and with optional hysteresis on each voxel's
+// occupancy so that voxels near the threshold stop flickering.
+//
+// Why not insertPointCloud itself: it collects every ray's voxels into
+// std::unordered_sets (about 3 M insertions for a 50 k-point room scan),
+// descends the tree twice per voxel (search, then update), runs on one
+// core (Debian's liboctomap is built without OpenMP), and has no
+// hysteresis. Here the voxels go into a bitmap over the scan's key box,
+// each voxel is updated with one descent, both on all threads. With
+// hysteresis 0 the tree's log-odds are those of insertPointCloud(scan,
+// origin, max_range, lazy_eval = true, discretize = true), bit for bit.
+//
+// Hysteresis (a Schmitt trigger kept in the log-odds themselves): when an
+// update takes a known voxel across OctoMap's occupancy threshold, it is
+// pushed a further `hysteresis` past it (within the clamping bounds), so
+// that crossing back takes that much more evidence. The state stays in the
+// tree alone: a snapshot (.ot) holds all of it, and whoever reads the
+// snapshot (afm-map) sees the occupancy afmd saw. Voxels seen for the first
+// time (log-odds 0 before) are not pushed.
+#ifndef AFMD_OCTREE_INSERT_H
+#define AFMD_OCTREE_INSERT_H
+
+#include <octomap/OcTree.h>
+
+#include <cstddef>
+#include <vector>
+
+namespace afmd {
+
+struct InsertParams {
+    double max_range = -1;  // metres; rays longer are cut there and their end not marked; < 0: no limit
+    float hysteresis = 0;   // log-odds, >= 0
+    int threads = 1;        // >= 1
+};
+
+struct InsertStats {
+    size_t end_voxels = 0;  // distinct end voxels (rays cast)
+    size_t free = 0;        // voxels updated as free
+    size_t occupied = 0;    // voxels updated as occupied
+    size_t flips = 0;       // known voxels whose occupancy changed
+    double ms_rays = 0, ms_update = 0;
+};
+
+// Inserts the points xyz (3 floats each, map frame) seen from origin.
+// Points outside the OctoMap's key range are skipped, as OctoMap does.
+// The tree's inner nodes are not brought up to date (lazy evaluation):
+// call tree.updateInnerOccupancy() after.
+void insert_scan(octomap::OcTree &tree, const std::vector<float> &xyz, const double origin[3], const InsertParams &p,
+                 InsertStats *stats = nullptr);
+
+} // namespace afmd
+
+#endif

@@ -1,0 +1,188 @@
+// insert_scan against its definitions: without hysteresis, the tree OctoMap's
+// own insertPointCloud (discretized, lazy) makes, byte for byte, on any
+// number of threads and through pruned leaves; with hysteresis, every
+// voxel's log-odds equal a per-voxel replay of the rule on OctoMap's own
+// free and occupied sets.
+#include "octree_insert.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <random>
+#include <sstream>
+#include <tuple>
+#include <vector>
+
+namespace {
+
+struct RandomScan {
+    std::vector<float> xyz;
+    double origin[3];
+};
+
+// Points on the walls, floor and a box of a 4 m x 3 m x 2.5 m room, seen
+// from a random origin inside it, some far beyond max_range.
+RandomScan random_scan(std::mt19937 &rng, int points) {
+    std::uniform_real_distribution<float> u(0.f, 1.f);
+    RandomScan s;
+    s.origin[0] = 0.5 + 3.0 * u(rng), s.origin[1] = 0.5 + 2.0 * u(rng), s.origin[2] = 0.3 + 1.5 * u(rng);
+    for (int i = 0; i < points; ++i) {
+        float p[3];
+        switch (rng() % 5) {
+        case 0: p[0] = 4.f * u(rng), p[1] = 3.f * u(rng), p[2] = 0.f; break;             // floor
+        case 1: p[0] = 0.f, p[1] = 3.f * u(rng), p[2] = 2.5f * u(rng); break;            // wall
+        case 2: p[0] = 4.f * u(rng), p[1] = 3.f, p[2] = 2.5f * u(rng); break;            // wall
+        case 3: p[0] = 1.f + u(rng), p[1] = 1.f + 0.5f * u(rng), p[2] = 0.7f; break;     // table top
+        default: p[0] = 12.f * u(rng) - 4.f, p[1] = -6.f, p[2] = 3.f * u(rng); break;    // far away
+        }
+        for (int a = 0; a < 3; ++a)
+            s.xyz.push_back(p[a] + 0.01f * (u(rng) - 0.5f));
+    }
+    return s;
+}
+
+std::string serialise(const octomap::OcTree &t) {
+    std::ostringstream out;
+    t.write(out);
+    return out.str();
+}
+
+octomap::Pointcloud cloud_of(const RandomScan &s) {
+    octomap::Pointcloud pc;
+    for (size_t i = 0; i < s.xyz.size(); i += 3)
+        pc.push_back(s.xyz[i], s.xyz[i + 1], s.xyz[i + 2]);
+    return pc;
+}
+
+octomap::point3d origin_of(const RandomScan &s) {
+    return octomap::point3d(static_cast<float>(s.origin[0]), static_cast<float>(s.origin[1]),
+                            static_cast<float>(s.origin[2]));
+}
+
+TEST(OctreeInsert, EqualsOctoMapsInsertPointCloudOnAnyNumberOfThreads) {
+    for (int threads : {1, 2, 3}) {
+        std::mt19937 rng(7);
+        octomap::OcTree ours(0.05), theirs(0.05);
+        for (int scan = 0; scan < 6; ++scan) {
+            const RandomScan s = random_scan(rng, 3000);
+            const double range = scan % 2 ? 3.0 : -1.0; // some rays cut at 3 m, their ends not marked
+            afmd::InsertParams p;
+            p.max_range = range;
+            p.threads = threads;
+            afmd::InsertStats st;
+            afmd::insert_scan(ours, s.xyz, s.origin, p, &st);
+            theirs.insertPointCloud(cloud_of(s), origin_of(s), range, true, true);
+            ours.updateInnerOccupancy();
+            theirs.updateInnerOccupancy();
+            ASSERT_EQ(serialise(ours), serialise(theirs)) << "scan " << scan << ", " << threads << " threads";
+            EXPECT_GT(st.free, 0u);
+            EXPECT_GT(st.occupied, 0u);
+            if (scan == 2) { // the next updates go through pruned leaves, which OctoMap expands
+                ours.prune();
+                theirs.prune();
+            }
+        }
+    }
+}
+
+// One voxel's log-odds under the rule of octree_insert.h.
+float replay(float prev, bool known, float delta, float h, const octomap::OcTree &t) {
+    float v = std::min(std::max(prev + delta, t.getClampingThresMinLog()), t.getClampingThresMaxLog());
+    const float thres = t.getOccupancyThresLog();
+    if (known && (prev >= thres) != (v >= thres)) {
+        if (v >= thres)
+            v = std::min(v + h, t.getClampingThresMaxLog());
+        else
+            v = std::max(v - h, t.getClampingThresMinLog());
+    }
+    return v;
+}
+
+TEST(OctreeInsert, HysteresisEqualsAPerVoxelReplayOfTheRule) {
+    const float h = 1.0f;
+    std::mt19937 rng(11);
+    octomap::OcTree tree(0.05), sets(0.05); // sets: only asked for OctoMap's free/occupied sets
+    std::map<std::tuple<int, int, int>, float> oracle;
+    size_t flips = 0, expected_flips = 0;
+    for (int scan = 0; scan < 10; ++scan) {
+        const RandomScan s = random_scan(rng, 2000);
+        octomap::KeySet free_cells, occupied_cells;
+        sets.computeDiscreteUpdate(cloud_of(s), origin_of(s), free_cells, occupied_cells, 3.5);
+        auto apply = [&](const octomap::OcTreeKey &k, float delta) {
+            const auto key = std::make_tuple(k[0], k[1], k[2]);
+            auto it = oracle.find(key);
+            const bool known = it != oracle.end();
+            const float prev = known ? it->second : 0.f;
+            const float v = replay(prev, known, delta, h, tree);
+            expected_flips += known && (prev >= 0) != (v >= 0);
+            oracle[key] = v;
+        };
+        for (const auto &k : free_cells)
+            apply(k, tree.getProbMissLog());
+        for (const auto &k : occupied_cells)
+            apply(k, tree.getProbHitLog());
+        afmd::InsertParams p;
+        p.max_range = 3.5;
+        p.hysteresis = h;
+        p.threads = 2;
+        afmd::InsertStats st;
+        afmd::insert_scan(tree, s.xyz, s.origin, p, &st);
+        flips += st.flips;
+    }
+    size_t leaves = 0;
+    for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it)
+        ++leaves;
+    ASSERT_EQ(leaves, oracle.size());
+    for (const auto &kv : oracle) {
+        const octomap::OcTreeKey k(static_cast<octomap::key_type>(std::get<0>(kv.first)),
+                                   static_cast<octomap::key_type>(std::get<1>(kv.first)),
+                                   static_cast<octomap::key_type>(std::get<2>(kv.first)));
+        const octomap::OcTreeNode *n = tree.search(k);
+        ASSERT_NE(n, nullptr);
+        ASSERT_EQ(n->getLogOdds(), kv.second);
+    }
+    EXPECT_EQ(flips, expected_flips);
+    EXPECT_GT(flips, 0u); // the scans do cross the threshold: the rule was exercised
+}
+
+TEST(OctreeInsert, HysteresisStopsAVoxelAtTheThresholdFromFlickering) {
+    // One voxel hit once in every four scans and crossed by a ray in the
+    // other three: log-odds 0.85, 0.44, 0.04, -0.37, 0.48, 0.07, -0.33,
+    // -0.74, 0.11, -0.29 ... flip five times in twelve scans under OctoMap's
+    // rule alone; pushed 1 past the threshold when it first goes free, the
+    // voxel stays free.
+    const double origin[3] = {0.025, 0.025, 0.025};
+    const std::vector<float> hit = {1.025f, 0.025f, 0.025f}, beyond = {2.025f, 0.025f, 0.025f};
+    for (float h : {0.f, 1.f}) {
+        octomap::OcTree tree(0.05);
+        afmd::InsertParams p;
+        p.hysteresis = h;
+        size_t flips = 0;
+        for (int i = 0; i < 12; ++i) {
+            afmd::InsertStats st;
+            afmd::insert_scan(tree, i % 4 == 0 ? hit : beyond, origin, p, &st);
+            flips += st.flips;
+        }
+        if (h == 0)
+            EXPECT_EQ(flips, 5u);
+        else
+            EXPECT_EQ(flips, 1u);
+    }
+}
+
+TEST(OctreeInsert, RefusesAnOriginOutsideTheOctoMapAndLeavesTheTreeAlone) {
+    octomap::OcTree tree(0.05);
+    const double far[3] = {1e5, 0, 0};
+    const std::vector<float> pts = {1, 1, 1};
+    EXPECT_THROW(afmd::insert_scan(tree, pts, far, afmd::InsertParams()), std::runtime_error);
+    EXPECT_EQ(tree.size(), 0u);
+    afmd::InsertParams bad;
+    bad.hysteresis = -1;
+    const double o[3] = {0, 0, 0};
+    EXPECT_THROW(afmd::insert_scan(tree, pts, o, bad), std::invalid_argument);
+    bad.hysteresis = NAN;
+    EXPECT_THROW(afmd::insert_scan(tree, pts, o, bad), std::invalid_argument);
+}
+
+} // namespace
