@@ -100,14 +100,25 @@ bool settle(OcTreeNode *n, float prev, float thres, float h, float lo, float hi)
 // Adds delta to every voxel of keys (a set: no key twice). Voxels with a
 // leaf at full depth are updated in parallel (distinct leaves, no node
 // created); the others after, one by one, through OcTree::updateNode.
-// Returns the number of known voxels whose occupancy changed.
-size_t update_keys(OcTree &tree, const std::vector<OcTreeKey> &keys, float delta, float h, int threads) {
+// Counts the known voxels whose occupancy changed in st.flips, and appends
+// every voxel that became occupied or free (new ones included) to st.
+void update_keys(OcTree &tree, const std::vector<OcTreeKey> &keys, float delta, float h, int threads,
+                 InsertStats &st) {
     const float thres = tree.getOccupancyThresLog();
     const float lo = tree.getClampingThresMinLog(), hi = tree.getClampingThresMaxLog();
     const unsigned depth = tree.getTreeDepth();
-    std::vector<std::vector<Deferred>> deferred(static_cast<size_t>(std::max(threads, 1)));
-    std::vector<size_t> flips(deferred.size(), 0);
+    struct Part {
+        std::vector<Deferred> deferred;
+        std::vector<OcTreeKey> occupied, freed;
+        size_t flips = 0;
+        void record(const OcTreeKey &k, bool now_occupied) {
+            ++flips;
+            (now_occupied ? occupied : freed).push_back(k);
+        }
+    };
+    std::vector<Part> parts(static_cast<size_t>(std::max(threads, 1)));
     parallel_chunks(threads, keys.size(), [&](size_t t, size_t b, size_t e) {
+        Part &part = parts[t];
         for (size_t i = b; i < e; ++i) {
             const OcTreeKey &k = keys[i];
             OcTreeNode *n = tree.getRoot();
@@ -119,26 +130,32 @@ size_t update_keys(OcTree &tree, const std::vector<OcTreeKey> &keys, float delta
                 n = tree.nodeChildExists(n, pos) ? tree.getNodeChild(n, pos) : nullptr;
             }
             if (!n) {
-                deferred[t].push_back({k, 0.f, false});
+                part.deferred.push_back({k, 0.f, false});
             } else if (d < depth) {
-                deferred[t].push_back({k, n->getLogOdds(), true});
+                part.deferred.push_back({k, n->getLogOdds(), true});
             } else {
                 const float prev = n->getLogOdds();
                 tree.updateNodeLogOdds(n, delta); // what updateNode does at the leaf
-                flips[t] += settle(n, prev, thres, h, lo, hi);
+                if (settle(n, prev, thres, h, lo, hi))
+                    part.record(k, n->getLogOdds() >= thres);
             }
         }
     });
-    size_t total = 0;
-    for (size_t t = 0; t < deferred.size(); ++t) {
-        total += flips[t];
-        for (const Deferred &q : deferred[t]) {
+    for (Part &part : parts) {
+        for (const Deferred &q : part.deferred) {
             OcTreeNode *n = tree.updateNode(q.key, delta, true);
-            if (n && q.known)
-                total += settle(n, q.prev, thres, h, lo, hi);
+            if (!n)
+                continue;
+            if (q.known ? settle(n, q.prev, thres, h, lo, hi) : n->getLogOdds() >= thres) {
+                const bool occupied = n->getLogOdds() >= thres;
+                (occupied ? part.occupied : part.freed).push_back(q.key);
+                part.flips += q.known;
+            }
         }
+        st.flips += part.flips;
+        st.now_occupied.insert(st.now_occupied.end(), part.occupied.begin(), part.occupied.end());
+        st.now_free.insert(st.now_free.end(), part.freed.begin(), part.freed.end());
     }
-    return total;
 }
 
 // The free and occupied voxels of one scan, as OctoMap's
@@ -263,15 +280,16 @@ void insert_scan(OcTree &tree, const std::vector<float> &xyz, const double origi
     }
     const double ms_rays = ms_since(t0);
     t0 = std::chrono::steady_clock::now();
-    size_t flips = update_keys(tree, free_keys, tree.getProbMissLog(), p.hysteresis, p.threads);
-    flips += update_keys(tree, occ_keys, tree.getProbHitLog(), p.hysteresis, p.threads);
+    InsertStats st;
+    update_keys(tree, free_keys, tree.getProbMissLog(), p.hysteresis, p.threads, st);
+    update_keys(tree, occ_keys, tree.getProbHitLog(), p.hysteresis, p.threads, st);
     if (stats) {
-        stats->end_voxels = n_ends;
-        stats->free = free_keys.size();
-        stats->occupied = occ_keys.size();
-        stats->flips = flips;
-        stats->ms_rays = ms_rays;
-        stats->ms_update = ms_since(t0);
+        st.end_voxels = n_ends;
+        st.free = free_keys.size();
+        st.occupied = occ_keys.size();
+        st.ms_rays = ms_rays;
+        st.ms_update = ms_since(t0);
+        *stats = std::move(st);
     }
 }
 

@@ -40,6 +40,10 @@ struct InsertStats {
     size_t free = 0;        // voxels updated as free
     size_t occupied = 0;    // voxels updated as occupied
     size_t flips = 0;       // known voxels whose occupancy changed
+    // The voxels whose occupancy the scan changed, voxels seen for the
+    // first time and hit included: the occupied set before the scan, plus
+    // now_occupied, minus now_free, is the occupied set after it.
+    std::vector<octomap::OcTreeKey> now_occupied, now_free;
     double ms_rays = 0, ms_update = 0;
 };
 

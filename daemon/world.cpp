@@ -3,7 +3,7 @@
 
 #include "octree_insert.h"
 
-#include "common/checksum.h"
+#include "common/internal.h"
 #include "io/cloud_impl.h"
 
 #include <fcntl.h>
@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <iterator>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -73,6 +74,10 @@ Update World::integrate(const Scan &scan) {
     InsertStats st;
     insert_scan(*tree_, scan.xyz, scan.origin, ip, &st);
     u.flips = st.flips;
+    if (!st.now_occupied.empty() || !st.now_free.empty()) {
+        apply_changes(st.now_occupied, st.now_free);
+        stale_ = true;
+    }
     tree_->updateInnerOccupancy();
     ++scans_;
     u.ms_octree = ms_since(t0);
@@ -80,26 +85,44 @@ Update World::integrate(const Scan &scan) {
     return u;
 }
 
+void World::apply_changes(const std::vector<octomap::OcTreeKey> &occupied, const std::vector<octomap::OcTreeKey> &freed) {
+    const auto packed = [](const std::vector<octomap::OcTreeKey> &keys) {
+        std::vector<uint64_t> v;
+        v.reserve(keys.size());
+        for (const auto &k : keys)
+            v.push_back(afm::io::pack_key(k[0], k[1], k[2]));
+        std::sort(v.begin(), v.end());
+        return v;
+    };
+    const std::vector<uint64_t> add = packed(occupied), del = packed(freed);
+    std::vector<uint64_t> kept, next;
+    kept.reserve(occupied_.size());
+    std::set_difference(occupied_.begin(), occupied_.end(), del.begin(), del.end(), std::back_inserter(kept));
+    next.reserve(kept.size() + add.size());
+    std::merge(kept.begin(), kept.end(), add.begin(), add.end(), std::back_inserter(next));
+    occupied_.swap(next);
+}
+
 void World::rebuild(Update &u) {
     auto t0 = std::chrono::steady_clock::now();
-    afm_cloud cloud;
-    try {
-        afm::io::cloud_from_octree(*tree_, "map", p_.max_points, cloud);
-    } catch (const std::exception &e) {
-        if (std::string(e.what()).find("no occupied") != std::string::npos)
-            return; // nothing seen yet: no map
-        throw std::runtime_error(std::string("octree: ") + e.what());
-    }
-    // The scene is a function of the occupied voxels alone, which the cloud
-    // lists: when it is the cloud of the scene in hand, scene and map stand
-    // (a robot that keeps looking at what it has seen pays for the
-    // insertion and this check only). The hash is of the last scene built
-    // successfully, so a failed rebuild is never mistaken for the current.
-    const uint64_t hash = afm::fnv1a64(reinterpret_cast<const char *>(cloud.xyz.data()), cloud.xyz.size() * sizeof(float));
-    if (scene_ && map_ && hash == cloud_hash_ && cloud.xyz.size() == cloud_floats_) {
+    if (occupied_.empty())
+        return; // nothing seen yet (or all of it gone): no map, or the last one
+    // The scene is a function of the occupied voxels alone: when none
+    // appeared or went since the scene in hand was built, scene and map
+    // stand (a robot that keeps looking at what it has seen pays for the
+    // insertion only). stale_ is cleared by a successful rebuild alone, so
+    // a failed one is never mistaken for current.
+    if (scene_ && map_ && !stale_) {
         u.ms_scene = ms_since(t0);
         return;
     }
+    if (occupied_.size() > p_.max_points)
+        throw std::runtime_error("octree: the occupied voxels (" + std::to_string(occupied_.size()) +
+                                 ") are more than max_points = " + std::to_string(p_.max_points));
+    // The cloud lists the voxels in key order, as afm-map reading a
+    // snapshot does (cloud_impl.h), so both build the same scene.
+    afm_cloud cloud;
+    afm::io::cloud_from_keys(occupied_, tree_->getResolution(), cloud);
     std::unique_ptr<afm_scene_t, SceneDeleter> scene(afm_scene_create(&cloud, &p_.scene));
     if (!scene)
         fail("scene");
@@ -120,7 +143,7 @@ void World::rebuild(Update &u) {
                 fail("scene comparison");
             if (changed == 0) {
                 scene_.swap(scene); // same features everywhere: the map stands
-                remember(hash, cloud.xyz.size());
+                stale_ = false;
                 u.ms_map = ms_since(t0);
                 return;
             }
@@ -146,7 +169,7 @@ void World::rebuild(Update &u) {
         u.full = true;
     }
     scene_.swap(scene);
-    remember(hash, cloud.xyz.size());
+    stale_ = false;
     u.changed = true;
     u.ms_map = ms_since(t0);
 }
@@ -181,16 +204,25 @@ bool World::load(const std::string &path) {
     tree_ = std::move(tree);
     auto old_scene = std::move(scene_);
     auto old_map = std::move(map_);
-    const uint64_t old_hash = cloud_hash_;
-    const size_t old_floats = cloud_floats_;
+    std::vector<uint64_t> old_occupied = std::move(occupied_);
+    const bool old_stale = stale_;
     try {
+        try {
+            occupied_ = afm::io::occupied_keys(*tree_, path, p_.max_points);
+        } catch (const afm::Error &e) {
+            if (e.code() != AFM_EEMPTY)
+                throw std::runtime_error(std::string("octree: ") + e.what());
+            occupied_.clear();
+        }
+        stale_ = true;
         Update u;
         rebuild(u);
     } catch (...) {
         tree_ = std::move(old);
         scene_ = std::move(old_scene);
         map_ = std::move(old_map);
-        remember(old_hash, old_floats);
+        occupied_ = std::move(old_occupied);
+        stale_ = old_stale;
         throw;
     }
     return true;

@@ -87,7 +87,7 @@ class World {
 
   private:
     void rebuild(Update &u);
-    void remember(uint64_t hash, size_t floats) { cloud_hash_ = hash, cloud_floats_ = floats; }
+    void apply_changes(const std::vector<octomap::OcTreeKey> &occupied, const std::vector<octomap::OcTreeKey> &freed);
 
     const afm_model_t *model_;
     WorldParams p_;
@@ -101,10 +101,12 @@ class World {
     std::unique_ptr<afm_scene_t, SceneDeleter> scene_;
     std::unique_ptr<afm_map_t, MapDeleter> map_;
     uint64_t scans_ = 0;
-    // The occupied voxels' cloud the scene in hand was built from (FNV-1a
-    // of its bytes, and its length), to skip the rebuild when it is again.
-    uint64_t cloud_hash_ = 0;
-    size_t cloud_floats_ = 0;
+    // The OctoMap's occupied finest voxels, packed and sorted (cloud_impl.h),
+    // kept up to date from each insertion's changes rather than found by
+    // walking every leaf of the tree; and whether they changed since the
+    // scene in hand was built.
+    std::vector<uint64_t> occupied_;
+    bool stale_ = false;
 };
 
 } // namespace afmd

@@ -5,11 +5,14 @@
 // free and occupied sets.
 #include "octree_insert.h"
 
+#include "io/cloud_impl.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <map>
 #include <random>
+#include <set>
 #include <sstream>
 #include <tuple>
 #include <vector>
@@ -60,10 +63,22 @@ octomap::point3d origin_of(const RandomScan &s) {
                             static_cast<float>(s.origin[2]));
 }
 
+// Follows the occupied set through a scan's reported changes and checks it
+// against the tree's own.
+void track(std::set<uint64_t> &occupied, const afmd::InsertStats &st, const octomap::OcTree &tree) {
+    for (const auto &k : st.now_occupied)
+        ASSERT_TRUE(occupied.insert(afm::io::pack_key(k[0], k[1], k[2])).second) << "reported occupied twice";
+    for (const auto &k : st.now_free)
+        ASSERT_EQ(occupied.erase(afm::io::pack_key(k[0], k[1], k[2])), 1u) << "reported free but was not occupied";
+    const std::vector<uint64_t> keys = afm::io::occupied_keys(tree, "tree", 1u << 30);
+    ASSERT_EQ(std::vector<uint64_t>(occupied.begin(), occupied.end()), keys);
+}
+
 TEST(OctreeInsert, EqualsOctoMapsInsertPointCloudOnAnyNumberOfThreads) {
     for (int threads : {1, 2, 3}) {
         std::mt19937 rng(7);
         octomap::OcTree ours(0.05), theirs(0.05);
+        std::set<uint64_t> occupied;
         for (int scan = 0; scan < 6; ++scan) {
             const RandomScan s = random_scan(rng, 3000);
             const double range = scan % 2 ? 3.0 : -1.0; // some rays cut at 3 m, their ends not marked
@@ -76,6 +91,7 @@ TEST(OctreeInsert, EqualsOctoMapsInsertPointCloudOnAnyNumberOfThreads) {
             ours.updateInnerOccupancy();
             theirs.updateInnerOccupancy();
             ASSERT_EQ(serialise(ours), serialise(theirs)) << "scan " << scan << ", " << threads << " threads";
+            track(occupied, st, ours);
             EXPECT_GT(st.free, 0u);
             EXPECT_GT(st.occupied, 0u);
             if (scan == 2) { // the next updates go through pruned leaves, which OctoMap expands
@@ -105,6 +121,7 @@ TEST(OctreeInsert, HysteresisEqualsAPerVoxelReplayOfTheRule) {
     octomap::OcTree tree(0.05), sets(0.05); // sets: only asked for OctoMap's free/occupied sets
     std::map<std::tuple<int, int, int>, float> oracle;
     size_t flips = 0, expected_flips = 0;
+    std::set<uint64_t> occupied;
     for (int scan = 0; scan < 10; ++scan) {
         const RandomScan s = random_scan(rng, 2000);
         octomap::KeySet free_cells, occupied_cells;
@@ -129,7 +146,11 @@ TEST(OctreeInsert, HysteresisEqualsAPerVoxelReplayOfTheRule) {
         afmd::InsertStats st;
         afmd::insert_scan(tree, s.xyz, s.origin, p, &st);
         flips += st.flips;
+        track(occupied, st, tree);
+        if (scan == 4)
+            tree.prune(); // changes reported through pruned leaves too
     }
+    tree.expand(); // one leaf per voxel, for the count below
     size_t leaves = 0;
     for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it)
         ++leaves;

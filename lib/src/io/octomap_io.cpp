@@ -16,6 +16,7 @@
 #include <octomap/OcTree.h>
 #include <octomap/OcTreeStamped.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <streambuf>
@@ -188,58 +189,78 @@ size_t ot_node_bytes(const std::string &id) {
     return 0;
 }
 
-// Emits the finest-voxel centres of a leaf at `depth` around key k (the key
-// of a node at depth d < 16 is its centre; it covers 2^(16-d) keys per axis).
-template <typename Tree> void emit_leaf(const Tree &t, const octomap::OcTreeKey &k, unsigned depth, std::vector<float> &xyz) {
+// Appends the packed keys of the finest voxels of a leaf at `depth` around
+// key k (the key of a node at depth d < 16 is its centre; it covers
+// 2^(16-d) keys per axis).
+void emit_leaf(const octomap::OcTreeKey &k, unsigned depth, std::vector<uint64_t> &keys) {
     const unsigned half = depth >= kMaxDepth ? 0 : 1u << (kMaxDepth - 1 - depth);
     const unsigned lo[3] = {k[0] - half, k[1] - half, k[2] - half};
     const unsigned side = depth >= kMaxDepth ? 1 : 2 * half;
     for (unsigned x = 0; x < side; ++x)
         for (unsigned y = 0; y < side; ++y)
-            for (unsigned z = 0; z < side; ++z) {
-                xyz.push_back(static_cast<float>(t.keyToCoord(static_cast<octomap::key_type>(lo[0] + x))));
-                xyz.push_back(static_cast<float>(t.keyToCoord(static_cast<octomap::key_type>(lo[1] + y))));
-                xyz.push_back(static_cast<float>(t.keyToCoord(static_cast<octomap::key_type>(lo[2] + z))));
-            }
+            for (unsigned z = 0; z < side; ++z)
+                keys.push_back(pack_key(lo[0] + x, lo[1] + y, lo[2] + z));
 }
 
 template <typename Tree, typename Occupied>
-void collect(const Tree &t, Occupied occupied, const Source &src, const afm_load_params_t &p, afm_cloud &out) {
+std::vector<uint64_t> collect_keys(const Tree &t, Occupied occupied, const std::string &name, uint64_t max_points) {
     // Count first: one leaf near the root stands for up to 8^15 voxels.
     uint64_t total = 0;
     for (auto it = t.begin_leafs(), end = t.end_leafs(); it != end; ++it)
         if (occupied(t, *it)) {
             uint64_t v = uint64_t(1) << (3 * (kMaxDepth - it.getDepth()));
             total += v;
-            if (total > p.max_points)
-                fail(AFM_ERANGE, "%s: the occupied voxels are more than max_points = %llu", src.name.c_str(),
-                     static_cast<unsigned long long>(p.max_points));
+            if (total > max_points)
+                fail(AFM_ERANGE, "%s: the occupied voxels are more than max_points = %llu", name.c_str(),
+                     static_cast<unsigned long long>(max_points));
         }
     if (total == 0)
-        fail(AFM_EEMPTY, "%s: the OcTree has no occupied voxel", src.name.c_str());
-    std::vector<float> xyz;
-    xyz.reserve(static_cast<size_t>(total) * 3);
+        fail(AFM_EEMPTY, "%s: the OcTree has no occupied voxel", name.c_str());
+    std::vector<uint64_t> keys;
+    keys.reserve(static_cast<size_t>(total));
     for (auto it = t.begin_leafs(), end = t.end_leafs(); it != end; ++it)
         if (occupied(t, *it))
-            emit_leaf(t, it.getKey(), it.getDepth(), xyz);
+            emit_leaf(it.getKey(), it.getDepth(), keys);
+    std::sort(keys.begin(), keys.end());
+    return keys;
+}
+
+// The voxel centres of sorted packed keys, on the grid of a tree of
+// resolution res (OctoMap's keyToCoord).
+void centres_of(const std::vector<uint64_t> &keys, double res, afm_cloud &out) {
+    octomap::OcTree grid(res); // only its keyToCoord: no node is made
+    std::vector<float> xyz;
+    xyz.reserve(keys.size() * 3);
+    for (uint64_t k : keys)
+        for (int a = 0; a < 3; ++a)
+            xyz.push_back(static_cast<float>(grid.keyToCoord(static_cast<octomap::key_type>(k >> (16 * a)))));
     out.xyz.swap(xyz);
     out.normals.clear();
 }
 
+template <typename Tree, typename Occupied>
+void collect(const Tree &t, Occupied occupied, const Source &src, const afm_load_params_t &p, afm_cloud &out) {
+    centres_of(collect_keys(t, occupied, src.name, p.max_points), t.getResolution(), out);
+}
+
 } // namespace
 
-void cloud_from_octree(const octomap::OcTree &tree, const std::string &name, uint64_t max_points, afm_cloud &out) {
-    afm_load_params_t p;
-    afm_load_params_default(&p);
-    p.max_points = max_points;
-    const Source src{nullptr, 0, name};
+std::vector<uint64_t> occupied_keys(const octomap::OcTree &tree, const std::string &name, uint64_t max_points) {
+    return collect_keys(tree, [](const octomap::OcTree &t, const octomap::OcTreeNode &n) { return t.isNodeOccupied(n); },
+                        name, max_points);
+}
+
+void cloud_from_keys(const std::vector<uint64_t> &keys, double resolution, afm_cloud &out) {
     afm_cloud tmp;
-    collect(tree, [](const octomap::OcTree &t, const octomap::OcTreeNode &n) { return t.isNodeOccupied(n); }, src, p,
-            tmp);
+    centres_of(keys, resolution, tmp);
     out.xyz.swap(tmp.xyz);
     out.normals.clear();
     out.labels.clear();
     out.has_origin = false;
+}
+
+void cloud_from_octree(const octomap::OcTree &tree, const std::string &name, uint64_t max_points, afm_cloud &out) {
+    cloud_from_keys(occupied_keys(tree, name, max_points), tree.getResolution(), out);
 }
 
 std::unique_ptr<octomap::OcTree> read_octree(const Source &src) {
