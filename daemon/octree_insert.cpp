@@ -3,12 +3,13 @@
 // with optional hysteresis.
 #include "octree_insert.h"
 
+#include "common/parallel.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
-#include <thread>
 
 namespace afmd {
 
@@ -21,17 +22,6 @@ using octomap::point3d;
 
 double ms_since(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
-
-// Runs fn(thread, begin, end) over [0, n) in `threads` contiguous chunks.
-template <class Fn> void parallel_chunks(int threads, size_t n, Fn fn) {
-    const size_t t = static_cast<size_t>(std::max(1, std::min<int>(threads, static_cast<int>(std::max<size_t>(n, 1)))));
-    std::vector<std::thread> pool;
-    for (size_t i = 1; i < t; ++i)
-        pool.emplace_back(fn, i, n * i / t, n * (i + 1) / t);
-    fn(0, 0, n / t);
-    for (auto &th : pool)
-        th.join();
 }
 
 // The keys' box: a bit per voxel of it.
@@ -117,8 +107,8 @@ void update_keys(OcTree &tree, const std::vector<OcTreeKey> &keys, float delta, 
         }
     };
     std::vector<Part> parts(static_cast<size_t>(std::max(threads, 1)));
-    parallel_chunks(threads, keys.size(), [&](size_t t, size_t b, size_t e) {
-        Part &part = parts[t];
+    afm::parallel_for(keys.size(), threads, [&](size_t b, size_t e, int t) {
+        Part &part = parts[static_cast<size_t>(t)];
         for (size_t i = b; i < e; ++i) {
             const OcTreeKey &k = keys[i];
             OcTreeNode *n = tree.getRoot();
@@ -198,7 +188,8 @@ void collect_dense(const OcTree &tree, const point3d &o, const std::vector<OcTre
     std::vector<Bits> free_bits(nt, Bits(0));
     std::vector<std::vector<OcTreeKey>> outside(nt); // ray voxels off the box: never expected, kept exact
     std::vector<uint8_t> hit(uniq.size(), 0);
-    parallel_chunks(threads, uniq.size(), [&](size_t t, size_t b, size_t e) {
+    afm::parallel_for(uniq.size(), threads, [&](size_t b, size_t e, int worker) {
+        const size_t t = static_cast<size_t>(worker);
         Bits bits(box.cells());
         octomap::KeyRay ray;
         for (size_t i = b; i < e; ++i) {

@@ -4,6 +4,7 @@
 #include "octree_insert.h"
 
 #include "common/internal.h"
+#include "common/parallel.h"
 #include "io/cloud_impl.h"
 
 #include <fcntl.h>
@@ -16,7 +17,6 @@
 #include <iterator>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
 #include <vector>
 
 namespace afmd {
@@ -70,7 +70,7 @@ Update World::integrate(const Scan &scan) {
     InsertParams ip;
     ip.max_range = scan.max_range > 0 ? scan.max_range : p_.max_range;
     ip.hysteresis = p_.occupancy_hysteresis;
-    ip.threads = p_.map.nthreads > 0 ? p_.map.nthreads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    ip.threads = afm::thread_count(p_.map.nthreads);
     InsertStats st;
     insert_scan(*tree_, scan.xyz, scan.origin, ip, &st);
     u.flips = st.flips;

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <string>
 
@@ -130,6 +131,29 @@ TEST(Scene, PcaNormalsPointUpOnFloorAndIntoTheRoomOnWalls) {
     EXPECT_GT(nv[3 * idx(in, a[0], a[1], a[2])], 0.9f);
     EXPECT_LT(nv[3 * idx(in, b[0], b[1], b[2])], -0.9f);
     EXPECT_EQ(in.normals_from_cloud, 0);
+}
+
+TEST(Scene, ThreadCountChangesNoBitOfTheScene) {
+    std::vector<float> xyz = fixtures::small_room();
+    fixtures::add_box(xyz, 0.32, 0.32, 0.02, 0.58, 0.58, 0.46, 0.02);
+    auto cloud = make_cloud(xyz);
+    afm_scene_params_t p;
+    afm_scene_params_default(&p);
+    p.nthreads = 1;
+    afm_scene_t *one = afm_scene_create(cloud.get(), &p);
+    ASSERT_NE(one, nullptr) << afm_error_detail();
+    const afm_scene_info_t in = info_of(one);
+    const size_t n = size_t(in.nx) * in.ny * in.nz;
+    for (int threads : {2, 3, 7}) {
+        p.nthreads = threads;
+        afm_scene_t *other = afm_scene_create(cloud.get(), &p);
+        ASSERT_NE(other, nullptr) << afm_error_detail();
+        EXPECT_EQ(std::memcmp(afm_scene_normals(one), afm_scene_normals(other), 3 * n * sizeof(float)), 0) << threads;
+        EXPECT_EQ(std::memcmp(afm_scene_distance(one), afm_scene_distance(other), n * sizeof(float)), 0) << threads;
+        EXPECT_EQ(std::memcmp(afm_scene_occupancy(one), afm_scene_occupancy(other), n), 0) << threads;
+        afm_scene_destroy(other);
+    }
+    afm_scene_destroy(one);
 }
 
 TEST(Scene, SensorOriginOrientsNormals) {

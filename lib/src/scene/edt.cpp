@@ -30,6 +30,7 @@
 #include "afm/edt.h"
 
 #include "common/internal.h"
+#include "common/parallel.h"
 #include "scene/edt_impl.h"
 
 #include <algorithm>
@@ -145,31 +146,6 @@ void row_x(const uint8_t *occ, uint32_t *out, int n) {
             d = uint32_t(next - x);
         out[x] = d == kInf ? kInf : d * d; // d < kMaxAxis, so d² fits
     }
-}
-
-// Runs fn(begin, end, worker) over [0, units) split into `workers` contiguous
-// ranges, worker 0 on the calling thread. If a thread cannot be started, its
-// range runs on the calling thread instead: slower, same result.
-template <typename Fn> void parallel_for(size_t units, int workers, const Fn &fn) {
-    const size_t t = std::min(size_t(workers), units);
-    if (t <= 1) {
-        if (units > 0)
-            fn(size_t(0), units, 0);
-        return;
-    }
-    std::vector<std::thread> threads;
-    threads.reserve(t - 1);
-    for (size_t i = 1; i < t; ++i) {
-        const size_t b = units * i / t, e = units * (i + 1) / t;
-        try {
-            threads.emplace_back([&fn, b, e, i] { fn(b, e, int(i)); });
-        } catch (const std::system_error &) {
-            fn(b, e, int(i));
-        }
-    }
-    fn(size_t(0), units / t, 0);
-    for (std::thread &th : threads)
-        th.join();
 }
 
 // The whole transform. g receives the squared distances of the x and y

@@ -10,6 +10,7 @@
 #include "scene/scene_impl.h"
 
 #include "common/internal.h"
+#include "common/parallel.h"
 #include "io/cloud_impl.h"
 
 #include <Eigen/Eigenvalues>
@@ -87,49 +88,83 @@ int free_space_sign(const afm_scene &s, const Eigen::Vector3d &c, const Eigen::V
     return n.dot(mid - c) >= 0 ? 1 : -1;
 }
 
+// Each fine cell's slot in cells by its fine-grid key: a dense table where
+// the fine grid is small enough (a room's is a few million cells), which
+// makes the 27 lookups per cell of the PCA a load each; a hash map beyond.
+class CellIndex {
+  public:
+    CellIndex(const std::vector<FineCell> &cells, const FineGrid &g) {
+        const uint64_t n = static_cast<uint64_t>(g.n[0]) * static_cast<uint64_t>(g.n[1]) * static_cast<uint64_t>(g.n[2]);
+        if (n <= kMaxDense) {
+            dense_.assign(static_cast<size_t>(n), 0);
+            for (size_t i = 0; i < cells.size(); ++i)
+                dense_[static_cast<size_t>(cells[i].key)] = static_cast<uint32_t>(i + 1);
+        } else {
+            sparse_.reserve(cells.size() * 2);
+            for (size_t i = 0; i < cells.size(); ++i)
+                sparse_.emplace(cells[i].key, static_cast<uint32_t>(i + 1));
+        }
+    }
+    // The slot + 1 of the cell with this key, 0 if none.
+    uint32_t find(uint64_t key) const {
+        if (!dense_.empty())
+            return dense_[static_cast<size_t>(key)];
+        auto it = sparse_.find(key);
+        return it == sparse_.end() ? 0 : it->second;
+    }
+
+  private:
+    static constexpr uint64_t kMaxDense = uint64_t{1} << 26; // 256 MB of table at most
+    std::vector<uint32_t> dense_;
+    std::unordered_map<uint64_t, uint32_t> sparse_;
+};
+
 } // namespace
 
-void compute_normals(const afm_cloud &cloud, std::vector<FineCell> &cells, afm_scene &s) {
+void compute_normals(const afm_cloud &cloud, std::vector<FineCell> &cells, afm_scene &s, int nthreads) {
     const FineGrid g = fine_grid_of(s);
     const bool given = !cloud.normals.empty();
     const Eigen::Vector3d origin(cloud.origin[0], cloud.origin[1], cloud.origin[2]);
+    const int workers = thread_count(nthreads);
 
     if (!given) {
-        std::unordered_map<uint64_t, uint32_t> slot;
-        slot.reserve(cells.size() * 2);
-        for (size_t i = 0; i < cells.size(); ++i)
-            slot.emplace(cells[i].key, static_cast<uint32_t>(i));
+        const CellIndex slot(cells, g);
         std::vector<Eigen::Vector3d> pca(cells.size());
-        for (size_t i = 0; i < cells.size(); ++i) {
-            int ijk[3];
-            g.unkey(cells[i].key, ijk);
-            const FineCell *nb[27];
-            int m = 0;
-            for (int dk = -1; dk <= 1; ++dk)
-                for (int dj = -1; dj <= 1; ++dj)
-                    for (int di = -1; di <= 1; ++di) {
-                        int a = ijk[0] + di, b = ijk[1] + dj, c = ijk[2] + dk;
-                        if (a < 0 || b < 0 || c < 0 || a >= g.n[0] || b >= g.n[1] || c >= g.n[2])
-                            continue;
-                        auto it = slot.find(g.key(a, b, c));
-                        if (it != slot.end())
-                            nb[m++] = &cells[it->second];
-                    }
-            pca[i] = pca_normal(nb, m);
-        }
-        // Orient only after every PCA is done: the vote reads occupancy only.
-        for (size_t i = 0; i < cells.size(); ++i) {
-            Eigen::Vector3d n = pca[i];
-            FineCell &c = cells[i];
-            if (n.squaredNorm() > 0) {
-                Eigen::Vector3d centroid(c.sum[0] / c.count, c.sum[1] / c.count, c.sum[2] / c.count);
-                int sign = cloud.has_origin ? (n.dot(origin - centroid) >= 0 ? 1 : -1)
-                                            : free_space_sign(s, centroid, n);
-                n *= sign * static_cast<double>(c.count);
+        // Every cell's PCA reads its neighbours' moments only: any split
+        // over threads gives the same bits.
+        parallel_for(cells.size(), workers, [&](size_t b, size_t e, int) {
+            for (size_t i = b; i < e; ++i) {
+                int ijk[3];
+                g.unkey(cells[i].key, ijk);
+                const FineCell *nb[27];
+                int m = 0;
+                for (int dk = -1; dk <= 1; ++dk)
+                    for (int dj = -1; dj <= 1; ++dj)
+                        for (int di = -1; di <= 1; ++di) {
+                            int a = ijk[0] + di, bb = ijk[1] + dj, c = ijk[2] + dk;
+                            if (a < 0 || bb < 0 || c < 0 || a >= g.n[0] || bb >= g.n[1] || c >= g.n[2])
+                                continue;
+                            if (const uint32_t k = slot.find(g.key(a, bb, c)))
+                                nb[m++] = &cells[k - 1];
+                        }
+                pca[i] = pca_normal(nb, m);
             }
-            for (int a = 0; a < 3; ++a)
-                c.nsum[a] = n[a];
-        }
+        });
+        // Orient only after every PCA is done: the vote reads occupancy only.
+        parallel_for(cells.size(), workers, [&](size_t b, size_t e, int) {
+            for (size_t i = b; i < e; ++i) {
+                Eigen::Vector3d n = pca[i];
+                FineCell &c = cells[i];
+                if (n.squaredNorm() > 0) {
+                    Eigen::Vector3d centroid(c.sum[0] / c.count, c.sum[1] / c.count, c.sum[2] / c.count);
+                    int sign = cloud.has_origin ? (n.dot(origin - centroid) >= 0 ? 1 : -1)
+                                                : free_space_sign(s, centroid, n);
+                    n *= sign * static_cast<double>(c.count);
+                }
+                for (int a = 0; a < 3; ++a)
+                    c.nsum[a] = n[a];
+            }
+        });
     } else if (cloud.has_origin) {
         for (FineCell &c : cells) {
             Eigen::Vector3d centroid(c.sum[0] / c.count, c.sum[1] / c.count, c.sum[2] / c.count);

@@ -65,7 +65,7 @@ afm_scene_t *afm_scene_create(const afm_cloud_t *cloud, const afm_scene_params_t
         afm::scene::keep_surface(cells, *s);
         if (s->info.n_occupied == 0)
             fail(AFM_EEMPTY, "scene: no voxel holds min_points = %d points", p.min_points);
-        afm::scene::compute_normals(*cloud, cells, *s);
+        afm::scene::compute_normals(*cloud, cells, *s, p.nthreads);
         s->info.normals_from_cloud = cloud->normals.empty() ? 0 : 1;
         if (std::isnan(p.floor_z)) {
             s->info.floor_z = afm::scene::estimate_floor(*cloud, cells, *s, p.floor_min_share);

@@ -61,8 +61,9 @@ void keep_surface(const std::vector<FineCell> &cells, afm_scene &s);
 
 // Without cloud normals: a local PCA normal per fine cell, oriented
 // (normals.cpp). Either way, orients towards the sensor when the cloud has
-// one, then stores the point-weighted mean per voxel in s.normals.
-void compute_normals(const afm_cloud &cloud, std::vector<FineCell> &cells, afm_scene &s);
+// one, then stores the point-weighted mean per voxel in s.normals. nthreads
+// (<= 0: every core) changes no bit.
+void compute_normals(const afm_cloud &cloud, std::vector<FineCell> &cells, afm_scene &s, int nthreads);
 
 // Fine-grid geometry shared by the steps above.
 struct FineGrid {
