@@ -10,19 +10,24 @@ namespace afm_bench {
 
 namespace {
 
-// 8 independent 8-wide chains over 4 KiB that stays in L1 (AVX2).
+// A round is kSteps steps of kChains independent chains, each one vector
+// wide, over 4 KiB that stays in L1: kSteps · kChains · lanes multiply-adds.
+constexpr int kSteps = 8;
+constexpr int kChains = 8;
+
+// AVX2: 8 lanes.
 __attribute__((target("avx2,fma"), noinline)) float dense_fma_1(uint64_t macs, const float *x) {
-    __m256 acc[8];
+    __m256 acc[kChains];
     for (auto &a : acc)
         a = _mm256_setzero_ps();
     const __m256 w = _mm256_set1_ps(0.999f);
-    const uint64_t rounds = macs / (8 * 8 * 128);
+    const uint64_t rounds = macs / (kSteps * kChains * 8);
     for (uint64_t r = 0; r < rounds; ++r)
-        for (int i = 0; i < 128 * 8; i += 64)
-            for (int a = 0; a < 8; ++a)
-                acc[a] = _mm256_fmadd_ps(w, _mm256_loadu_ps(x + i + 8 * a), acc[a]);
+        for (int i = 0; i < kSteps; ++i)
+            for (int a = 0; a < kChains; ++a)
+                acc[a] = _mm256_fmadd_ps(w, _mm256_loadu_ps(x + 8 * (i * kChains + a)), acc[a]);
     __m256 s = acc[0];
-    for (int a = 1; a < 8; ++a)
+    for (int a = 1; a < kChains; ++a)
         s = _mm256_add_ps(s, acc[a]);
     alignas(32) float lanes[8];
     _mm256_store_ps(lanes, s);
@@ -33,17 +38,17 @@ __attribute__((target("avx2,fma"), noinline)) float dense_fma_1(uint64_t macs, c
 // the machine's peak, whichever instruction set reaches it (the scorer uses
 // AVX-512 there too).
 __attribute__((target("avx512f"), noinline)) float dense_fma_512(uint64_t macs, const float *x) {
-    __m512 acc[8];
+    __m512 acc[kChains];
     for (auto &a : acc)
         a = _mm512_setzero_ps();
     const __m512 w = _mm512_set1_ps(0.999f);
-    const uint64_t rounds = macs / (8 * 16 * 64);
+    const uint64_t rounds = macs / (kSteps * kChains * 16);
     for (uint64_t r = 0; r < rounds; ++r)
-        for (int i = 0; i < 64 * 16; i += 128)
-            for (int a = 0; a < 8; ++a)
-                acc[a] = _mm512_fmadd_ps(w, _mm512_loadu_ps(x + i + 16 * a), acc[a]);
+        for (int i = 0; i < kSteps; ++i)
+            for (int a = 0; a < kChains; ++a)
+                acc[a] = _mm512_fmadd_ps(w, _mm512_loadu_ps(x + 16 * (i * kChains + a)), acc[a]);
     __m512 s = acc[0];
-    for (int a = 1; a < 8; ++a)
+    for (int a = 1; a < kChains; ++a)
         s = _mm512_add_ps(s, acc[a]);
     alignas(64) float lanes[16]; // not _mm512_reduce_add_ps: GCC 12 warns inside it
     _mm512_store_ps(lanes, s);
@@ -54,7 +59,7 @@ __attribute__((target("avx512f"), noinline)) float dense_fma_512(uint64_t macs, 
 
 float dense_fma(uint64_t macs, int nthreads) {
     const int n = nthreads > 0 ? nthreads : static_cast<int>(std::thread::hardware_concurrency());
-    std::vector<float> x(128 * 8, 0.5f), sink(n);
+    std::vector<float> x(kSteps * kChains * 16, 0.5f), sink(n);
     std::vector<std::thread> pool;
     for (int t = 0; t < n; ++t)
         pool.emplace_back([&, t] {
