@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstring>
 #include <random>
+#include <string>
 #include <vector>
 
 namespace {
@@ -95,5 +96,8 @@ TEST(Score, ThreadCountDoesNotChangeAnyBit) {
     }
     EXPECT_EQ(afm_score_poses(it, nullptr, 0.0f, 1, one.data()), AFM_EINVAL);
     EXPECT_EQ(afm_score_poses(it, w.data(), NAN, 1, one.data()), AFM_EINVAL);
+    w[100] = INFINITY; // fma(inf, 0, a) is NaN: the engines' skipping of zero normals needs finite weights
+    EXPECT_EQ(afm_score_poses(it, w.data(), 0.0f, 1, one.data()), AFM_EINVAL);
+    EXPECT_NE(std::string(afm_error_detail()).find("weight 100"), std::string::npos) << afm_error_detail();
     afm_pose_iter_destroy(it);
 }

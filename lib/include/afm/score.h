@@ -8,8 +8,11 @@
  *   a_(i mod 4) ← fma(w_i, x_i, a_(i mod 4)) (fused, rounded once);
  *   s = ((a_0 + a_1) + (a_2 + a_3)) + b.
  * afm_score_poses evaluates the same arithmetic for sixteen or thirty-two
- * poses at a time with AVX2 or AVX-512 where the CPU has them, reading the scene's voxels directly
- * instead of building feature vectors.
+ * poses at a time with AVX2 or AVX-512 where the CPU has them, reading the
+ * scene's voxels directly instead of building feature vectors, and skipping
+ * the normal-cube terms whose normals are all zero (free air): with finite
+ * weights, fma(w, 0, a) is a whenever a is not -0, which no accumulator is
+ * short of an underflow in an earlier product.
  *
  * Thread contract: reentrant.
  */
@@ -31,9 +34,9 @@ AFM_API float afm_score_features(const float *w, float b, const float *x, int n)
 
 /* Scores every pose of the iterator it: out[i] = afm_score_features(w, b,
  * features of pose i, n_features), bit for bit, for i in [0, count). w holds
- * afm_pose_iter_layout(it)->n_features weights. nthreads <= 0 uses every
- * core; the result does not depend on it. Returns 0, AFM_EINVAL or
- * AFM_ENOMEM. */
+ * afm_pose_iter_layout(it)->n_features weights, all finite, and b is finite
+ * (else AFM_EINVAL). nthreads <= 0 uses every core; the result does not
+ * depend on it. Returns 0, AFM_EINVAL or AFM_ENOMEM. */
 AFM_API int afm_score_poses(const afm_pose_iter_t *it, const float *w, float b, int nthreads, float *out);
 
 /* Which implementation afm_score_poses uses on this CPU: "avx512", "avx2"

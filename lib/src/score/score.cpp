@@ -51,6 +51,47 @@ template <typename Fn> void for_each_run(const afm_scene &s, const Box &b, Fn &&
         fn(s.index(0, b.y0, z), run);
 }
 
+// Channels::live inside the box: per row, the distance to the next voxel
+// with a nonzero normal gives the 16- and 32-voxel patches; OR-ing 1 to 4
+// rows of the 16-voxel bit gives the taller ones. Patch rows past the box's
+// last are never read (box_of covers every row a block reads).
+std::unique_ptr<uint8_t[]> live_patches(const afm_scene &s, const Box &b, const Channels &c) {
+    const int nx = s.info.nx;
+    std::unique_ptr<uint8_t[]> live(new uint8_t[s.occupancy.size()]);
+    if (b.y0 > b.y1 || b.z0 > b.z1)
+        return live;
+    std::vector<uint8_t> wide(static_cast<size_t>(nx) * (b.y1 - b.y0 + 1)); // bit 0: 16 voxels, bit 1: 32
+    for (int z = b.z0; z <= b.z1; ++z) {
+        for (int y = b.y0; y <= b.y1; ++y) {
+            const size_t row = s.index(0, y, z);
+            uint8_t *w = wide.data() + static_cast<size_t>(y - b.y0) * nx;
+            int next = 1 << 20; // the nearest x at or after this one with a normal
+            for (int x = nx - 1; x >= 0; --x) {
+                const size_t v = row + x;
+                if (c.nx[v] != 0.0f || c.ny[v] != 0.0f || c.nz[v] != 0.0f)
+                    next = x;
+                w[x] = static_cast<uint8_t>((next - x < 16 ? 1 : 0) | (next - x < 32 ? 2 : 0));
+            }
+        }
+        for (int y = b.y0; y <= b.y1; ++y) {
+            const uint8_t *w = wide.data() + static_cast<size_t>(y - b.y0) * nx;
+            uint8_t *out = live.get() + s.index(0, y, z);
+            for (int x = 0; x < nx; ++x) {
+                uint8_t bits = (w[x] & 2) ? 1u << patch_bit(32, 1) : 0;
+                bool any = false;
+                for (int rows = 1; rows <= 4; ++rows) {
+                    const int yy = y + rows - 1;
+                    any = any || (yy <= b.y1 && (w[static_cast<size_t>(rows - 1) * nx + x] & 1));
+                    if (any)
+                        bits |= static_cast<uint8_t>(1u << patch_bit(16, rows));
+                }
+                out[x] = bits;
+            }
+        }
+    }
+    return live;
+}
+
 } // namespace
 
 Channels channels_of(const afm_scene &s, const Box &box) {
@@ -70,6 +111,7 @@ Channels channels_of(const afm_scene &s, const Box &box) {
             c.nz[v] = s.normals[3 * v + 2];
         }
     });
+    c.live = live_patches(s, box, c);
     return c;
 }
 
@@ -215,6 +257,10 @@ int afm_score_poses(const afm_pose_iter_t *it, const float *w, float b, int nthr
             fail(AFM_EINVAL, "afm_score_poses: NULL argument");
         if (!std::isfinite(b))
             fail(AFM_EINVAL, "afm_score_poses: bias is not finite");
+        // The engines skip w · 0 terms, which a non-finite weight would make NaN.
+        for (int i = 0; i < it->layout.n_features; ++i)
+            if (!std::isfinite(w[i]))
+                fail(AFM_EINVAL, "afm_score_poses: weight %d is not finite", i);
         afm::score::score_jobs(*it->scene, {afm::score::Job{it, w, b, out}}, nthreads);
     });
 }

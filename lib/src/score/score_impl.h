@@ -19,12 +19,24 @@ struct Box {
     int y0, y1, z0, z1;
 };
 
+// The patches of voxels a vector engine reads with one load per row: `lanes`
+// voxels along x (16 or 32) in `rows` consecutive rows y (1 to 4; 32 lanes
+// only in one row). Each has a bit in Channels::live.
+constexpr int patch_bit(int lanes, int rows) { return lanes == 32 ? 4 : rows - 1; }
+
+// The most normal-cube cells a layout has (cube_cells <= 32).
+constexpr size_t kMaxCells = 32 * 32 * 32;
+
 // The scene's voxels as separate float channels, full-grid sized (indexed by
 // the scene's linear voxel index) but filled only inside the box. dt is the
-// scene's own distance array.
+// scene's own distance array. live[v] has bit patch_bit(lanes, rows) set
+// when some voxel of that patch starting at v has a nonzero normal: where it
+// is clear, every normal-cube feature the patch's poses read is zero, and
+// the engines skip those multiply-adds (most of the cube is free air).
 struct Channels {
     const float *dt = nullptr;
     std::unique_ptr<float[]> oc, nx, ny, nz;
+    std::unique_ptr<uint8_t[]> live;
     Box box{};
 };
 

@@ -22,7 +22,11 @@ template <int R, int V> struct Acc {
 template <int R, int V, int K>
 __attribute__((always_inline)) inline void add(Acc<R, V> &acc, float w, const float *x, long row) {
     const Vec wv = vset1(w);
+    // Unrolled, or GCC keeps the accumulators in memory and every
+    // multiply-add waits on a store (a third of the scorer's time).
+#pragma GCC unroll 4
     for (int y = 0; y < R; ++y)
+#pragma GCC unroll 2
         for (int v = 0; v < V; ++v)
             acc.a[y][v][K] = vfma(wv, vload(x + y * row + v * kVec), acc.a[y][v][K]);
 }
@@ -45,6 +49,7 @@ __attribute__((always_inline)) inline void add_cell(Acc<R, V> &acc, const float 
 // poses ix + lane.
 template <int R, int V>
 void score_block(const Row &r, long base, int ix, int iz, int lane0, int lane1) {
+    static_assert(V * kVec == 16 || (V * kVec == 32 && R == 1), "a block without a bit in Channels::live");
     const afm_pose_iter &it = *r.it;
     const features::PoseKernel &k = it.kernels[r.t];
     const Channels &ch = *r.ch;
@@ -72,11 +77,26 @@ void score_block(const Row &r, long base, int ix, int iz, int lane0, int lane1) 
     add<R, V, 0>(acc, w[28], src[28], row);
     add<R, V, 1>(acc, w[29], src[29], row);
 
+    // The cube, four cells at a time (twelve features: the accumulator
+    // pattern repeats). A group of four whose patches of voxels all have
+    // zero normals would add w · 0 to every accumulator, which changes no
+    // accumulator that is not itself zero, and none of them is -0 (they
+    // start at +0, and +0 + (±0) is +0) short of an underflow: it is
+    // skipped, in feature order, so every remaining chain is unchanged.
     const float *rx = r.rx + base, *ry = r.ry + base, *nz = ch.nz.get() + base;
+    const uint8_t *live = ch.live.get() + base;
+    constexpr uint8_t bit = static_cast<uint8_t>(1u << patch_bit(V * kVec, R));
     const long *cs = k.cell_steps.data();
     const size_t cells = k.cell_steps.size();
-    const float *wc = w + 2 * AFM_JOINT_COUNT;
-    for (size_t q = 0; q < cells; q += 4, wc += 12) {
+    uint16_t groups[kMaxCells / 4];
+    size_t n_groups = 0;
+    for (size_t q = 0; q < cells; q += 4) {
+        groups[n_groups] = static_cast<uint16_t>(q / 4);
+        n_groups += ((live[cs[q]] | live[cs[q + 1]] | live[cs[q + 2]] | live[cs[q + 3]]) & bit) != 0;
+    }
+    for (size_t i = 0; i < n_groups; ++i) {
+        const size_t q = 4 * static_cast<size_t>(groups[i]);
+        const float *wc = w + 2 * AFM_JOINT_COUNT + 3 * q;
         add_cell<R, V, 2, 3, 0>(acc, wc, rx + cs[q], ry + cs[q], nz + cs[q], row);
         add_cell<R, V, 1, 2, 3>(acc, wc + 3, rx + cs[q + 1], ry + cs[q + 1], nz + cs[q + 1], row);
         add_cell<R, V, 0, 1, 2>(acc, wc + 6, rx + cs[q + 2], ry + cs[q + 2], nz + cs[q + 2], row);
