@@ -112,6 +112,20 @@ AFM_API int afm_map_update(afm_map_t *map, const afm_scene_t *scene, const doubl
 AFM_API int afm_map_update_columns(afm_map_t *map, const afm_scene_t *scene, const uint8_t *changed,
                                    size_t *rescored);
 
+/* Brings a map up to date after its scene `before` became `after` (one
+ * grid): rescores exactly the (x, y, θ) some torso level of which reads a
+ * voxel whose occupancy, distance or normal differs between the two — each
+ * joint's voxel and each normal-cube cell — instead of every pose within
+ * reach of a changed column, which is about half as many on a robot's
+ * revisits. `before` must be the scene the map was inferred or last updated
+ * on (the map does not keep it); the map then equals afm_map_infer on
+ * `after` bit for bit. *rescored (may be NULL) receives the number of poses
+ * rescored (every torso level of each (x, y, θ)). Returns as
+ * afm_map_update; AFM_EMISMATCH also when the poses moved (a new floor or
+ * extent): infer anew. */
+AFM_API int afm_map_update_scene(afm_map_t *map, const afm_scene_t *before, const afm_scene_t *after,
+                                 size_t *rescored);
+
 /* Frees a map. A no-op on NULL. */
 AFM_API void afm_map_destroy(afm_map_t *map);
 

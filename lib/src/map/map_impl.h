@@ -12,7 +12,12 @@
 #include <string>
 #include <vector>
 
+struct afm_scene;
+
 namespace afm {
+namespace features {
+struct PoseKernel;
+}
 namespace map {
 
 struct IterDeleter {
@@ -50,8 +55,27 @@ namespace map {
 // Reduces the scores of every pose of an iterator (scores in pose order)
 // over z into the layer's volume, for the iterator's x, y block whose
 // first voxel is first (inside the layer's), and refreshes the layer's four
-// (x, y) layers there.
-void reduce(Layer &L, const afm_pose_iter_t *it, const std::vector<float> &scores, const afm_scene_info_t &g);
+// (x, y) layers there. With a mask (as score::Job's), only the (x, y, θ)
+// marked, and the (x, y) layers of the cells with one.
+void reduce(Layer &L, const afm_pose_iter_t *it, const std::vector<float> &scores, const afm_scene_info_t &g,
+            const uint8_t *mask = nullptr);
+
+// What differs between two scenes of one grid, as the features read it.
+struct SceneChanges {
+    std::vector<std::array<int, 4>> normal_columns; // x, y, and the lowest and highest z of the normals that differ there
+    std::vector<std::array<int, 3>> voxels;          // x, y, z of each voxel whose distance or occupancy differs
+};
+SceneChanges scene_changes(const afm_scene &a, const afm_scene &b);
+
+// Marks in mask (NT·NY·NX bytes, (t·NY + iy)·NX + ix) every (ix, iy, t) of
+// iterator it, on the new scene, some torso level of which reads a voxel
+// of the changes: each joint's voxel, and each cube cell's (x, y) column
+// over the z span the levels read there. Where the offsets differ from
+// scored_with (the kernels the old scores came from), and for poses whose
+// kernels leave the grid (they read clamped voxels), everything is marked.
+// A superset of the poses whose features differ; returns how many it marks.
+size_t mark_changed_poses(const afm_pose_iter &it, const std::vector<features::PoseKernel> &scored_with,
+                          const SceneChanges &c, std::vector<uint8_t> &mask);
 
 // A rectangle of scene (x, y) columns, bounds inclusive.
 struct ColumnRect {

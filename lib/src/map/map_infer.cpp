@@ -61,10 +61,12 @@ double reach_of(const afm_pose_iter &it, double res) {
     return (r + 1) * res;
 }
 
-// One block of poses to score: the iterator and the layer it reduces into.
+// One block of poses to score: the iterator and the layer it reduces into,
+// and which of its (x, y, θ) (score::Job's mask; NULL: all).
 struct Block {
     size_t layer;
     const afm_pose_iter_t *it;
+    const uint8_t *mask = nullptr;
 };
 
 // Scores the blocks' poses in one batch and reduces each into its layer;
@@ -75,11 +77,11 @@ void score_and_reduce(afm_map &m, const afm_scene_t *scene, const std::vector<Bl
     for (size_t k = 0; k < blocks.size(); ++k) {
         const Layer &L = m.layers[blocks[k].layer];
         scores[k].resize(blocks[k].it->count);
-        jobs.push_back({blocks[k].it, L.model.weights, L.model.bias, scores[k].data()});
+        jobs.push_back({blocks[k].it, L.model.weights, L.model.bias, scores[k].data(), blocks[k].mask});
     }
     afm::score::score_jobs(*scene, jobs, m.params.nthreads);
     for (size_t k = 0; k < blocks.size(); ++k)
-        afm::map::reduce(m.layers[blocks[k].layer], blocks[k].it, scores[k], m.scene);
+        afm::map::reduce(m.layers[blocks[k].layer], blocks[k].it, scores[k], m.scene, blocks[k].mask);
     for (Layer &L : m.layers) {
         afm::map::extract(L, m.params, m.scene);
         afm::map::check_collisions(L, m.params, scene);
@@ -121,6 +123,18 @@ afm_scene_info_t check_update(const afm_map &map, const afm_scene_t *scene, cons
     return g;
 }
 
+// The map's region as the iterator takes it: the centres of its first and
+// last columns, with half a voxel of slack (the iterator takes the centres
+// inside [lo, hi], and the centres computed here may round just inside them).
+void map_region(const Layer &L0, const afm_scene_info_t &g, double lo[2], double hi[2]) {
+    for (int a = 0; a < 2; ++a) {
+        const double c0 = g.origin[a] + (L0.first[a] + 0.5) * g.resolution;
+        const double c1 = c0 + (L0.dims[a] - 1) * g.resolution;
+        lo[a] = c0 - 0.49 * g.resolution;
+        hi[a] = c1 + 0.49 * g.resolution;
+    }
+}
+
 // Rescores every pose whose centre lies in one of the rectangles {xmin,
 // ymin, xmax, ymax} (metres; clipped to the map's region) on the new scene.
 // Returns the number of (x, y) cells rescored. Everything that can fail on
@@ -133,18 +147,16 @@ size_t update_rects(afm_map &map, const afm_scene_t *scene, const std::vector<st
     std::vector<afm::map::IterPtr> owned;
     std::vector<Block> blocks;
     size_t cells = 0;
+    double region_lo[2], region_hi[2];
+    map_region(L0, g, region_lo, region_hi);
     for (const auto &r : rects) {
         // Clip the rectangle to the map's own region, so that the new
         // iterator's poses are a block of the map's.
         double lo[2], hi[2];
         bool empty = false;
         for (int a = 0; a < 2; ++a) {
-            const double c0 = g.origin[a] + (L0.first[a] + 0.5) * g.resolution;
-            const double c1 = c0 + (L0.dims[a] - 1) * g.resolution;
-            // Half a voxel of slack: the iterator takes the centres inside
-            // [lo, hi], and c0, c1 computed here may round just inside them.
-            lo[a] = std::max(r[a], c0 - 0.49 * g.resolution);
-            hi[a] = std::min(r[2 + a], c1 + 0.49 * g.resolution);
+            lo[a] = std::max(r[a], region_lo[a]);
+            hi[a] = std::min(r[2 + a], region_hi[a]);
             empty = empty || lo[a] > hi[a];
         }
         if (empty)
@@ -168,6 +180,40 @@ size_t update_rects(afm_map &map, const afm_scene_t *scene, const std::vector<st
     score_and_reduce(map, scene, blocks);
     map.scene.floor_z = g.floor_z;
     return cells;
+}
+
+// afm_map_update_scene: rescores the (x, y, θ) some of whose features
+// differ between the scenes. Returns the number of poses scored.
+size_t update_scene(afm_map &map, const afm_scene_t *before, const afm_scene_t *after) {
+    const afm_scene_info_t g = check_update(map, after, "afm_map_update_scene");
+    afm_scene_info_t gb;
+    if (afm_scene_info(before, &gb) != AFM_OK || !same_grid(g, gb))
+        fail(AFM_EMISMATCH, "afm_map_update_scene: the scene before is not on the map's grid");
+    const afm::map::SceneChanges changes = afm::map::scene_changes(*before, *after);
+    double lo[2], hi[2];
+    map_region(map.layers.front(), g, lo, hi);
+    std::vector<afm::map::IterPtr> iters;
+    std::vector<std::vector<uint8_t>> masks(map.layers.size());
+    std::vector<Block> blocks;
+    size_t poses = 0;
+    for (size_t a = 0; a < map.layers.size(); ++a) {
+        const Layer &L = map.layers[a];
+        iters.push_back(map.whole ? make_iter(L, after, nullptr, nullptr) : make_iter(L, after, lo, hi));
+        const afm_pose_iter &it = *iters.back();
+        if (!std::equal(it.dims, it.dims + 4, L.dims) || !std::equal(it.first, it.first + 3, L.first))
+            fail(AFM_EMISMATCH, "afm_map_update_scene: the poses moved (the floor or the extent changed)");
+        const size_t marked = afm::map::mark_changed_poses(it, L.it->kernels, changes, masks[a]);
+        if (marked == 0)
+            continue;
+        poses += marked * static_cast<size_t>(it.dims[2]);
+        blocks.push_back({a, &it, masks[a].data()});
+    }
+    if (!blocks.empty())
+        score_and_reduce(map, after, blocks);
+    for (size_t a = 0; a < map.layers.size(); ++a)
+        map.layers[a].it = std::move(iters[a]); // the offsets the scores now come from
+    map.scene.floor_z = g.floor_z;
+    return poses;
 }
 
 } // namespace
@@ -261,6 +307,16 @@ int afm_map_update_columns(afm_map_t *map, const afm_scene_t *scene, const uint8
         const size_t cells = update_rects(*map, scene, rects);
         if (rescored)
             *rescored = cells;
+    });
+}
+
+int afm_map_update_scene(afm_map_t *map, const afm_scene_t *before, const afm_scene_t *after, size_t *rescored) {
+    return afm::guard([&] {
+        if (!map || !before || !after)
+            fail(AFM_EINVAL, "afm_map_update_scene: NULL argument");
+        const size_t poses = update_scene(*map, before, after);
+        if (rescored)
+            *rescored = poses;
     });
 }
 

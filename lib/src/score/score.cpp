@@ -92,6 +92,29 @@ std::unique_ptr<uint8_t[]> live_patches(const afm_scene &s, const Box &b, const 
     return live;
 }
 
+// The span [x0, x1) of the poses marked in rows iy .. iy + rows - 1 of
+// heading t of a masked job; false when none is.
+bool marked_span(const Job &j, int t, int iy, int rows, int *x0, int *x1) {
+    const int NX = j.it->dims[0], NY = j.it->dims[1];
+    int lo = NX, hi = -1;
+    for (int y = iy; y < iy + rows; ++y) {
+        const uint8_t *m = j.mask + (static_cast<size_t>(t) * NY + y) * NX;
+        for (int x = 0; x < lo; ++x)
+            if (m[x]) {
+                lo = x;
+                break;
+            }
+        for (int x = NX - 1; x > hi; --x)
+            if (m[x]) {
+                hi = x;
+                break;
+            }
+    }
+    *x0 = lo;
+    *x1 = hi + 1;
+    return hi >= 0;
+}
+
 } // namespace
 
 Channels channels_of(const afm_scene &s, const Box &box) {
@@ -171,8 +194,13 @@ void score_jobs(const afm_scene &scene, const std::vector<Job> &jobs, int nthrea
                     rotate_normals(scene, ch, k.cos_t, k.sin_t, rx.get(), ry.get());
                 for (const Job *j : group)
                     for (int iy = 0, done; iy < j->it->dims[1]; iy += done) {
-                        const Row r{j->it, &ch, rx.get(), ry.get(), j->w, j->b, t, iy, j->out};
                         const int left = j->it->dims[1] - iy;
+                        int x0 = 0, x1 = j->it->dims[0];
+                        if (j->mask && !marked_span(*j, t, iy, std::min(left, kMaxRows), &x0, &x1)) {
+                            done = std::min(left, kMaxRows); // nothing marked in these rows
+                            continue;
+                        }
+                        const Row r{j->it, &ch, rx.get(), ry.get(), j->w, j->b, t, iy, j->out, x0, x1};
                         if (eng == Engine::avx512)
                             done = score_rows_avx512(r, left);
                         else if (eng == Engine::avx2)
@@ -227,7 +255,7 @@ void score_one(const Row &r, int ix, int iz, std::vector<float> &scratch) {
 void score_row_portable(const Row &r) {
     std::vector<float> scratch;
     for (int iz = 0; iz < r.it->dims[2]; ++iz)
-        for (int ix = 0; ix < r.it->dims[0]; ++ix)
+        for (int ix = r.x0; ix < r.x1; ++ix)
             score_one(r, ix, iz, scratch);
 }
 

@@ -60,18 +60,26 @@ struct Row {
     float b;
     int t, iy;
     float *out; // the iterator-wide output array
+    int x0, x1; // the poses ix in [x0, x1) of the rows are scored
 };
 
 // Fills rx, ry (full-grid sized) inside ch.box for a heading with cos c, sin s.
 void rotate_normals(const afm_scene &sc, const Channels &ch, float c, float s, float *rx, float *ry);
 
 // One iterator's poses to score into out (afm_score_poses's arguments).
+// With a mask (NT·NY·NX bytes, index (t·NY + iy)·NX + ix), only the (ix,
+// iy, t) marked must be scored, every z of each; others may be scored too
+// (whole vector blocks are), and the rest of out is left as it was.
 struct Job {
     const afm_pose_iter *it;
     const float *w;
     float b;
     float *out;
+    const uint8_t *mask = nullptr;
 };
+
+// The most rows an engine scores at once (score_rows_avx512).
+constexpr int kMaxRows = 4;
 
 // Scores every job. All jobs share one scene; each heading's normals are
 // rotated once for every job with the same θ grid. Work items are (θ grid,

@@ -141,16 +141,16 @@ template <int R, int V> void score_rows(const Row &r) {
         const bool yz_inside = y_inside && tz + k.lo[2] >= 0 && tz + k.hi[2] < n[2];
         // Blocks of voxels side by side take the vector path when every
         // kernel of the block stays on the grid. A block may start before
-        // the row or end after it (a region narrower than a block, or the
-        // row's last block shifted back inside the grid): it then computes
-        // poses outside the row and stores only the row's own. Poses whose
-        // kernels leave the grid go through the features.
+        // the span [x0, x1) or end after it (a span narrower than a block,
+        // or its last block shifted back inside the grid): it then computes
+        // poses outside the span and stores only the span's own. Poses
+        // whose kernels leave the grid go through the features.
         const int x_min = -k.lo[0], x_max = n[0] - 1 - k.hi[0] - (kLanes - 1); // allowed block starts
-        for (int ix = 0; ix < it.dims[0];) {
+        for (int ix = r.x0; ix < r.x1;) {
             const int want = it.first[0] + ix;
             const int tx = std::min(want, x_max);
             if (yz_inside && tx >= x_min && tx + kLanes > want) {
-                const int end = std::min(it.dims[0], tx - it.first[0] + kLanes);
+                const int end = std::min(r.x1, tx - it.first[0] + kLanes);
                 score_block<R, V>(r, static_cast<long>(s.index(tx, ty, tz)), tx - it.first[0], iz,
                                   ix - (tx - it.first[0]), end - (tx - it.first[0]));
                 ix = end;
