@@ -35,6 +35,17 @@ bool same_grid(const afm_scene_info_t &a, const afm_scene_info_t &b) {
 }
 
 // The box, map frame, of the centres of the columns marked in mask.
+// The (x, y, θ) cells of every affordance's volume.
+size_t map_cells(const afm_map_t *map) {
+    size_t n = 0;
+    for (size_t a = 0; a < afm_map_count(map); ++a) {
+        int d[3];
+        if (afm_map_volume(map, a, d))
+            n += static_cast<size_t>(d[0]) * static_cast<size_t>(d[1]) * static_cast<size_t>(d[2]);
+    }
+    return n;
+}
+
 void changed_extent(const afm_scene_info_t &g, const std::vector<uint8_t> &mask, double lo[2], double hi[2]) {
     int x0 = g.nx, x1 = -1, y0 = g.ny, y1 = -1;
     for (int y = 0; y < g.ny; ++y)
@@ -134,9 +145,9 @@ void World::rebuild(Update &u) {
     if (map_ && scene_) {
         afm_scene_info(scene_.get(), &go);
         if (same_grid(gn, go)) {
-            // Rescore around the columns that changed only: a scan changes
-            // voxels here and there over the room, and one box round all of
-            // them would be most of the map.
+            // Rescore only the poses that read a voxel that changed: a scan
+            // changes voxels here and there over the room, and every pose
+            // within reach of them would be most of the map.
             std::vector<uint8_t> mask(static_cast<size_t>(gn.nx) * static_cast<size_t>(gn.ny));
             size_t changed = 0;
             if (afm_scene_changed_columns(scene_.get(), scene.get(), mask.data(), &changed) != AFM_OK)
@@ -148,12 +159,10 @@ void World::rebuild(Update &u) {
                 return;
             }
             size_t rescored = 0;
-            const int rc = afm_map_update_columns(map_.get(), scene.get(), mask.data(), &rescored);
+            const int rc = afm_map_update_scene(map_.get(), scene_.get(), scene.get(), &rescored);
             if (rc == AFM_OK) {
                 changed_extent(gn, mask, u.region_min, u.region_max);
-                afm_grid_t l;
-                afm_map_layer(map_.get(), 0, AFM_MAP_LIKELIHOOD, &l);
-                u.rescored_fraction = static_cast<double>(rescored) / (static_cast<double>(l.nx) * l.ny);
+                u.rescored_fraction = static_cast<double>(rescored) / static_cast<double>(map_cells(map_.get()));
                 done = true;
             } else if (rc != AFM_EMISMATCH) {
                 map_.reset(); // ENOMEM may leave it half updated: infer anew below, or have none

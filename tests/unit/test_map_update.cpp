@@ -89,7 +89,7 @@ TEST(MapUpdate, MarksEveryPoseWhoseFeaturesDifferAndFewOthers) {
             Iter before = iter_of(sc.s0.get(), skeleton), after = iter_of(sc.s1.get(), skeleton);
             ASSERT_EQ(afm_pose_iter_count(before.get()), afm_pose_iter_count(after.get()));
             std::vector<uint8_t> mask;
-            const size_t marked = afm::map::mark_changed_poses(*after, before->kernels, changes, mask);
+            const size_t marked = afm::map::mark_changed_poses(*after, before->kernels, changes, mask, 2);
             const int NX = after->dims[0], NY = after->dims[1], NZ = after->dims[2], NT = after->dims[3];
             const int nf = after->layout.n_features;
             std::vector<uint8_t> differs(mask.size(), 0);
@@ -139,8 +139,8 @@ TEST(MapUpdate, SceneUpdateEqualsFullRecompute) {
     Map by_columns = infer(model.get(), sc.s0.get());
     size_t cells = 0;
     ASSERT_EQ(afm_map_update_columns(by_columns.get(), sc.s1.get(), columns.data(), &cells), AFM_OK);
-    const size_t column_poses = cells * kThetaSteps * 3 * afm_map_count(map.get()); // 3 torso levels
-    EXPECT_LT(rescored, column_poses / 2) << "the column update rescored " << column_poses << " poses";
+    const size_t column_cells = cells * kThetaSteps * afm_map_count(map.get()); // (x, y, θ) over the affordances
+    EXPECT_LT(rescored, column_cells / 2) << "the column update rescored " << column_cells;
 
     ASSERT_EQ(afm_map_update_scene(map.get(), sc.s1.get(), sc.s1.get(), &rescored), AFM_OK);
     EXPECT_EQ(rescored, 0u);

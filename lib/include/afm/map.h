@@ -119,8 +119,9 @@ AFM_API int afm_map_update_columns(afm_map_t *map, const afm_scene_t *scene, con
  * reach of a changed column, which is about half as many on a robot's
  * revisits. `before` must be the scene the map was inferred or last updated
  * on (the map does not keep it); the map then equals afm_map_infer on
- * `after` bit for bit. *rescored (may be NULL) receives the number of poses
- * rescored (every torso level of each (x, y, θ)). Returns as
+ * `after` bit for bit. *rescored (may be NULL) receives the number of
+ * (x, y, θ) rescored (each at every torso level), summed over the
+ * affordances: of afm_map_volume's cells, that many changed. Returns as
  * afm_map_update; AFM_EMISMATCH also when the poses moved (a new floor or
  * extent): infer anew. */
 AFM_API int afm_map_update_scene(afm_map_t *map, const afm_scene_t *before, const afm_scene_t *after,

@@ -3,6 +3,7 @@
 // one of them, for afm_map_update_scene.
 #include "map/map_impl.h"
 
+#include "common/parallel.h"
 #include "features/pose_iter_impl.h"
 
 #include <algorithm>
@@ -63,56 +64,77 @@ bool same_offsets(const features::PoseKernel &a, const features::PoseKernel &b) 
     return a.joints == b.joints && a.cells == b.cells;
 }
 
+// The (ix, iy) of heading t to rescore, into its plane m.
+void mark_heading(const afm_pose_iter &it, int t, const std::vector<features::PoseKernel> &scored_with,
+                  const SceneChanges &c, uint8_t *m, std::vector<std::array<int, 2>> &columns) {
+    const afm_scene_info_t &g = it.scene->info;
+    const int NX = it.dims[0], NY = it.dims[1], NZ = it.dims[2];
+    const int fx = it.first[0], fy = it.first[1], fz = it.first[2];
+    const size_t plane = static_cast<size_t>(NX) * static_cast<size_t>(NY);
+    const features::PoseKernel &k = it.kernels[t];
+    // A heading scored with other offsets, or whose kernels leave the grid
+    // in z (those read clamped voxels, which no offset names): all of it.
+    // (Kernels depend on the skeleton, layout, θ and resolution only, so the
+    // first never happens on one grid; it costs nothing to be sure.)
+    if (t >= static_cast<int>(scored_with.size()) || !same_offsets(k, scored_with[t]) || fz + k.lo[2] < 0 ||
+        fz + NZ - 1 + k.hi[2] >= g.nz) {
+        std::fill(m, m + plane, uint8_t(1));
+        return;
+    }
+    const auto mark = [&](int x, int y) {
+        const int px = x - fx, py = y - fy;
+        if (px >= 0 && py >= 0 && px < NX && py < NY)
+            m[static_cast<size_t>(py) * NX + px] = 1;
+    };
+    // Normals: the torso levels fz .. fz + NZ - 1 read cube column (dx, dy)
+    // at heights fz + dz0 .. fz + NZ - 1 + dz1. A yaw leaves every column
+    // of the cube its full height, so the changed columns in view are found
+    // once per span of heights, not once per cube column.
+    const std::vector<CellColumn> cube = cell_columns(k);
+    int span0 = 1, span1 = 0; // the span `columns` was filtered for
+    for (const CellColumn &cc : cube) {
+        if (cc.dz0 != span0 || cc.dz1 != span1) {
+            span0 = cc.dz0;
+            span1 = cc.dz1;
+            columns.clear();
+            for (const auto &n : c.normal_columns)
+                if (n[3] >= fz + span0 && n[2] <= fz + NZ - 1 + span1)
+                    columns.push_back({n[0], n[1]});
+        }
+        for (const auto &n : columns)
+            mark(n[0] - cc.dx, n[1] - cc.dy);
+    }
+    // Distances and occupancy: each joint reads one voxel.
+    for (const auto &v : c.voxels)
+        for (const auto &o : k.joints) {
+            const int tz = v[2] - o[2];
+            if (tz >= fz && tz < fz + NZ)
+                mark(v[0] - o[0], v[1] - o[1]);
+        }
+    // Poses whose kernels leave the grid in x or y read clamped voxels.
+    const int x_ok0 = -k.lo[0] - fx, x_ok1 = g.nx - 1 - k.hi[0] - fx;
+    const int y_ok0 = -k.lo[1] - fy, y_ok1 = g.ny - 1 - k.hi[1] - fy;
+    if (x_ok0 <= 0 && y_ok0 <= 0 && x_ok1 >= NX - 1 && y_ok1 >= NY - 1)
+        return; // none (the scene's margin is wider than the reach)
+    for (int py = 0; py < NY; ++py)
+        for (int px = 0; px < NX; ++px)
+            if (px < x_ok0 || px > x_ok1 || py < y_ok0 || py > y_ok1)
+                m[static_cast<size_t>(py) * NX + px] = 1;
+}
+
 } // namespace
 
 size_t mark_changed_poses(const afm_pose_iter &it, const std::vector<features::PoseKernel> &scored_with,
-                          const SceneChanges &c, std::vector<uint8_t> &mask) {
-    const afm_scene_info_t &g = it.scene->info;
-    const int NX = it.dims[0], NY = it.dims[1], NZ = it.dims[2], NT = it.dims[3];
-    const int fx = it.first[0], fy = it.first[1], fz = it.first[2];
-    const size_t plane = static_cast<size_t>(NX) * static_cast<size_t>(NY);
+                          const SceneChanges &c, std::vector<uint8_t> &mask, int nthreads) {
+    const int NT = it.dims[3];
+    const size_t plane = static_cast<size_t>(it.dims[0]) * static_cast<size_t>(it.dims[1]);
     mask.assign(plane * NT, 0);
-    for (int t = 0; t < NT; ++t) {
-        const features::PoseKernel &k = it.kernels[t];
-        uint8_t *m = mask.data() + plane * t;
-        // A heading scored with other offsets, or whose kernels leave the
-        // grid in z (those read clamped voxels, which no offset names): all
-        // of it. (Kernels depend on the skeleton, layout, θ and resolution
-        // only, so the first never happens on one grid; it costs nothing to
-        // be sure.)
-        if (t >= static_cast<int>(scored_with.size()) || !same_offsets(k, scored_with[t]) || fz + k.lo[2] < 0 ||
-            fz + NZ - 1 + k.hi[2] >= g.nz) {
-            std::fill(m, m + plane, uint8_t(1));
-            continue;
-        }
-        const auto mark = [&](int x, int y) {
-            const int px = x - fx, py = y - fy;
-            if (px >= 0 && py >= 0 && px < NX && py < NY)
-                m[static_cast<size_t>(py) * NX + px] = 1;
-        };
-        // Normals: the torso levels fz .. fz + NZ - 1 read column (dx, dy)
-        // at heights fz + dz0 .. fz + NZ - 1 + dz1.
-        for (const CellColumn &cc : cell_columns(k))
-            for (const auto &n : c.normal_columns)
-                if (n[3] >= fz + cc.dz0 && n[2] <= fz + NZ - 1 + cc.dz1)
-                    mark(n[0] - cc.dx, n[1] - cc.dy);
-        // Distances and occupancy: each joint reads one voxel.
-        for (const auto &v : c.voxels)
-            for (const auto &o : k.joints) {
-                const int tz = v[2] - o[2];
-                if (tz >= fz && tz < fz + NZ)
-                    mark(v[0] - o[0], v[1] - o[1]);
-            }
-        // Poses whose kernels leave the grid in x or y read clamped voxels.
-        const int x_ok0 = -k.lo[0] - fx, x_ok1 = g.nx - 1 - k.hi[0] - fx;
-        const int y_ok0 = -k.lo[1] - fy, y_ok1 = g.ny - 1 - k.hi[1] - fy;
-        if (x_ok0 <= 0 && y_ok0 <= 0 && x_ok1 >= NX - 1 && y_ok1 >= NY - 1)
-            continue; // none (the scene's margin is wider than the reach)
-        for (int py = 0; py < NY; ++py)
-            for (int px = 0; px < NX; ++px)
-                if (px < x_ok0 || px > x_ok1 || py < y_ok0 || py > y_ok1)
-                    m[static_cast<size_t>(py) * NX + px] = 1;
-    }
+    // Headings write their own planes: one thread per range of them.
+    parallel_for(static_cast<size_t>(NT), thread_count(nthreads), [&](size_t t0, size_t t1, int) {
+        std::vector<std::array<int, 2>> columns; // the changed normal columns a span of cube heights sees
+        for (int t = static_cast<int>(t0); t < static_cast<int>(t1); ++t)
+            mark_heading(it, t, scored_with, c, mask.data() + plane * t, columns);
+    });
     return static_cast<size_t>(std::count(mask.begin(), mask.end(), uint8_t(1)));
 }
 

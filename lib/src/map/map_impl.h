@@ -74,8 +74,9 @@ SceneChanges scene_changes(const afm_scene &a, const afm_scene &b);
 // scored_with (the kernels the old scores came from), and for poses whose
 // kernels leave the grid (they read clamped voxels), everything is marked.
 // A superset of the poses whose features differ; returns how many it marks.
+// nthreads (<= 0: every core) changes no mark.
 size_t mark_changed_poses(const afm_pose_iter &it, const std::vector<features::PoseKernel> &scored_with,
-                          const SceneChanges &c, std::vector<uint8_t> &mask);
+                          const SceneChanges &c, std::vector<uint8_t> &mask, int nthreads);
 
 // A rectangle of scene (x, y) columns, bounds inclusive.
 struct ColumnRect {

@@ -183,7 +183,7 @@ size_t update_rects(afm_map &map, const afm_scene_t *scene, const std::vector<st
 }
 
 // afm_map_update_scene: rescores the (x, y, θ) some of whose features
-// differ between the scenes. Returns the number of poses scored.
+// differ between the scenes. Returns how many, over every affordance.
 size_t update_scene(afm_map &map, const afm_scene_t *before, const afm_scene_t *after) {
     const afm_scene_info_t g = check_update(map, after, "afm_map_update_scene");
     afm_scene_info_t gb;
@@ -202,10 +202,10 @@ size_t update_scene(afm_map &map, const afm_scene_t *before, const afm_scene_t *
         const afm_pose_iter &it = *iters.back();
         if (!std::equal(it.dims, it.dims + 4, L.dims) || !std::equal(it.first, it.first + 3, L.first))
             fail(AFM_EMISMATCH, "afm_map_update_scene: the poses moved (the floor or the extent changed)");
-        const size_t marked = afm::map::mark_changed_poses(it, L.it->kernels, changes, masks[a]);
+        const size_t marked = afm::map::mark_changed_poses(it, L.it->kernels, changes, masks[a], map.params.nthreads);
         if (marked == 0)
             continue;
-        poses += marked * static_cast<size_t>(it.dims[2]);
+        poses += marked;
         blocks.push_back({a, &it, masks[a].data()});
     }
     if (!blocks.empty())
