@@ -136,6 +136,46 @@ void update_two_corners(benchmark::State &state, bool columns) {
     state.SetLabel(columns ? "tiles round each change" : "one box round both");
 }
 
+// The room with a 1 m x 1 m low table (0.45 m) at its centre, where the
+// map_update cases change it.
+afm_bench::Room &room_with_table() {
+    static afm_bench::Room r = [] {
+        std::vector<float> table;
+        afm_bench::box_points(table, 4.5, 4.5, 0.01, 5.5, 5.5, 0.45);
+        return afm_bench::Room(10, 10, table);
+    }();
+    return r;
+}
+
+// The table put down and taken away in turn, each change brought into the
+// map by afm_map_update_scene: only the poses that read a voxel whose
+// features changed are rescored (the `rescored` share of the map's
+// (x, y, θ)), found by comparing the scenes.
+void update_scene(benchmark::State &state) {
+    afm_scene_t *scenes[2] = {room().scene, room_with_table().scene};
+    afm_map_t *m = nullptr;
+    if (afm_map_infer(model(), scenes[0], nullptr, nullptr, nullptr, &m) != AFM_OK)
+        afm_bench::die("infer: %s", afm_error_detail());
+    size_t cells = 0;
+    for (size_t a = 0; a < afm_map_count(m); ++a) {
+        int d[3];
+        afm_map_volume(m, a, d);
+        cells += static_cast<size_t>(d[0]) * d[1] * d[2];
+    }
+    int cur = 0;
+    double rescored = 0;
+    for (auto _ : state) {
+        size_t n = 0;
+        if (afm_map_update_scene(m, scenes[cur], scenes[1 - cur], &n) != AFM_OK)
+            afm_bench::die("update: %s", afm_error_detail());
+        rescored += static_cast<double>(n) / static_cast<double>(cells);
+        cur = 1 - cur;
+    }
+    afm_map_destroy(m);
+    state.counters["rescored"] = benchmark::Counter(rescored, benchmark::Counter::kAvgIterations);
+    state.SetLabel("a 1 m x 1 m table put down or taken away");
+}
+
 const bool registered = [] {
     benchmark::RegisterBenchmark("map/afm_1thread/room10x10", infer_room, 1)
         ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
@@ -147,6 +187,8 @@ const bool registered = [] {
     benchmark::RegisterBenchmark("map_update/afm/square1m", update_square, false)
         ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
     benchmark::RegisterBenchmark("map_update/afm/square1m_with_reach", update_square, true)
+        ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
+    benchmark::RegisterBenchmark("map_update/afm_scene/table1m", update_scene)
         ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
     benchmark::RegisterBenchmark("map_update/afm_columns/two_corners", update_two_corners, true)
         ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);

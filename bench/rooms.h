@@ -15,11 +15,15 @@ namespace afm_bench {
 // every 2 cm.
 std::vector<float> office_points(double w, double d);
 
-// The cloud and scene of office_points(w, d), built once and kept.
+// Appends the points of a box's top and four sides, every 2 cm.
+void box_points(std::vector<float> &xyz, double x0, double y0, double z0, double x1, double y1, double z1);
+
+// The cloud and scene of office_points(w, d) and the extra points, built
+// once and kept.
 struct Room {
     afm_cloud_t *cloud = nullptr;
     afm_scene_t *scene = nullptr;
-    Room(double w, double d);
+    Room(double w, double d, const std::vector<float> &extra = {});
     ~Room();
     Room(const Room &) = delete;
     Room &operator=(const Room &) = delete;

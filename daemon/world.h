@@ -44,9 +44,9 @@ struct WorldParams {
 struct Update {
     bool changed = false;   // the map changed (else nothing to publish)
     bool full = false;      // recomputed everywhere (first scan, grid grew, floor moved)
-    // When !full: the box round the (x, y) columns that changed (map frame;
-    // the poses within the features' reach of them were rescored), and the
-    // share of the map's cells rescored.
+    // When !full: the box round the (x, y) columns that changed (map frame),
+    // and the share of the map's (x, y, θ) rescored (those whose poses read
+    // a voxel that changed: afm_map_update_scene).
     double region_min[2] = {0, 0}, region_max[2] = {0, 0};
     double rescored_fraction = 0;
     size_t flips = 0;       // OctoMap voxels whose occupancy the scan changed

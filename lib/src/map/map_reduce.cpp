@@ -37,19 +37,28 @@ void reduce(Layer &L, const afm_pose_iter_t *it, const std::vector<float> &score
     const int NX = it->dims[0], NY = it->dims[1], NZ = it->dims[2], NT = it->dims[3];
     const int ox = it->first[0] - L.first[0], oy = it->first[1] - L.first[1];
     const size_t plane = static_cast<size_t>(NX) * NY;
+    // The cells with a mark at some heading, found plane by plane (the
+    // mask's own order: reading it cell by cell would stride through it).
+    std::vector<uint8_t> touched;
+    if (mask) {
+        touched.assign(plane, 0);
+        for (int t = 0; t < NT; ++t)
+            for (size_t at = 0; at < plane; ++at)
+                touched[at] |= mask[plane * t + at];
+    }
     for (int iy = 0; iy < NY; ++iy)
         for (int ix = 0; ix < NX; ++ix) {
             const size_t cell = static_cast<size_t>(iy + oy) * L.dims[0] + (ix + ox);
             const size_t at = static_cast<size_t>(iy) * NX + ix;
+            if (mask && !touched[at])
+                continue;
             const float *src = scores.data() + at * NZ * NT;
             float *vol = L.volume.data() + cell * NT;
             uint8_t *bz = L.best_z.data() + cell * NT;
-            bool any = !mask;
             // Max over z; the lowest level wins a tie.
             for (int t = 0; t < NT; ++t) {
                 if (mask && !mask[plane * t + at])
                     continue;
-                any = true;
                 vol[t] = src[t];
                 bz[t] = 0;
                 for (int iz = 1; iz < NZ; ++iz)
@@ -58,8 +67,6 @@ void reduce(Layer &L, const afm_pose_iter_t *it, const std::vector<float> &score
                         bz[t] = static_cast<uint8_t>(iz);
                     }
             }
-            if (!any)
-                continue;
             // The best heading; the first wins a tie.
             int bt = 0;
             for (int t = 1; t < NT; ++t)

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cstdlib>
+#include <cstring>
 #include <string>
 #include <cmath>
 #include <system_error>
@@ -19,7 +20,7 @@ using afm::fail;
 namespace afm {
 namespace score {
 
-Box box_of(const afm_pose_iter &it) {
+Box box_of(const afm_pose_iter &it, int iy0, int iy1) {
     const afm_scene_info_t &g = it.scene->info;
     int lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
     for (const features::PoseKernel &k : it.kernels)
@@ -28,8 +29,8 @@ Box box_of(const afm_pose_iter &it) {
             hi[a] = std::max(hi[a], k.hi[a]);
         }
     Box b;
-    b.y0 = std::max(0, it.first[1] + lo[1]);
-    b.y1 = std::min(g.ny - 1, it.first[1] + it.dims[1] - 1 + hi[1]);
+    b.y0 = std::max(0, it.first[1] + iy0 + lo[1]);
+    b.y1 = std::min(g.ny - 1, it.first[1] + iy1 + hi[1]);
     b.z0 = std::max(0, it.first[2] + lo[2]);
     b.z1 = std::min(g.nz - 1, it.first[2] + it.dims[2] - 1 + hi[2]);
     return b;
@@ -92,6 +93,30 @@ std::unique_ptr<uint8_t[]> live_patches(const afm_scene &s, const Box &b, const 
     return live;
 }
 
+// Rows iy in [y0, y1] of one heading (y0 > y1: none).
+struct RowSpan {
+    int y0, y1;
+};
+
+// Per heading, the rows a job scores: every row, or a masked job's first
+// to last row with a mark.
+std::vector<RowSpan> rows_to_score(const Job &j) {
+    const int NX = j.it->dims[0], NY = j.it->dims[1], NT = j.it->dims[3];
+    std::vector<RowSpan> out(static_cast<size_t>(NT), RowSpan{0, NY - 1});
+    if (!j.mask)
+        return out;
+    for (int t = 0; t < NT; ++t) {
+        RowSpan &r = out[static_cast<size_t>(t)];
+        r = RowSpan{NY, -1};
+        for (int y = 0; y < NY; ++y)
+            if (std::memchr(j.mask + (static_cast<size_t>(t) * NY + y) * NX, 1, static_cast<size_t>(NX))) {
+                r.y0 = std::min(r.y0, y);
+                r.y1 = y;
+            }
+    }
+    return out;
+}
+
 // The span [x0, x1) of the poses marked in rows iy .. iy + rows - 1 of
 // heading t of a masked job; false when none is.
 bool marked_span(const Job &j, int t, int iy, int rows, int *x0, int *x1) {
@@ -138,8 +163,8 @@ Channels channels_of(const afm_scene &s, const Box &box) {
     return c;
 }
 
-void rotate_normals(const afm_scene &sc, const Channels &ch, float c, float s, float *rx, float *ry) {
-    for_each_run(sc, ch.box, [&](size_t first, size_t count) {
+void rotate_normals(const afm_scene &sc, const Channels &ch, const Box &box, float c, float s, float *rx, float *ry) {
+    for_each_run(sc, box, [&](size_t first, size_t count) {
         for (size_t v = first; v < first + count; ++v) {
             rx[v] = c * ch.nx[v] + s * ch.ny[v];
             ry[v] = -s * ch.nx[v] + c * ch.ny[v];
@@ -165,14 +190,33 @@ void score_jobs(const afm_scene &scene, const std::vector<Job> &jobs, int nthrea
     }
     if (groups.empty())
         return;
-    std::vector<std::pair<size_t, int>> items; // (group, heading)
-    Box box{scene.info.ny, -1, scene.info.nz, -1};
+    // The rows each job scores per heading, and the voxels they read: the
+    // channels are filled, and each heading's normals rotated, only there
+    // (a small change rescores a band of rows; the room is many more).
+    std::vector<std::vector<RowSpan>> spans(jobs.size());
+    std::vector<std::pair<size_t, int>> items; // (group, heading) with rows to score
+    std::vector<Box> item_box;                 // the voxels an item reads
+    const Box none{scene.info.ny, -1, scene.info.nz, -1};
+    Box box = none;
     for (size_t g = 0; g < groups.size(); ++g) {
-        for (int t = 0; t < groups[g].front()->it->dims[3]; ++t)
-            items.emplace_back(g, t);
         for (const Job *j : groups[g])
-            box = box_union(box, box_of(*j->it));
+            spans[static_cast<size_t>(j - jobs.data())] = rows_to_score(*j);
+        for (int t = 0; t < groups[g].front()->it->dims[3]; ++t) {
+            Box b = none;
+            for (const Job *j : groups[g]) {
+                const RowSpan &r = spans[static_cast<size_t>(j - jobs.data())][static_cast<size_t>(t)];
+                if (r.y0 <= r.y1)
+                    b = box_union(b, box_of(*j->it, r.y0, r.y1));
+            }
+            if (b.y0 > b.y1)
+                continue; // no job scores this heading
+            items.emplace_back(g, t);
+            item_box.push_back(b);
+            box = box_union(box, b);
+        }
     }
+    if (items.empty())
+        return;
     const Channels ch = channels_of(scene, box);
     const Engine eng = engine();
     const bool simd = eng != Engine::portable;
@@ -191,10 +235,11 @@ void score_jobs(const afm_scene &scene, const std::vector<Job> &jobs, int nthrea
                 const int t = items[i].second;
                 const features::PoseKernel &k = group.front()->it->kernels[t];
                 if (simd)
-                    rotate_normals(scene, ch, k.cos_t, k.sin_t, rx.get(), ry.get());
-                for (const Job *j : group)
-                    for (int iy = 0, done; iy < j->it->dims[1]; iy += done) {
-                        const int left = j->it->dims[1] - iy;
+                    rotate_normals(scene, ch, item_box[i], k.cos_t, k.sin_t, rx.get(), ry.get());
+                for (const Job *j : group) {
+                    const RowSpan &span = spans[static_cast<size_t>(j - jobs.data())][static_cast<size_t>(t)];
+                    for (int iy = span.y0, done; iy <= span.y1; iy += done) {
+                        const int left = span.y1 + 1 - iy; // never past the span: the channels end there
                         int x0 = 0, x1 = j->it->dims[0];
                         if (j->mask && !marked_span(*j, t, iy, std::min(left, kMaxRows), &x0, &x1)) {
                             done = std::min(left, kMaxRows); // nothing marked in these rows
@@ -210,6 +255,7 @@ void score_jobs(const afm_scene &scene, const std::vector<Job> &jobs, int nthrea
                             done = 1;
                         }
                     }
+                }
             }
         } catch (...) { // only allocation can fail in here
             failed = true;

@@ -40,8 +40,9 @@ struct Channels {
     Box box{};
 };
 
-// The rows read by every pose of it whose kernel stays on the grid, clamped.
-Box box_of(const afm_pose_iter &it);
+// The rows read by the poses of rows iy0 .. iy1 of it (every z) whose
+// kernels stay on the grid, clamped to it.
+Box box_of(const afm_pose_iter &it, int iy0, int iy1);
 Box box_union(const Box &a, const Box &b);
 Channels channels_of(const afm_scene &s, const Box &box);
 
@@ -63,8 +64,9 @@ struct Row {
     int x0, x1; // the poses ix in [x0, x1) of the rows are scored
 };
 
-// Fills rx, ry (full-grid sized) inside ch.box for a heading with cos c, sin s.
-void rotate_normals(const afm_scene &sc, const Channels &ch, float c, float s, float *rx, float *ry);
+// Fills rx, ry (full-grid sized) inside box (within ch.box) for a heading
+// with cos c, sin s.
+void rotate_normals(const afm_scene &sc, const Channels &ch, const Box &box, float c, float s, float *rx, float *ry);
 
 // One iterator's poses to score into out (afm_score_poses's arguments).
 // With a mask (NT·NY·NX bytes, index (t·NY + iy)·NX + ix), only the (ix,
