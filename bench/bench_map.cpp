@@ -1,16 +1,20 @@
 // The affordance map of a 10 m x 10 m room at the thesis's defaults (63
 // headings, 3 torso levels: 1.89 M poses per affordance, three affordances)
-// with afm_map_infer, beside the dense multiply-add yardstick doing the same
-// number of multiply-adds (ratio = share of peak arithmetic); and the update
-// after a 1 m x 1 m change: the square itself, and the square grown by the
-// skeleton's reach (every pose whose features can see the change); and two
-// changes far apart, rescored in tiles round each or in one box round both.
+// with afm_map_infer, beside the dense multiply-add yardstick doing as many
+// multiply-adds as the scorer does (it skips the normal-cube cells in free
+// air; ratio = share of peak arithmetic); and the update after a 1 m x 1 m
+// change: the square itself, the square grown by the skeleton's reach
+// (every pose whose features can see the change), and a table put down
+// (only the poses that read a changed voxel); and two changes far apart,
+// rescored in tiles round each or in one box round both.
 #include "bench_util.h"
 #include "dense_fma.h"
 #include "rooms.h"
 
 #include "afm/map.h"
 #include "afm/model.h"
+
+#include "score/score_impl.h"
 
 #include <cstdint>
 #include <vector>
@@ -48,8 +52,15 @@ afm_model_t *model() {
     return m;
 }
 
-uint64_t poses_and_macs(uint64_t *macs) {
+// The map's poses; *macs: the multiply-adds of the features' definition,
+// *executed: those the scorer does (it skips normal-cube cells in free
+// air), counted in one run of the map's own scoring.
+uint64_t poses_and_macs(uint64_t *macs, uint64_t *executed = nullptr) {
     uint64_t poses = 0;
+    std::vector<afm_pose_iter_t *> its;
+    std::vector<std::vector<float>> out;
+    std::vector<afm::score::Job> jobs;
+    out.reserve(afm_model_count(model()));
     for (size_t k = 0; k < afm_model_count(model()); ++k) {
         afm_model_affordance_t a;
         afm_model_get(model(), k, &a);
@@ -58,8 +69,14 @@ uint64_t poses_and_macs(uint64_t *macs) {
         afm_pose_iter_t *it = afm_pose_iter_create(room().scene, &a.skeleton, &a.layout, &g);
         poses += afm_pose_iter_count(it);
         *macs += afm_pose_iter_count(it) * static_cast<uint64_t>(a.layout.n_features);
-        afm_pose_iter_destroy(it);
+        its.push_back(it);
+        out.emplace_back(afm_pose_iter_count(it));
+        jobs.push_back({it, a.weights, a.bias, out.back().data()});
     }
+    if (executed)
+        afm::score::score_jobs(*room().scene, jobs, 0, executed);
+    for (afm_pose_iter_t *it : its)
+        afm_pose_iter_destroy(it);
     return poses;
 }
 
@@ -79,9 +96,10 @@ void infer_room(benchmark::State &state, int nthreads) {
 }
 
 void dense_reference(benchmark::State &state) {
-    uint64_t macs = 0;
-    poses_and_macs(&macs);
-    afm_bench::dense_fma_benchmark(state, macs);
+    uint64_t macs = 0, executed = 0;
+    poses_and_macs(&macs, &executed);
+    afm_bench::dense_fma_benchmark(state, executed);
+    state.counters["share_done"] = static_cast<double>(executed) / static_cast<double>(macs);
 }
 
 // The update of a square of side 1 m at the room's centre; grown: the

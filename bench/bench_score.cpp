@@ -1,9 +1,11 @@
 // Scoring every pose of a 10 m × 10 m room for the three built-in
 // affordances (the thesis's 1.89 M poses each, §3.2.6) with afm_score_poses,
-// beside a dense reference kernel that does the same number of fused
-// multiply-adds on data already in cache: their ratio says how close the
+// beside a dense reference kernel that does as many fused multiply-adds on
+// data already in cache as the scorer does (it skips those of normal-cube
+// cells in free air, which add nothing): their ratio says how close the
 // scorer comes to the machine's multiply-add throughput (1.0 = as fast as
-// arithmetic alone allows).
+// arithmetic alone allows). A second reference does every multiply-add of
+// the features' definition, 3 030 per pose, for scale.
 #include "rooms.h"
 #include "bench_util.h"
 #include "dense_fma.h"
@@ -11,6 +13,8 @@
 #include "afm/body.h"
 #include "afm/features.h"
 #include "afm/score.h"
+
+#include "score/score_impl.h"
 
 #include <cstdint>
 #include <thread>
@@ -27,7 +31,7 @@ struct Job {
     std::vector<afm_pose_iter_t *> its;
     std::vector<std::vector<float>> w;
     std::vector<std::vector<float>> out;
-    uint64_t poses = 0, macs = 0;
+    uint64_t poses = 0, macs = 0, executed = 0; // multiply-adds: the definition's, the scorer's
     Job() {
         for (int k = 0; k < afm_skeleton_builtin_count(); ++k) {
             afm_skeleton_t sk;
@@ -45,6 +49,12 @@ struct Job {
             poses += afm_pose_iter_count(it);
             macs += afm_pose_iter_count(it) * static_cast<uint64_t>(nf);
         }
+        // What the engine does on this room: one counted run (the count is
+        // a function of the scene and the engine, not of timing).
+        std::vector<afm::score::Job> jobs;
+        for (size_t k = 0; k < its.size(); ++k)
+            jobs.push_back({its[k], w[k].data(), 0.0f, out[k].data()});
+        afm::score::score_jobs(*room().scene, jobs, 0, &executed);
     }
     ~Job() {
         for (afm_pose_iter_t *it : its)
@@ -67,14 +77,19 @@ void score_room(benchmark::State &state, int nthreads) {
     state.SetLabel(afm_score_engine());
 }
 
-void dense_reference(benchmark::State &state) { afm_bench::dense_fma_benchmark(state, job().macs); }
+void dense_reference(benchmark::State &state, bool executed) {
+    afm_bench::dense_fma_benchmark(state, executed ? job().executed : job().macs);
+    state.counters["share_done"] = static_cast<double>(job().executed) / static_cast<double>(job().macs);
+}
 
 const bool registered = [] {
     benchmark::RegisterBenchmark("score/afm_1thread/room10x10", score_room, 1)
         ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
     benchmark::RegisterBenchmark("score/afm_allthreads/room10x10", score_room, 0)
         ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
-    benchmark::RegisterBenchmark("score/dense_fma_reference/room10x10", dense_reference)
+    benchmark::RegisterBenchmark("score/dense_fma_reference/room10x10", dense_reference, true)
+        ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
+    benchmark::RegisterBenchmark("score/dense_fma_definition/room10x10", dense_reference, false)
         ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
     afm_bench::peer("score/afm_allthreads/room10x10", "score/dense_fma_reference/room10x10");
     return true;

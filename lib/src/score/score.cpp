@@ -172,7 +172,9 @@ void rotate_normals(const afm_scene &sc, const Channels &ch, const Box &box, flo
     });
 }
 
-void score_jobs(const afm_scene &scene, const std::vector<Job> &jobs, int nthreads) {
+void score_jobs(const afm_scene &scene, const std::vector<Job> &jobs, int nthreads, uint64_t *macs) {
+    if (macs)
+        *macs = 0;
     // Group jobs by θ grid: jobs of one group share every heading's rotation.
     std::vector<std::vector<const Job *>> groups;
     for (const Job &j : jobs) {
@@ -223,7 +225,9 @@ void score_jobs(const afm_scene &scene, const std::vector<Job> &jobs, int nthrea
     const size_t nvox = scene.occupancy.size();
     std::atomic<size_t> next{0};
     std::atomic<bool> failed{false};
+    std::atomic<uint64_t> macs_done{0};
     auto worker = [&] {
+        uint64_t my_macs = 0;
         try {
             std::unique_ptr<float[]> rx, ry;
             if (simd) {
@@ -245,7 +249,8 @@ void score_jobs(const afm_scene &scene, const std::vector<Job> &jobs, int nthrea
                             done = std::min(left, kMaxRows); // nothing marked in these rows
                             continue;
                         }
-                        const Row r{j->it, &ch, rx.get(), ry.get(), j->w, j->b, t, iy, j->out, x0, x1};
+                        uint64_t *count = macs ? &my_macs : nullptr;
+                        const Row r{j->it, &ch, rx.get(), ry.get(), j->w, j->b, t, iy, j->out, x0, x1, count};
                         if (eng == Engine::avx512)
                             done = score_rows_avx512(r, left);
                         else if (eng == Engine::avx2)
@@ -260,6 +265,7 @@ void score_jobs(const afm_scene &scene, const std::vector<Job> &jobs, int nthrea
         } catch (...) { // only allocation can fail in here
             failed = true;
         }
+        macs_done += my_macs;
     };
     int n = nthreads > 0 ? nthreads : static_cast<int>(std::thread::hardware_concurrency());
     n = std::max(1, std::min<int>(n, static_cast<int>(items.size())));
@@ -275,6 +281,8 @@ void score_jobs(const afm_scene &scene, const std::vector<Job> &jobs, int nthrea
         th.join();
     if (failed)
         fail(AFM_ENOMEM, "scoring poses: out of memory");
+    if (macs)
+        *macs = macs_done;
 }
 
 Engine engine() {
@@ -296,6 +304,8 @@ void score_one(const Row &r, int ix, int iz, std::vector<float> &scratch) {
     const int t3[3] = {it.first[0] + ix, it.first[1] + r.iy, it.first[2] + iz};
     features::gather(*it.scene, t3, it.kernels[r.t], it.layout, scratch.data());
     r.out[pose_index(it, ix, r.iy, iz, r.t)] = afm_score_features(r.w, r.b, scratch.data(), it.layout.n_features);
+    if (r.macs)
+        *r.macs += static_cast<uint64_t>(it.layout.n_features);
 }
 
 void score_row_portable(const Row &r) {

@@ -62,6 +62,7 @@ struct Row {
     int t, iy;
     float *out; // the iterator-wide output array
     int x0, x1; // the poses ix in [x0, x1) of the rows are scored
+    uint64_t *macs; // if not NULL, the multiply-adds done are added here
 };
 
 // Fills rx, ry (full-grid sized) inside box (within ch.box) for a heading
@@ -86,8 +87,10 @@ constexpr int kMaxRows = 4;
 // Scores every job. All jobs share one scene; each heading's normals are
 // rotated once for every job with the same θ grid. Work items are (θ grid,
 // heading) pairs, each pose scored by exactly one item, so nthreads (<= 0:
-// every core) cannot change a bit. Throws Error(AFM_ENOMEM).
-void score_jobs(const afm_scene &scene, const std::vector<Job> &jobs, int nthreads);
+// every core) cannot change a bit. If macs is not NULL it receives the
+// multiply-adds done (those skipped over free air not counted; a vector
+// block counts all its lanes), for benchmarks. Throws Error(AFM_ENOMEM).
+void score_jobs(const afm_scene &scene, const std::vector<Job> &jobs, int nthreads, uint64_t *macs = nullptr);
 
 // Scores one pose through its feature vector (the definition; used for poses
 // whose kernel leaves the grid, and by the portable engine).

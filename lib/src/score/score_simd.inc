@@ -94,6 +94,8 @@ void score_block(const Row &r, long base, int ix, int iz, int lane0, int lane1) 
         groups[n_groups] = static_cast<uint16_t>(q / 4);
         n_groups += ((live[cs[q]] | live[cs[q + 1]] | live[cs[q + 2]] | live[cs[q + 3]]) & bit) != 0;
     }
+    if (r.macs)
+        *r.macs += static_cast<uint64_t>(2 * AFM_JOINT_COUNT + 12 * n_groups) * (R * V * kVec);
     for (size_t i = 0; i < n_groups; ++i) {
         const size_t q = 4 * static_cast<size_t>(groups[i]);
         const float *wc = w + 2 * AFM_JOINT_COUNT + 3 * q;
