@@ -16,6 +16,7 @@
 #include "common/internal.h"
 
 #include "label_fixtures.h"
+#include "learn_fixtures.h"
 #include "scene_fixtures.h"
 
 #include <gtest/gtest.h>
@@ -30,43 +31,8 @@ using namespace afm::learn;
 
 namespace {
 
-// A 3 m × 2 m floor with a seat box shifted by (dx, dy) and a taller table
-// elsewhere (the scenes of test_learners_linear.cpp), with seat labels.
-std::vector<float> seat_scene(double dx, double dy) {
-    std::vector<float> xyz;
-    const double f_lo[2] = {0.02, 0.02}, f_hi[2] = {2.98, 1.98};
-    fixtures::add_plane(xyz, 2, 0.02, f_lo, f_hi, 0.04);
-    fixtures::add_box(xyz, 0.82 + dx, 0.82 + dy, 0.02, 1.18 + dx, 1.18 + dy, 0.42, 0.04);
-    const double tx = dx > 0.4 ? 0.12 : 2.32;
-    fixtures::add_box(xyz, tx, 0.22, 0.02, tx + 0.56, 0.58, 0.74, 0.04);
-    return xyz;
-}
-
-struct World {
-    afm_skeleton_t sk = fixtures::seated();
-    afm_pose_grid_t g;
-    std::vector<fixtures::Cloud> clouds;
-    std::vector<fixtures::Scene> scenes;
-    std::vector<fixtures::Labels> labels;
-
-    World() {
-        afm_pose_grid_default(&g);
-        g.theta_steps = 8;
-        g.z_levels = 1;
-    }
-    void add(double dx, double dy) {
-        clouds.push_back(fixtures::make_cloud(seat_scene(dx, dy)));
-        scenes.push_back(fixtures::make_scene(clouds.back().get()));
-        afm_region_label_t l;
-        std::memset(&l, 0, sizeof l);
-        std::snprintf(l.affordance, sizeof l.affordance, "sitting-test");
-        l.hips = fixtures::rect(0.8 + dx, 0.8 + dy, 1.2 + dx, 1.2 + dy, 0.40, 0.62);
-        l.feet = fixtures::rect(1.2 + dx, 0.7 + dy, 1.9 + dx, 1.3 + dy, -0.03, 0.27);
-        labels.emplace_back(afm_labels_create());
-        EXPECT_EQ(afm_labels_add_region(labels.back().get(), &l), AFM_OK);
-        EXPECT_EQ(afm_labels_expand(labels.back().get(), scenes.back().get(), &sk, 1, &g), AFM_OK)
-            << afm_error_detail();
-    }
+// The seat rooms (learn_fixtures.h) as datasets of the internal interface.
+struct World : fixtures::SeatRooms {
     Dataset dataset(size_t from, size_t to) const {
         Dataset d(sk, &g, nullptr);
         for (size_t i = from; i < to; ++i)
@@ -78,10 +44,7 @@ struct World {
 const World &world() {
     static World *w = [] {
         World *x = new World;
-        x->add(0.0, 0.0);
-        x->add(0.6, -0.3);
-        x->add(0.9, 0.3);
-        x->add(0.3, 0.6);
+        x->add_four();
         return x;
     }();
     return *w;

@@ -18,6 +18,7 @@
 #include "afm/features.h"
 #include "afm/labels.h"
 #include "afm/model.h"
+#include "afm/learn.h"
 #include "afm/render.h"
 #include "afm/score.h"
 #include "afm/synth.h"

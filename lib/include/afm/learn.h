@@ -1,0 +1,131 @@
+/* afm/learn.h — training and evaluating the affordance classifiers of the
+ * thesis (chapters 3–5) on labelled rooms.
+ *
+ * A training set holds, for one affordance, the scenes of labelled rooms and
+ * which of their poses are positive: the labels' expanded poses of that
+ * affordance (afm/labels.h) on the set's pose grid (headings and torso
+ * levels; a model stores them). Features are never stored:
+ * a learner computes them from the scenes when it needs them, so a set costs
+ * its scenes and a byte per pose (thesis §5.5).
+ *
+ * afm_train trains one learner on a set; a validation set chooses its C, the
+ * S-SVM's iteration and the thresholds by the thesis's F1 (§5.3) and fits the
+ * Platt calibration (eq. 6.4); the affordance goes into a model with how it
+ * was trained. afm_evaluate measures a model's affordance on a set by the
+ * thesis's protocol (§3.4.2: scores maxed over z, a prediction is right when
+ * a ground-truth skeleton stands at its x, y within ±30°).
+ *
+ * The learners, by name:
+ *   "ssvm"             the structured SVM optimised for F1 (ch. 5), 1-slack
+ *                      cutting planes with the exact loss-augmented argmax
+ *   "logreg-f1"        L2 logistic regression with an F1-tuned threshold
+ *                      (the plug-in rule; what the default model uses)
+ *   "svm-undersample", "svm-focused", "zsvm", "svm-cost"
+ *                      the thesis's linear SVM baselines (§3.3.4, §4.3)
+ * (The naive Bayes baselines are not linear, so a model file cannot hold
+ * them; afm-eval evaluates them.)
+ *
+ * Thread contract: a set must not be used while rooms are added to it.
+ * afm_train runs one training at a time per process (liblinear's solvers
+ * draw from the C library's rand()). afm_evaluate is reentrant.
+ */
+#ifndef AFM_LEARN_H
+#define AFM_LEARN_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "afm/body.h"
+#include "afm/common.h"
+#include "afm/features.h"
+#include "afm/labels.h"
+#include "afm/model.h"
+#include "afm/scene.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct afm_trainset afm_trainset_t;
+
+/* An empty set for the affordance of skeleton sk (copied; its name is the
+ * affordance's) on pose grid g (NULL: afm_pose_grid_default; its region
+ * must be the whole scene, NaN). NULL on a NULL skeleton, a region, or out
+ * of memory (afm_error_detail() says which). The caller owns it; free it
+ * with afm_trainset_destroy(). */
+AFM_API afm_trainset_t *afm_trainset_create(const afm_skeleton_t *sk, const afm_pose_grid_t *g);
+
+/* Frees a set. A no-op on NULL. */
+AFM_API void afm_trainset_destroy(afm_trainset_t *set);
+
+/* Adds a labelled room. The scene is borrowed and must outlive the set; the
+ * labels are read now (expanded on the set's grid: afm_labels_expand). name
+ * (may be NULL) names the room in messages and in a model's provenance.
+ * Returns 0, AFM_EINVAL (NULL argument), AFM_EMISMATCH (a labelled pose is
+ * not on the set's grid: labels expanded at another resolution or floor) or
+ * AFM_ENOMEM. */
+AFM_API int afm_trainset_add(afm_trainset_t *set, const afm_scene_t *scene, const afm_labels_t *labels,
+                             const char *name);
+
+/* The set's rooms, poses and positive poses (0 for NULL). */
+AFM_API size_t afm_trainset_rooms(const afm_trainset_t *set);
+AFM_API uint64_t afm_trainset_poses(const afm_trainset_t *set);
+AFM_API uint64_t afm_trainset_positives(const afm_trainset_t *set);
+
+typedef struct {
+    const char *learner;      /* by name (above); default "ssvm" */
+    const double *c;          /* the C values to try, n_c of them; NULL: ssvm 1, the
+                               * others the thesis's 2^-5, 2^-3 .. 2^15 */
+    size_t n_c;
+    int iterations;           /* ssvm: cutting-plane iterations; default 40 */
+    const char *ssvm_init;    /* ssvm: warm start, regularised towards the model of
+                               * this linear learner trained on the same sets
+                               * (threshold folded into the bias); NULL: w = 0 */
+    int ssvm_cv;              /* ssvm: choose C among c by this many folds of the
+                               * training set (0, default: on the validation set) */
+    int ssvm_tune_threshold;  /* ssvm: 1 = the F1-best threshold on the validation
+                               * set; 0 (default) = the S-SVM's own, 0 */
+    int ssvm_plain;           /* ssvm: 1 = no line search even from a warm start */
+    double ssvm_epsilon;      /* ssvm: stop at a duality gap of C·epsilon; 0.01 */
+    double ssvm_offset;       /* ssvm: next plane at λ + offset·(1 − λ); 0.1 */
+    int nthreads;             /* threads for scoring rooms; 0 (default) = every core */
+    const char *trained_on;   /* the model's provenance (NULL: "N training and M
+                               * validation rooms from FIRST_ROOM") */
+    /* Called with one line of progress per step (iteration, C), or NULL. */
+    void (*progress)(const char *line, void *user);
+    void *user;
+} afm_train_params_t;
+
+/* Fills p with the defaults above. */
+AFM_API void afm_train_params_default(afm_train_params_t *p);
+
+/* Counts of the thesis's protocol over a set's rooms. */
+typedef struct {
+    uint64_t predicted;       /* predicted positive (x, y, θ) cells */
+    uint64_t true_positives;  /* of those, matching a ground-truth skeleton */
+    uint64_t truth;           /* ground-truth (x, y, θ) cells */
+    uint64_t found;           /* of those, matched by a prediction */
+    double precision, recall, f1;
+} afm_eval_t;
+
+/* Trains the set's affordance with p (NULL: defaults) on train, choosing on
+ * valid (NULL or empty: on train itself), and adds it to model (replacing
+ * one of the same name) with its threshold, Platt calibration, learner, C,
+ * validation F1 and provenance. *on_valid (may be NULL) receives the counts
+ * on the validation set at the model's threshold. Returns 0, AFM_EINVAL (bad
+ * parameters, sets of different affordances, no positive pose to train on;
+ * afm_error_detail() says which) or AFM_ENOMEM. */
+AFM_API int afm_train(const afm_trainset_t *train, const afm_trainset_t *valid, const afm_train_params_t *p,
+                      afm_model_t *model, afm_eval_t *on_valid);
+
+/* Evaluates the model's affordance of the set's name on the set at its own
+ * threshold, scoring with nthreads (0: every core). Returns 0, AFM_EINVAL,
+ * AFM_ENOTFOUND (no such affordance in the model) or AFM_EMISMATCH (the
+ * model's features or pose grid are not the set's). */
+AFM_API int afm_evaluate(const afm_model_t *model, const afm_trainset_t *set, int nthreads, afm_eval_t *out);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* AFM_LEARN_H */
