@@ -85,7 +85,7 @@ include lcmtypes/lcmtypes.mk
 include daemon/daemon.mk
 include daemon/bench.mk
 
-.PHONY: all lib tools tests test bench demo deps install uninstall fuzz clean model
+.PHONY: all lib tools tests test bench demo deps install uninstall fuzz clean model experiments
 # Keep every object: pattern-rule intermediates are otherwise deleted.
 .SECONDARY:
 .DEFAULT_GOAL := all
@@ -123,6 +123,14 @@ $(TEST_BIN): $(TEST_OBJS) $(LIB_A)
 $(BUILD)/bench/%: $(BUILD)/obj/bench/%.o $(BENCH_COMMON_OBJS) $(LIB_A)
 	@mkdir -p $(dir $@)
 	$(CXX) $(LDFLAGS_ALL) -o $@ $< $(BENCH_COMMON_OBJS) $(LIB_A) $(LIBS_ALL) $(BENCH_LIBS)
+
+# Experiments (experiments/*.cpp, one program each): not installed, not
+# tested; docs/results.md says which numbers each made.
+EXPERIMENT_BINS := $(patsubst experiments/%.cpp,$(BUILD)/experiments/%,$(wildcard experiments/*.cpp))
+experiments: $(EXPERIMENT_BINS)
+$(BUILD)/experiments/%: $(BUILD)/obj/experiments/%.o $(LIB_A)
+	@mkdir -p $(dir $@)
+	$(CXX) $(LDFLAGS_ALL) -o $@ $< $(LIB_A) $(LIBS_ALL)
 
 deps:
 	@scripts/deps.sh
