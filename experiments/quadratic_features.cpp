@@ -131,7 +131,8 @@ void quiet(const char *) {}
 int main(int argc, char **argv) {
     if (argc < 6 || std::strcmp(argv[1], "--help") == 0) {
         std::fprintf(stderr, "usage: quadratic_features FOLD ROOM_DIR...   (fold 0-3 of 4; at least 4 rooms)\n"
-                             "environment: MODES_FROM=1 or 2 skips the first feature maps\n");
+                             "environment: MODES_FROM=1 or 2 skips the first feature maps;\n"
+                             "             AFFORDANCE=NAME (default standing-working)\n");
         return argc >= 2 && std::strcmp(argv[1], "--help") == 0 ? 0 : 2;
     }
     const int fold = std::atoi(argv[1]);
@@ -144,8 +145,12 @@ int main(int argc, char **argv) {
         }
         rooms.push_back(r);
     }
+    const char *affordance = std::getenv("AFFORDANCE") ? std::getenv("AFFORDANCE") : "standing-working";
     afm_skeleton_t sk;
-    afm_skeleton_builtin_by_name("standing-working", &sk);
+    if (afm_skeleton_builtin_by_name(affordance, &sk) != AFM_OK) {
+        std::fprintf(stderr, "quadratic_features: unknown affordance %s\n", affordance);
+        return 2;
+    }
     Dataset tr(sk, nullptr, nullptr), va(sk, nullptr, nullptr), te(sk, nullptr, nullptr);
     int seen = 0;
     for (size_t i = 0; i < rooms.size(); ++i) {
@@ -154,7 +159,8 @@ int main(int argc, char **argv) {
         else
             (++seen % 4 == 0 ? va : tr).add(rooms[i].scene, rooms[i].labels, rooms[i].dir);
     }
-    std::fprintf(stderr, "fold %d: %zu train, %zu valid, %zu test rooms\n", fold, tr.size(), va.size(), te.size());
+    std::fprintf(stderr, "%s fold %d: %zu train, %zu valid, %zu test rooms\n", affordance, fold, tr.size(), va.size(),
+                 te.size());
     const Sample smp = draw_sample(tr, 50000, 1);
     const int D = smp.dims;
     std::fprintf(stderr, "sample %zu rows, %.0f negatives in the data\n", smp.rows(), smp.negatives_total);
@@ -239,10 +245,13 @@ int main(int argc, char **argv) {
                 best_b = b;
             }
         }
-        const Counts tc =
-            counts_at(te, mode == 2 ? scores_all(te, best_w, best_b, best_v) : scores(te, best_w, best_b, best_v, dte), best_t);
-        std::printf("fold %d %s: C %g valid F1 %.4f test P %.4f R %.4f F1 %.4f (predicted %llu tp %llu truth %llu found %llu)\n",
-                    fold, mode == 2 ? "logreg+x2" : mode ? "logreg+d2" : "logreg", best_c, best_f1, tc.precision(), tc.recall(), tc.f1(),
+        const auto test_scores =
+            mode == 2 ? scores_all(te, best_w, best_b, best_v) : scores(te, best_w, best_b, best_v, dte);
+        const Counts tc = counts_at(te, test_scores, best_t);
+        std::printf("%s fold %d %s: C %g valid F1 %.4f test P %.4f R %.4f F1 %.4f "
+                    "(predicted %llu tp %llu truth %llu found %llu)\n",
+                    affordance, fold, mode == 2 ? "logreg+x2" : mode ? "logreg+d2" : "logreg", best_c, best_f1,
+                    tc.precision(), tc.recall(), tc.f1(),
                     (unsigned long long)tc.predicted, (unsigned long long)tc.tp, (unsigned long long)tc.truth,
                     (unsigned long long)tc.found);
         std::fflush(stdout);

@@ -38,10 +38,11 @@ Set set_of(size_t from, size_t to) {
     const fixtures::SeatRooms &r = rooms();
     Set s(afm_trainset_create(&r.sk, &r.g));
     EXPECT_NE(s, nullptr) << afm_error_detail();
-    for (size_t i = from; i < to; ++i)
-        EXPECT_EQ(afm_trainset_add(s.get(), r.scenes[i].get(), r.labels[i].get(), ("seat-" + std::to_string(i)).c_str()),
-                  AFM_OK)
+    for (size_t i = from; i < to; ++i) {
+        const std::string name = "seat-" + std::to_string(i);
+        EXPECT_EQ(afm_trainset_add(s.get(), r.scenes[i].get(), r.labels[i].get(), name.c_str()), AFM_OK)
             << afm_error_detail();
+    }
     return s;
 }
 

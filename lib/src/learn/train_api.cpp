@@ -101,7 +101,8 @@ Trained train_ssvm_c(const Dataset &train, const Dataset &valid, std::vector<dou
     if (o.ssvm_cv > 0 && cs.size() > 1) {
         if (static_cast<size_t>(o.ssvm_cv) > train.size())
             fail(AFM_EINVAL, "afm_train: ssvm_cv %d: only %zu training rooms", o.ssvm_cv, train.size());
-        const SsvmCvResult cv = select_ssvm_c(train, o.ssvm_cv, cs, base, [&](const std::string &m) { say(o, "cv: " + m); });
+        const SsvmCvResult cv =
+            select_ssvm_c(train, o.ssvm_cv, cs, base, [&](const std::string &m) { say(o, "cv: " + m); });
         say(o, format("cv: C %g chosen (pooled held-out F1 %.3f over %d folds)", cv.points[cv.best].c,
                       cv.points[cv.best].f1(), o.ssvm_cv));
         cs = {cv.points[cv.best].c};
