@@ -31,8 +31,10 @@ using Map = std::unique_ptr<afm_map_t, MapDeleter>;
 constexpr int kThetaSteps = 12; // fewer headings than the thesis's 63: the oracle is slow
 
 // Two affordances with random weights, small enough that scores stay near
-// the bias; thresholds[a] decides which poses are positive.
-inline Model random_model(const std::vector<float> &thresholds, unsigned seed = 7) {
+// the bias; thresholds[a] decides which poses are positive. With squares,
+// the second affordance's features hold their squares (afm/features.h), so
+// that one map mixes both layouts.
+inline Model random_model(const std::vector<float> &thresholds, unsigned seed = 7, bool squares = false) {
     Model m(afm_model_create());
     std::mt19937 rng(seed);
     std::normal_distribution<float> n(0.0f, 0.05f);
@@ -40,6 +42,7 @@ inline Model random_model(const std::vector<float> &thresholds, unsigned seed = 
         afm_model_affordance_t e{};
         EXPECT_EQ(afm_skeleton_builtin(static_cast<int>(a), &e.skeleton), AFM_OK);
         afm_feature_layout_default(&e.layout);
+        EXPECT_EQ(afm_feature_layout_set_squares(&e.layout, squares && a == 1), AFM_OK);
         e.theta_steps = kThetaSteps;
         e.z_levels = 1;
         std::vector<float> w(static_cast<size_t>(e.layout.n_features));
@@ -78,10 +81,10 @@ inline float quantile(const afm_map_t *m, size_t a, double q) {
 }
 
 // A model whose thresholds pass about the top 0.5 % of each volume.
-inline Model model_with_positives(const afm_scene_t *scene) {
-    Model probe = random_model({1e30f, 1e30f});
+inline Model model_with_positives(const afm_scene_t *scene, bool squares = false) {
+    Model probe = random_model({1e30f, 1e30f}, 7, squares);
     Map m = infer(probe.get(), scene);
-    return random_model({quantile(m.get(), 0, 0.995), quantile(m.get(), 1, 0.995)});
+    return random_model({quantile(m.get(), 0, 0.995), quantile(m.get(), 1, 0.995)}, 7, squares);
 }
 
 inline bool same_bits(const float *a, const float *b, size_t n) { return std::memcmp(a, b, n * sizeof(float)) == 0; }

@@ -60,6 +60,55 @@ TEST(Features, DefaultLayoutIsTheThesisLayout) {
     EXPECT_EQ(bad.n_features, 30 + 3 * 64);
 }
 
+// The squared layout: each distance and cube component followed by its
+// float square, everything else where the raw layout has it.
+TEST(Features, SquaredLayoutAddsTheSquareOfEachDistanceAndNormal) {
+    afm_feature_layout_t raw = default_layout(), sq = raw;
+    EXPECT_EQ(raw.squares, 0);
+    EXPECT_EQ(raw.cell_features, 3);
+    EXPECT_EQ(raw.offset_distance_squared, -1);
+    ASSERT_EQ(afm_feature_layout_set_squares(&sq, 1), AFM_OK);
+    EXPECT_EQ(sq.n_features, 45 + 6000);
+    EXPECT_EQ(sq.offset_distance_squared, 30);
+    EXPECT_EQ(sq.offset_normals, 45);
+    EXPECT_EQ(sq.cell_features, 6);
+    EXPECT_EQ(afm_feature_layout_check(&sq), AFM_OK);
+    afm_feature_layout_t bad = sq;
+    bad.offset_normals = 30; // the raw layout's offset with squares on
+    EXPECT_EQ(afm_feature_layout_check(&bad), AFM_EMISMATCH);
+    bad = sq;
+    bad.squares = 2;
+    EXPECT_EQ(afm_feature_layout_check(&bad), AFM_EMISMATCH);
+    EXPECT_EQ(afm_feature_layout_set_squares(&bad, 1), AFM_EMISMATCH); // not a layout to start from
+    EXPECT_EQ(afm_feature_layout_set_squares(&sq, 3), AFM_EINVAL);
+    EXPECT_EQ(afm_feature_layout_set_squares(nullptr, 1), AFM_EINVAL);
+
+    auto cloud = make_cloud(fixtures::small_room());
+    auto s = make_scene(cloud.get());
+    afm_skeleton_t sk = ruler_skeleton(0.62f);
+    sk.joints[AFM_JOINT_HEAD][1] = 0.137f;
+    size_t nonzero = 0;
+    for (double theta : {0.0, 0.7, 2.9}) {
+        const afm_pose_t pose = {1.25, 0.85, 0.65, theta};
+        std::vector<float> a(raw.n_features), b(sq.n_features);
+        ASSERT_EQ(afm_features_compute(s.get(), &sk, &raw, &pose, a.data()), AFM_OK);
+        ASSERT_EQ(afm_features_compute(s.get(), &sk, &sq, &pose, b.data()), AFM_OK);
+        for (int j = 0; j < 15; ++j) {
+            EXPECT_EQ(b[j], a[j]);
+            EXPECT_EQ(b[15 + j], a[15 + j]);
+            EXPECT_EQ(b[30 + j], a[j] * a[j]);
+        }
+        for (int c = 0; c < 1000; ++c)
+            for (int k = 0; k < 3; ++k) {
+                const float v = a[30 + 3 * c + k];
+                EXPECT_EQ(b[45 + 6 * c + k], v) << "cell " << c;
+                EXPECT_EQ(b[45 + 6 * c + 3 + k], v * v) << "cell " << c;
+                nonzero += v != 0.0f;
+            }
+    }
+    EXPECT_GT(nonzero, 50u); // the cube saw the room's walls and floor
+}
+
 // One occupied voxel; joints at known offsets: d_j is the distance between
 // voxel centres, c_j marks the joint that lands in the occupied voxel.
 TEST(Features, DistanceAndCollisionOfJointsAroundOneVoxel) {

@@ -110,6 +110,53 @@ TEST(LearnApi, TrainedAffordanceHoldsWhatInferenceNeedsAndHowItWasTrained) {
     }
 }
 
+// squares = -1 trains on both feature maps and keeps the one with the better
+// validation F1; the model carries its layout, and afm_evaluate scores the
+// (layout-free) set with it.
+TEST(LearnApi, ChoosingTheFeaturesKeepsTheBetterMapOnValidation) {
+    const Set train = set_of(0, 3), valid = set_of(3, 4);
+    afm_train_params_t p;
+    afm_train_params_default(&p);
+    p.learner = "logreg-f1";
+    const double cs[] = {1.0};
+    p.c = cs;
+    p.n_c = 1;
+    p.nthreads = 1;
+    p.squares = -1;
+    std::vector<std::string> lines;
+    p.progress = collect;
+    p.user = &lines;
+    Model m(afm_model_create());
+    afm_eval_t on_valid;
+    ASSERT_EQ(afm_train(train.get(), valid.get(), &p, m.get(), &on_valid), AFM_OK) << afm_error_detail();
+    double f1[2] = {-1, -1};
+    for (const std::string &l : lines) {
+        if (l.rfind("features raw: validation F1 ", 0) == 0)
+            f1[0] = std::stod(l.substr(l.rfind(' ') + 1));
+        if (l.rfind("features with squares: validation F1 ", 0) == 0)
+            f1[1] = std::stod(l.substr(l.rfind(' ') + 1));
+    }
+    ASSERT_GE(f1[0], 0.0) << "no line for the raw features";
+    ASSERT_GE(f1[1], 0.0) << "no line for the squares";
+    afm_model_affordance_t a;
+    ASSERT_EQ(afm_model_get(m.get(), 0, &a), AFM_OK);
+    EXPECT_EQ(a.layout.squares, f1[1] > f1[0] ? 1 : 0) << f1[0] << " " << f1[1];
+    EXPECT_EQ(a.layout.n_features, a.layout.squares ? 6045 : 3030);
+    EXPECT_NEAR(on_valid.f1, std::max(f1[0], f1[1]), 5e-4); // the lines print three digits
+    afm_eval_t e;
+    ASSERT_EQ(afm_evaluate(m.get(), valid.get(), 1, &e), AFM_OK) << afm_error_detail();
+    EXPECT_TRUE(same_counts(e, on_valid));
+    // Forced to the squares, the model holds them and evaluates the same way.
+    p.squares = 1;
+    p.progress = nullptr;
+    Model sq(afm_model_create());
+    ASSERT_EQ(afm_train(train.get(), valid.get(), &p, sq.get(), &on_valid), AFM_OK) << afm_error_detail();
+    ASSERT_EQ(afm_model_get(sq.get(), 0, &a), AFM_OK);
+    EXPECT_EQ(a.layout.squares, 1);
+    ASSERT_EQ(afm_evaluate(sq.get(), valid.get(), 1, &e), AFM_OK) << afm_error_detail();
+    EXPECT_TRUE(same_counts(e, on_valid));
+}
+
 TEST(LearnApi, BadInputIsRefusedByName) {
     const fixtures::SeatRooms &r = rooms();
     const Set train = set_of(0, 3), valid = set_of(3, 4);
@@ -135,6 +182,9 @@ TEST(LearnApi, BadInputIsRefusedByName) {
     q.learner = "logreg-f1";
     q.ssvm_init = "logreg-f1";
     refused(q, "for the ssvm learner");
+    q = p;
+    q.squares = 2;
+    refused(q, "squares is -1 (choose), 0 or 1, got 2");
     q = p;
     q.ssvm_init = "nb-kde";
     refused(q, "linear baseline");

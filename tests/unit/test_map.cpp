@@ -43,11 +43,12 @@ std::string slurp(const std::string &path) {
 } // namespace
 
 // Thesis §3.4.2: the map holds, per (x, y, θ), the best score over z. The
-// oracle scores each pose through its feature vector.
-TEST(Map, VolumeIsTheMaxOverZOfEveryPoseScoredOneByOne) {
+// oracle scores each pose through its feature vector. With squares, the
+// second affordance's layout holds squared features.
+static void expect_volume_is_max_over_z(bool squares) {
     fixtures::Cloud cloud = fixtures::make_cloud(fixtures::small_room());
     fixtures::Scene scene = fixtures::make_scene(cloud.get());
-    Model model = model_with_positives(scene.get());
+    Model model = model_with_positives(scene.get(), squares);
     Map map = infer(model.get(), scene.get());
     for (size_t a = 0; a < 2; ++a) {
         afm_model_affordance_t e;
@@ -113,6 +114,10 @@ TEST(Map, VolumeIsTheMaxOverZOfEveryPoseScoredOneByOne) {
         afm_pose_iter_destroy(it);
     }
 }
+
+TEST(Map, VolumeIsTheMaxOverZOfEveryPoseScoredOneByOne) { expect_volume_is_max_over_z(false); }
+
+TEST(Map, VolumeWithSquaredFeaturesIsTheMaxOverZOfEveryPose) { expect_volume_is_max_over_z(true); }
 
 TEST(Map, ThreadCountDoesNotChangeAnyBit) {
     fixtures::Cloud cloud = fixtures::make_cloud(fixtures::small_room());

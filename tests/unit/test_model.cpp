@@ -136,6 +136,73 @@ TEST(Model, RefusesCorruptTruncatedNewerAndMismatchedFiles) {
     EXPECT_EQ(afm_model_load("/nonexistent/model.afm", &out), AFM_EIO);
 }
 
+// FNV-1a 64, as docs/formats.md defines the checksum line, to rewrite files.
+static std::string with_checksum(const std::string &file) {
+    const size_t l1 = file.find('\n'), l2 = file.find('\n', l1 + 1);
+    uint64_t h = 0xcbf29ce484222325ull;
+    for (size_t i = l2 + 1; i < file.size(); ++i) {
+        h ^= static_cast<unsigned char>(file[i]);
+        h *= 0x100000001b3ull;
+    }
+    char line[40];
+    std::snprintf(line, sizeof line, "fnv1a64 %016llx", static_cast<unsigned long long>(h));
+    return file.substr(0, l1 + 1) + line + file.substr(l2);
+}
+
+// A layout with squares reloads as itself; a file of layout version 1 (no
+// squares key) loads as the raw layout; a bad squares value is refused.
+TEST(Model, SquaredLayoutsRoundTripAndVersionOneLayoutsLoadAsRaw) {
+    const std::string path = temp_path();
+    afm_model_t *out = nullptr;
+    {
+        std::vector<float> w = weights(6045);
+        afm_model_affordance_t a = entry("standing-working", w);
+        ASSERT_EQ(afm_feature_layout_set_squares(&a.layout, 1), AFM_OK);
+        Model m(afm_model_create());
+        ASSERT_EQ(afm_model_add(m.get(), &a), AFM_OK) << afm_error_detail();
+        ASSERT_EQ(afm_model_save(m.get(), path.c_str()), AFM_OK);
+        ASSERT_EQ(afm_model_load(path.c_str(), &out), AFM_OK) << afm_error_detail();
+        std::remove(path.c_str());
+        afm_model_affordance_t b;
+        ASSERT_EQ(afm_model_get(out, 0, &b), AFM_OK);
+        EXPECT_EQ(std::memcmp(&b.layout, &a.layout, sizeof a.layout), 0);
+        EXPECT_EQ(std::memcmp(b.weights, w.data(), w.size() * sizeof(float)), 0);
+        afm_model_destroy(out);
+    }
+    std::vector<float> w = weights(3030);
+    afm_model_affordance_t a = entry("sitting-working", w);
+    Model m(afm_model_create());
+    ASSERT_EQ(afm_model_add(m.get(), &a), AFM_OK);
+    ASSERT_EQ(afm_model_save(m.get(), path.c_str()), AFM_OK);
+    const std::string v2 = read_all(path);
+    std::remove(path.c_str());
+    const std::string key = "\"layout\": {\"version\": 2, \"cube_cells\": 10, \"cube_cell_size\": 0.1, \"squares\": 0, ";
+    ASSERT_NE(v2.find(key), std::string::npos) << v2.substr(0, 2000);
+    auto edited = [&](const std::string &layout) {
+        std::string t = v2;
+        t.replace(t.find(key), key.size(), layout);
+        return with_checksum(t);
+    };
+    const std::string v1 = edited("\"layout\": {\"version\": 1, \"cube_cells\": 10, \"cube_cell_size\": 0.1, ");
+    ASSERT_EQ(afm_model_parse(v1.data(), v1.size(), "v1", &out), AFM_OK) << afm_error_detail();
+    afm_model_affordance_t b;
+    ASSERT_EQ(afm_model_get(out, 0, &b), AFM_OK);
+    EXPECT_EQ(std::memcmp(&b.layout, &a.layout, sizeof a.layout), 0);
+    EXPECT_EQ(b.layout.version, AFM_FEATURE_LAYOUT_VERSION);
+    afm_model_destroy(out);
+    out = nullptr;
+    const std::string no_key = edited("\"layout\": {\"version\": 2, \"cube_cells\": 10, \"cube_cell_size\": 0.1, ");
+    EXPECT_EQ(afm_model_parse(no_key.data(), no_key.size(), "m", &out), AFM_EFORMAT);
+    EXPECT_NE(std::string(afm_error_detail()).find("squares"), std::string::npos) << afm_error_detail();
+    const std::string two =
+        edited("\"layout\": {\"version\": 2, \"cube_cells\": 10, \"cube_cell_size\": 0.1, \"squares\": 2, ");
+    EXPECT_EQ(afm_model_parse(two.data(), two.size(), "m", &out), AFM_EMISMATCH);
+    const std::string wrong_size =
+        edited("\"layout\": {\"version\": 2, \"cube_cells\": 10, \"cube_cell_size\": 0.1, \"squares\": 1, ");
+    EXPECT_EQ(afm_model_parse(wrong_size.data(), wrong_size.size(), "m", &out), AFM_EMISMATCH);
+    EXPECT_EQ(out, nullptr);
+}
+
 TEST(Model, RefusesBadEntriesAndCalibratesMonotonically) {
     Model m(afm_model_create());
     std::vector<float> w = weights(3030);

@@ -47,35 +47,42 @@ TEST(Score, FeaturesFollowTheDocumentedOrder) {
 }
 
 // Every pose of a room, border poses included (a small margin makes kernels
-// leave the grid, so both the vector path and the feature path run).
+// leave the grid, so both the vector path and the feature path run), with
+// the raw features and with their squares.
 TEST(Score, AllPosesEqualTheFeaturePathBitForBit) {
     auto cloud = fixtures::make_cloud(fixtures::small_room());
-    for (double margin : {1.0, 0.3}) {
-        auto s = fixtures::make_scene(cloud.get(), 0.1, margin);
-        for (int k = 0; k < afm_skeleton_builtin_count(); ++k) {
-            afm_skeleton_t sk = builtin(k);
-            afm_pose_grid_t g;
-            afm_pose_grid_default(&g);
-            g.theta_steps = 5; // keeps the test fast (it runs under ASan too); all code paths are per θ
-            g.region_min[0] = 0.0; // 20 columns: a vector block of 16, the shifted last block, the border
-            g.region_min[1] = 0.0;
-            g.region_max[0] = 2.0;
-            g.region_max[1] = 3.0;
-            afm_pose_iter_t *it = afm_pose_iter_create(s.get(), &sk, nullptr, &g);
-            ASSERT_NE(it, nullptr);
-            const int nf = afm_pose_iter_layout(it)->n_features;
-            std::vector<float> w = random_weights(nf, 7 + k);
-            const uint64_t n = afm_pose_iter_count(it);
-            std::vector<float> fast(n, NAN), x(nf);
-            ASSERT_EQ(afm_score_poses(it, w.data(), 0.125f, 2, fast.data()), AFM_OK) << afm_error_detail();
-            uint64_t bad = 0;
-            for (uint64_t i = 0; i < n; ++i) {
-                ASSERT_EQ(afm_pose_iter_get(it, i, nullptr, x.data()), AFM_OK);
-                const float slow = afm_score_features(w.data(), 0.125f, x.data(), nf);
-                bad += std::memcmp(&slow, &fast[i], sizeof slow) != 0;
+    for (int squares : {0, 1}) {
+        for (double margin : {1.0, 0.3}) {
+            auto s = fixtures::make_scene(cloud.get(), 0.1, margin);
+            for (int k = 0; k < afm_skeleton_builtin_count(); ++k) {
+                afm_skeleton_t sk = builtin(k);
+                afm_pose_grid_t g;
+                afm_pose_grid_default(&g);
+                g.theta_steps = 5; // keeps the test fast (it runs under ASan too); all code paths are per θ
+                g.region_min[0] = 0.0; // 20 columns: a vector block of 16, the shifted last block, the border
+                g.region_min[1] = 0.0;
+                g.region_max[0] = 2.0;
+                g.region_max[1] = 3.0;
+                afm_feature_layout_t l;
+                afm_feature_layout_default(&l);
+                ASSERT_EQ(afm_feature_layout_set_squares(&l, squares), AFM_OK);
+                afm_pose_iter_t *it = afm_pose_iter_create(s.get(), &sk, &l, &g);
+                ASSERT_NE(it, nullptr);
+                const int nf = afm_pose_iter_layout(it)->n_features;
+                std::vector<float> w = random_weights(nf, 7 + k);
+                const uint64_t n = afm_pose_iter_count(it);
+                std::vector<float> fast(n, NAN), x(nf);
+                ASSERT_EQ(afm_score_poses(it, w.data(), 0.125f, 2, fast.data()), AFM_OK) << afm_error_detail();
+                uint64_t bad = 0;
+                for (uint64_t i = 0; i < n; ++i) {
+                    ASSERT_EQ(afm_pose_iter_get(it, i, nullptr, x.data()), AFM_OK);
+                    const float slow = afm_score_features(w.data(), 0.125f, x.data(), nf);
+                    bad += std::memcmp(&slow, &fast[i], sizeof slow) != 0;
+                }
+                EXPECT_EQ(bad, 0u) << sk.name << ", margin " << margin << ", squares " << squares << " (engine "
+                                   << afm_score_engine() << ")";
+                afm_pose_iter_destroy(it);
             }
-            EXPECT_EQ(bad, 0u) << sk.name << ", margin " << margin << " (engine " << afm_score_engine() << ")";
-            afm_pose_iter_destroy(it);
         }
     }
 }

@@ -63,6 +63,10 @@ const char kUsage[] =
     "                           keeps the best on the validation rooms (default 1);\n"
     "                           the liblinear learners search this grid instead\n"
     "                           of 2^-5, 2^-3 .. 2^15\n"
+    "  -f, --features MAP       raw (default): the thesis's features; squares: each\n"
+    "                           distance and normal component also squared; choose:\n"
+    "                           per fold, train on both and keep the one with the\n"
+    "                           better validation F1 (not with --sweep)\n"
     "      --iterations N       ssvm cutting-plane iterations (default 40)\n"
     "      --ssvm-init NAME     ssvm: warm start, regularised towards the model of\n"
     "                           learner NAME (logreg-f1) trained on the same rooms\n"
@@ -164,7 +168,21 @@ struct Options {
     bool ssvm_plain = false;   // --ssvm-plain
     bool curve = false;
     size_t sweep_cap = 50000;
+    int squares = 0; // --features: 0 raw, 1 squares, -1 choose
 };
+
+// The learner's name in tables and CSV: with its feature map unless raw.
+std::string label(const std::string &learner, const Options &o) {
+    return learner + (o.squares > 0 ? "+squares" : o.squares < 0 ? "+choose" : "");
+}
+
+// The split's sets with features of the given map.
+afm_feature_layout_t layout_with(int squares) {
+    afm_feature_layout_t l;
+    afm_feature_layout_default(&l);
+    afm_feature_layout_set_squares(&l, squares);
+    return l;
+}
 
 Counts test(const Classifier &c, const Dataset &d, int threads) {
     Counts total;
@@ -191,6 +209,7 @@ struct Trained {
     double c = 0;
     std::vector<CurveRow> curve;
     std::string note; // one line for the progress output
+    afm_feature_layout_t layout{}; // the features it was trained on
 };
 
 std::unique_ptr<Classifier> train_baseline(const std::string &learner, const Dataset &tr, const Dataset &va,
@@ -308,6 +327,32 @@ Trained train(const std::string &learner, const Dataset &tr, const Dataset &va, 
     return out;
 }
 
+// train() on the feature map of --features; with choose, on both, keeping
+// the one with the better validation F1 (raw on a tie).
+Trained train_features(const std::string &learner, const Dataset &tr, const Dataset &va, const Dataset &te, int fold,
+                       const Options &o) {
+    const std::vector<int> maps = o.squares < 0 ? std::vector<int>{0, 1} : std::vector<int>{o.squares};
+    Trained best;
+    double best_f1 = -1;
+    std::string notes;
+    for (int sq : maps) {
+        const afm_feature_layout_t l = layout_with(sq);
+        const Dataset va_l = va.with_layout(l);
+        Trained t = train(learner, tr.with_layout(l), va_l, te.with_layout(l), fold, o);
+        t.layout = l;
+        if (maps.size() == 1)
+            return t;
+        const double f1 = t.classifier ? test(*t.classifier, va.size() ? va_l : tr.with_layout(l), o.threads).f1() : -1;
+        notes += afm::format("%s validation F1 %.3f; ", sq ? "squares" : "raw", f1);
+        if (f1 > best_f1) {
+            best_f1 = f1;
+            best = std::move(t);
+        }
+    }
+    best.note = notes + afm::format("kept %s; ", best.layout.squares ? "squares" : "raw") + best.note;
+    return best;
+}
+
 std::string file_safe(std::string s) {
     for (char &ch : s)
         if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '_'))
@@ -376,6 +421,7 @@ int main(int argc, char **argv) {
                                   {"affordance", required_argument, nullptr, 'a'},
                                   {"learner", required_argument, nullptr, 'l'},
                                   {"c", required_argument, nullptr, 'c'},
+                                  {"features", required_argument, nullptr, 'f'},
                                   {"iterations", required_argument, nullptr, kIterations},
                                   {"ssvm-init", required_argument, nullptr, kSsvmInit},
                                   {"ssvm-threshold", required_argument, nullptr, kSsvmThreshold},
@@ -392,7 +438,7 @@ int main(int argc, char **argv) {
                                   {"help", no_argument, nullptr, 'h'},
                                   {nullptr, 0, nullptr, 0}};
     int ch;
-    while ((ch = getopt_long(argc, argv, "k:a:l:c:qh", opts, nullptr)) != -1) {
+    while ((ch = getopt_long(argc, argv, "k:a:l:c:f:qh", opts, nullptr)) != -1) {
         switch (ch) {
         case 'k': folds = parse_int(optarg, "--folds"); break;
         case kFold: only_folds.push_back(parse_int(optarg, "--fold")); break;
@@ -402,6 +448,16 @@ int main(int argc, char **argv) {
             learners_given = true;
             break;
         case 'c': o.cs = parse_cs(optarg); break;
+        case 'f':
+            if (std::string(optarg) == "raw")
+                o.squares = 0;
+            else if (std::string(optarg) == "squares")
+                o.squares = 1;
+            else if (std::string(optarg) == "choose")
+                o.squares = -1;
+            else
+                usage_error(std::string("--features is raw, squares or choose, got '") + optarg + "'");
+            break;
         case kIterations: o.iterations = parse_int(optarg, "--iterations"); break;
         case kSsvmInit: o.ssvm_init = optarg; break;
         case kSsvmThreshold:
@@ -458,6 +514,8 @@ int main(int argc, char **argv) {
             usage_error("--sweep needs a learner other than ssvm");
         if (o.curve)
             usage_error("--sweep and --curve do not go together (the sweep trains no S-SVM)");
+        if (o.squares < 0)
+            usage_error("--sweep takes --features raw or squares, not choose");
     }
     if (o.curve && std::find(learners.begin(), learners.end(), "ssvm") == learners.end())
         usage_error("--curve needs the ssvm learner");
@@ -523,6 +581,10 @@ int main(int argc, char **argv) {
                     say(o, afm::format("%s fold %d: no positive training pose; skipped", name.c_str(), f));
                     continue;
                 }
+                const afm_feature_layout_t l = layout_with(o.squares);
+                sp.tr = sp.tr.with_layout(l);
+                sp.va = sp.va.with_layout(l);
+                sp.te = sp.te.with_layout(l);
                 const double full =
                     static_cast<double>(sp.tr.poses() - sp.tr.positives()) / static_cast<double>(sp.tr.positives());
                 for (const std::string &learner : learners)
@@ -545,19 +607,19 @@ int main(int argc, char **argv) {
                         const double secs = secs_since(t0);
                         say(o, afm::format("%s %s fold %d %s (%.0f negatives per positive, %zu rows, weight %.3g): P "
                                            "%.3f R %.3f F1 %.3f (%.0f s)",
-                                           name.c_str(), learner.c_str(), f,
+                                           name.c_str(), label(learner, o).c_str(), f,
                                            is_full ? "full" : afm::format("2^%d", r).c_str(), ratio, rep.rows,
                                            rep.negative_weight, k.precision(), k.recall(), k.f1(), secs));
                         SweepPoint &pt = pooled[{learner, r}];
-                        pt.learner = learner;
+                        pt.learner = label(learner, o);
                         pt.full = is_full;
                         pt.log2_ratio += std::log2(ratio);
                         pt.folds += 1;
                         pt.counts += k;
                         if (csv) {
                             std::fprintf(csv, "%s,%s,%d,%.4f,%d,%.3f,%zu,%.4f,%g,%llu,%llu,%llu,%llu,%.4f,%.4f,%.4f,%.6f,%.1f\n",
-                                         name.c_str(), learner.c_str(), f, std::log2(ratio), is_full ? 1 : 0, ratio,
-                                         rep.rows, rep.negative_weight, rep.c, ull(k.predicted), ull(k.tp),
+                                         name.c_str(), label(learner, o).c_str(), f, std::log2(ratio),
+                                         is_full ? 1 : 0, ratio, rep.rows, rep.negative_weight, rep.c, ull(k.predicted), ull(k.tp),
                                          ull(k.truth), ull(k.found), k.precision(), k.recall(), k.f1(), k.accuracy(),
                                          secs);
                             std::fflush(csv);
@@ -573,11 +635,12 @@ int main(int argc, char **argv) {
                     SweepPoint p = it->second;
                     p.log2_ratio /= p.folds;
                     const Counts &k = p.counts;
-                    std::printf("%-18s %-16s %10.2f %6d %9.3f %9.3f %9.3f%s\n", name.c_str(), learner.c_str(),
+                    std::printf("%-18s %-16s %10.2f %6d %9.3f %9.3f %9.3f%s\n", name.c_str(),
+                                label(learner, o).c_str(),
                                 p.log2_ratio, p.folds, k.precision(), k.recall(), k.f1(), p.full ? "  (full)" : "");
                     if (csv)
                         std::fprintf(csv, "%s,%s,all,%.4f,%d,%.3f,,,,%llu,%llu,%llu,%llu,%.4f,%.4f,%.4f,%.6f,\n",
-                                     name.c_str(), learner.c_str(), p.log2_ratio, p.full ? 1 : 0,
+                                     name.c_str(), label(learner, o).c_str(), p.log2_ratio, p.full ? 1 : 0,
                                      std::exp2(p.log2_ratio), ull(k.predicted), ull(k.tp), ull(k.truth),
                                      ull(k.found), k.precision(), k.recall(), k.f1(), k.accuracy());
                     points.push_back(p);
@@ -616,22 +679,23 @@ int main(int argc, char **argv) {
                     }
                     Trained t;
                     try {
-                        t = train(learner, sp.tr, sp.va, sp.te, f, o);
+                        t = train_features(learner, sp.tr, sp.va, sp.te, f, o);
                     } catch (const std::exception &e) {
                         die(name + " " + learner + ": " + e.what());
                     }
                     if (!t.classifier)
                         die(name + " " + learner + ": training failed");
-                    const Counts r = test(*t.classifier, sp.te, o.threads);
+                    const Counts r = test(*t.classifier, sp.te.with_layout(t.layout), o.threads);
                     const double secs = secs_since(t0);
                     pooled += r;
                     per_fold.push_back(r.f1());
                     say(o, afm::format("%s %s fold %d: %sP %.3f R %.3f F1 %.3f (%.0f s)", name.c_str(),
-                                       learner.c_str(), f, t.note.c_str(), r.precision(), r.recall(), r.f1(), secs));
+                                       label(learner, o).c_str(), f, t.note.c_str(), r.precision(), r.recall(),
+                                       r.f1(), secs));
                     if (csv) {
                         std::fprintf(csv, "%s,%s,%d,%zu,%llu,%llu,%llu,%llu,%.4f,%.4f,%.4f,%.6f,%.1f\n", name.c_str(),
-                                     learner.c_str(), f, sp.te.size(), ull(r.predicted), ull(r.tp), ull(r.truth),
-                                     ull(r.found), r.precision(), r.recall(), r.f1(), r.accuracy(), secs);
+                                     label(learner, o).c_str(), f, sp.te.size(), ull(r.predicted), ull(r.tp),
+                                     ull(r.truth), ull(r.found), r.precision(), r.recall(), r.f1(), r.accuracy(), secs);
                         std::fflush(csv);
                     }
                     if (curve_csv) {
@@ -652,7 +716,8 @@ int main(int argc, char **argv) {
                     mean += v / per_fold.size();
                 for (double v : per_fold)
                     sd += (v - mean) * (v - mean) / per_fold.size();
-                std::printf("%-18s %-16s %9.3f %9.3f %9.3f %9.4f %8.3f ± %.3f\n", name.c_str(), learner.c_str(),
+                std::printf("%-18s %-16s %9.3f %9.3f %9.3f %9.4f %8.3f ± %.3f\n", name.c_str(),
+                            label(learner, o).c_str(),
                             pooled.precision(), pooled.recall(), pooled.f1(), pooled.accuracy(), mean, std::sqrt(sd));
                 std::fflush(stdout);
                 if (!plots_dir.empty() && !first_curve.empty()) {

@@ -40,6 +40,10 @@ const char kUsage[] =
     "                           svm-focused or zsvm\n"
     "  -c, --c LIST             C values to try, comma-separated (ssvm default 1;\n"
     "                           the others search 2^-5 .. 2^15 as in the thesis)\n"
+    "  -f, --features MAP       raw (default): the thesis's features; squares: each\n"
+    "                           distance and normal component also squared (6045\n"
+    "                           features); choose: train both, keep the one with the\n"
+    "                           better validation F1 (per affordance)\n"
     "      --iterations N       ssvm: cutting-plane iterations (default 40)\n"
     "      --cv K               ssvm: choose C among --c by K-fold cross-validation\n"
     "                           over the training rooms (pooled held-out F1 of each\n"
@@ -121,6 +125,7 @@ int main(int argc, char **argv) {
                                   {"affordance", required_argument, nullptr, 'a'},
                                   {"learner", required_argument, nullptr, 'l'},
                                   {"c", required_argument, nullptr, 'c'},
+                                  {"features", required_argument, nullptr, 'f'},
                                   {"iterations", required_argument, nullptr, kIterations},
                                   {"valid-every", required_argument, nullptr, kValidEvery},
                                   {"threads", required_argument, nullptr, kThreads},
@@ -134,12 +139,22 @@ int main(int argc, char **argv) {
                                   {"help", no_argument, nullptr, 'h'},
                                   {nullptr, 0, nullptr, 0}};
     int ch;
-    while ((ch = getopt_long(argc, argv, "o:a:l:c:qh", opts, nullptr)) != -1) {
+    while ((ch = getopt_long(argc, argv, "o:a:l:c:f:qh", opts, nullptr)) != -1) {
         switch (ch) {
         case 'o': out = optarg; break;
         case 'a': affordances.push_back(optarg); break;
         case 'l': learner = optarg; break;
         case 'c': cs = parse_list(optarg); break;
+        case 'f':
+            if (std::strcmp(optarg, "raw") == 0)
+                tp.squares = 0;
+            else if (std::strcmp(optarg, "squares") == 0)
+                tp.squares = 1;
+            else if (std::strcmp(optarg, "choose") == 0)
+                tp.squares = -1;
+            else
+                usage_error(std::string("--features is raw, squares or choose, got '") + optarg + "'");
+            break;
         case kIterations: iterations = std::atoi(optarg); break;
         case kValidEvery: valid_every = std::atoi(optarg); break;
         case kThreads: threads = std::atoi(optarg); break;
@@ -241,8 +256,9 @@ int main(int argc, char **argv) {
         afm_trainset_destroy(valid);
         afm_model_affordance_t a;
         afm_model_get(model, static_cast<size_t>(afm_model_find(model, name.c_str())), &a);
-        std::printf("%-18s %-16s C %-8g validation P %.3f R %.3f F1 %.3f  (Platt A %.3f B %.3f)\n", name.c_str(),
-                    learner.c_str(), a.c, counts.precision, counts.recall, counts.f1, a.platt_a, a.platt_b);
+        std::printf("%-18s %-16s %-7s C %-8g validation P %.3f R %.3f F1 %.3f  (Platt A %.3f B %.3f)\n",
+                    name.c_str(), learner.c_str(), a.layout.squares ? "squares" : "raw", a.c, counts.precision,
+                    counts.recall, counts.f1, a.platt_a, a.platt_b);
         std::fflush(stdout);
     }
     if (afm_model_save(model, out) != AFM_OK)

@@ -1,25 +1,35 @@
 /* afm/features.h — pose features of a virtual skeleton against a scene
  * (thesis §3.2.7.2–3), and the iterator over every pose of a scene.
  *
- * The feature vector of a pose g = (x, y, z, θ), layout version 1:
+ * The feature vector of a pose g = (x, y, z, θ), layout version 2:
  *
  *   [0, J)          d_j = DT(H_w(g)_j), metres (eq. 3.23), j in OpenNI
  *                   joint order (afm/body.h), J = 15;
  *   [J, 2J)         c_j = OC(H_w(g)_j) ∈ {0, 1} (eq. 3.24);
- *   [2J, 2J + 3C³)  the normal cube: a cube of C³ cells of edge s around
+ *   [2J, 3J)        with squares only: d_j², the float product d_j·d_j;
+ *   [offset_normals, n_features)
+ *                   the normal cube: a cube of C³ cells of edge s around
  *                   the torso, with axes of the skeleton's frame (x forward,
  *                   y to the person's left, z up). Cell (i, j, k), each index
  *                   in [0, C) along x, y, z, has index i + C·(j + C·k), its
  *                   centre at ((i − m)·s, (j − m)·s, (k − m)·s) with
- *                   m = ⌊(C − 1)/2⌋, and holds, at 2J + 3·index, the averaged
- *                   normal (n_x, n_y, n_z) of the scene there, expressed in
- *                   the skeleton's frame. Defaults C = 10, s = 0.10 m: the
- *                   thesis's 1 m cube of 10 cm cells. Cell centres fall on
- *                   voxel centres, so at θ = 0 (and multiples of π/2) with
- *                   s equal to the voxel size each cell is exactly one voxel,
- *                   the average of the normals of the points inside it as in
- *                   the thesis; for even C that puts the cube half a cell
- *                   forward, left and up of the torso.
+ *                   m = ⌊(C − 1)/2⌋, and holds, at offset_normals +
+ *                   cell_features·index, the averaged normal (n_x, n_y, n_z)
+ *                   of the scene there, expressed in the skeleton's frame,
+ *                   followed with squares by (n_x², n_y², n_z²). Defaults
+ *                   C = 10, s = 0.10 m: the thesis's 1 m cube of 10 cm cells.
+ *                   Cell centres fall on voxel centres, so at θ = 0 (and
+ *                   multiples of π/2) with s equal to the voxel size each
+ *                   cell is exactly one voxel, the average of the normals of
+ *                   the points inside it as in the thesis; for even C that
+ *                   puts the cube half a cell forward, left and up of the
+ *                   torso.
+ *
+ * The squares (c_j² = c_j is left out) let a linear classifier weigh a
+ * feature's distance from a preferred value, a quadratic it cannot draw
+ * over the raw features: docs/results.md measures what it buys. A
+ * squared feature lies next to its raw one, so a scorer reads each voxel
+ * once for both.
  *
  * A joint or cube cell is looked up in the scene voxel that contains it
  * (the voxel's DT, OC and averaged normal); points outside the grid use the
@@ -50,7 +60,8 @@
 extern "C" {
 #endif
 
-#define AFM_FEATURE_LAYOUT_VERSION 1
+/* Version 1 was version 2 without squares; models of version 1 still load. */
+#define AFM_FEATURE_LAYOUT_VERSION 2
 
 /* The shape of the feature vector. Stored with every model, so that a model
  * is never applied to features of another layout. */
@@ -59,18 +70,27 @@ typedef struct {
     int n_joints;         /* J: AFM_JOINT_COUNT */
     int cube_cells;       /* C: cells per side of the normal cube. Default 10; range [1, 32]. */
     float cube_cell_size; /* s: edge of a cube cell, metres. Default 0.10; range [0.01, 1]. */
-    int n_features;       /* 2J + 3C³ (3030 by default); filled by afm_feature_layout_default/_init */
+    int squares;          /* 1: each distance and normal component is followed by its square; default 0 */
+    /* Derived, filled by afm_feature_layout_default/_init/_set_squares: */
+    int n_features;       /* 2J + 3C³ (3030 by default), or 3J + 6C³ with squares (6045) */
     int offset_distance;  /* 0 */
     int offset_collision; /* J */
-    int offset_normals;   /* 2J */
+    int offset_distance_squared; /* 2J with squares, −1 without */
+    int offset_normals;   /* 2J, or 3J with squares */
+    int cell_features;    /* features per cube cell: 3, or 6 with squares */
 } afm_feature_layout_t;
 
 /* Fills l with the default layout (C = 10, s = 0.10 m). */
 AFM_API void afm_feature_layout_default(afm_feature_layout_t *l);
 
-/* Fills l for a cube of cube_cells³ cells of edge cube_cell_size metres.
- * Returns 0 or AFM_EINVAL (outside the documented ranges). */
+/* Fills l for a cube of cube_cells³ cells of edge cube_cell_size metres,
+ * without squares. Returns 0 or AFM_EINVAL (outside the documented ranges). */
 AFM_API int afm_feature_layout_init(afm_feature_layout_t *l, int cube_cells, float cube_cell_size);
+
+/* Turns l's squares on (1) or off (0) and recomputes its derived fields.
+ * Returns 0, or AFM_EINVAL (NULL, squares not 0 or 1) or AFM_EMISMATCH (l
+ * was not a valid layout). */
+AFM_API int afm_feature_layout_set_squares(afm_feature_layout_t *l, int squares);
 
 /* Returns 0 if l is a layout this library computes (right version, derived
  * fields consistent), AFM_EMISMATCH otherwise (afm_error_detail() says why). */

@@ -77,6 +77,9 @@ typedef struct {
     const double *c;          /* the C values to try, n_c of them; NULL: ssvm 1, the
                                * others the thesis's 2^-5, 2^-3 .. 2^15 */
     size_t n_c;
+    int squares;              /* the features (afm/features.h): 0 (default) raw, 1 with
+                               * their squares, -1 both, keeping the map with the
+                               * better validation F1 */
     int iterations;           /* ssvm: cutting-plane iterations; default 40 */
     const char *ssvm_init;    /* ssvm: warm start, regularised towards the model of
                                * this linear learner trained on the same sets

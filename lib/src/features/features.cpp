@@ -28,6 +28,28 @@ inline size_t clamped_index(const afm_scene &s, const int t[3], const std::array
 
 } // namespace
 
+namespace {
+
+// The derived fields of a layout with the given inputs.
+afm_feature_layout_t derived(int cube_cells, float cube_cell_size, int squares) {
+    afm_feature_layout_t l{};
+    const int j = AFM_JOINT_COUNT, c3 = cube_cells * cube_cells * cube_cells;
+    l.version = AFM_FEATURE_LAYOUT_VERSION;
+    l.n_joints = j;
+    l.cube_cells = cube_cells;
+    l.cube_cell_size = cube_cell_size;
+    l.squares = squares;
+    l.offset_distance = 0;
+    l.offset_collision = j;
+    l.offset_distance_squared = squares ? 2 * j : -1;
+    l.offset_normals = squares ? 3 * j : 2 * j;
+    l.cell_features = squares ? 6 : 3;
+    l.n_features = l.offset_normals + l.cell_features * c3;
+    return l;
+}
+
+} // namespace
+
 void check_layout(const afm_feature_layout_t &l) {
     if (l.version != AFM_FEATURE_LAYOUT_VERSION)
         fail(AFM_EMISMATCH, "feature layout version %d, this library computes version %d", l.version,
@@ -37,9 +59,12 @@ void check_layout(const afm_feature_layout_t &l) {
     if (l.cube_cells < 1 || l.cube_cells > 32 || !(l.cube_cell_size >= 0.01f && l.cube_cell_size <= 1.0f))
         fail(AFM_EMISMATCH, "feature layout cube %d cells of %g m is outside the supported range", l.cube_cells,
              static_cast<double>(l.cube_cell_size));
-    const int c3 = l.cube_cells * l.cube_cells * l.cube_cells;
-    if (l.offset_distance != 0 || l.offset_collision != l.n_joints || l.offset_normals != 2 * l.n_joints ||
-        l.n_features != 2 * l.n_joints + 3 * c3)
+    if (l.squares != 0 && l.squares != 1)
+        fail(AFM_EMISMATCH, "feature layout squares is %d, not 0 or 1", l.squares);
+    const afm_feature_layout_t d = derived(l.cube_cells, l.cube_cell_size, l.squares);
+    if (l.offset_distance != d.offset_distance || l.offset_collision != d.offset_collision ||
+        l.offset_distance_squared != d.offset_distance_squared || l.offset_normals != d.offset_normals ||
+        l.cell_features != d.cell_features || l.n_features != d.n_features)
         fail(AFM_EMISMATCH, "feature layout offsets or size are inconsistent (n_features %d)", l.n_features);
 }
 
@@ -94,19 +119,27 @@ inline void gather_with(const afm_scene &s, const PoseKernel &k, const afm_featu
     const int nj = l.n_joints;
     for (int j = 0; j < nj; ++j) {
         size_t v = joint(j);
-        out[l.offset_distance + j] = s.distance[v];
+        const float d = s.distance[v];
+        out[l.offset_distance + j] = d;
         out[l.offset_collision + j] = s.occupancy[v] ? 1.0f : 0.0f;
+        if (l.squares)
+            out[l.offset_distance_squared + j] = d * d;
     }
     // Normals into the skeleton frame: n_s = R_z(−θ)·n_w.
     const float c = k.cos_t, sn = k.sin_t;
     const float *normals = s.normals.data();
     float *o = out + l.offset_normals;
-    const size_t nc = k.cells.size();
-    for (size_t i = 0; i < nc; ++i) {
+    const size_t nc = k.cells.size(), stride = static_cast<size_t>(l.cell_features);
+    for (size_t i = 0; i < nc; ++i, o += stride) {
         const float *n = normals + 3 * cell(i);
-        o[3 * i + 0] = c * n[0] + sn * n[1];
-        o[3 * i + 1] = -sn * n[0] + c * n[1];
-        o[3 * i + 2] = n[2];
+        o[0] = c * n[0] + sn * n[1];
+        o[1] = -sn * n[0] + c * n[1];
+        o[2] = n[2];
+        if (l.squares) {
+            o[3] = o[0] * o[0];
+            o[4] = o[1] * o[1];
+            o[5] = o[2] * o[2];
+        }
     }
 }
 
@@ -148,14 +181,18 @@ int afm_feature_layout_init(afm_feature_layout_t *l, int cube_cells, float cube_
         if (!(cube_cell_size >= 0.01f && cube_cell_size <= 1.0f))
             fail(AFM_EINVAL, "feature layout: cube_cell_size %g m is outside [0.01, 1]",
                  static_cast<double>(cube_cell_size));
-        l->version = AFM_FEATURE_LAYOUT_VERSION;
-        l->n_joints = AFM_JOINT_COUNT;
-        l->cube_cells = cube_cells;
-        l->cube_cell_size = cube_cell_size;
-        l->offset_distance = 0;
-        l->offset_collision = AFM_JOINT_COUNT;
-        l->offset_normals = 2 * AFM_JOINT_COUNT;
-        l->n_features = 2 * AFM_JOINT_COUNT + 3 * cube_cells * cube_cells * cube_cells;
+        *l = afm::features::derived(cube_cells, cube_cell_size, 0);
+    });
+}
+
+int afm_feature_layout_set_squares(afm_feature_layout_t *l, int squares) {
+    return afm::guard([&] {
+        if (!l)
+            fail(AFM_EINVAL, "afm_feature_layout_set_squares: layout is NULL");
+        if (squares != 0 && squares != 1)
+            fail(AFM_EINVAL, "afm_feature_layout_set_squares: squares is %d, not 0 or 1", squares);
+        afm::features::check_layout(*l);
+        *l = afm::features::derived(l->cube_cells, l->cube_cell_size, squares);
     });
 }
 

@@ -19,30 +19,28 @@ Dataset::Dataset(const afm_skeleton_t &sk, const afm_pose_grid_t *g, const afm_f
 }
 
 void Dataset::add(const afm_scene_t *scene, const afm_labels_t *labels, const std::string &name) {
-    auto d = std::make_shared<SceneData>();
-    d->name = name;
-    d->scene = scene;
-    d->it.reset(afm_pose_iter_create(scene, &sk_, &layout_, &grid_));
-    if (!d->it)
+    std::unique_ptr<afm_pose_iter_t, IterDeleter> it(afm_pose_iter_create(scene, &sk_, &layout_, &grid_));
+    if (!it)
         fail(AFM_EINVAL, "%s: %s", name.c_str(), afm_error_detail());
-    d->positive.assign(afm_pose_iter_count(d->it.get()), 0);
+    auto l = std::make_shared<Positives>();
+    l->positive.assign(afm_pose_iter_count(it.get()), 0);
     const afm_pose_t *p = nullptr;
     size_t n = 0;
     if (labels)
         afm_labels_poses(labels, sk_.name, &p, &n);
     for (size_t i = 0; i < n; ++i) {
         uint64_t idx;
-        if (afm_pose_iter_index_of(d->it.get(), &p[i], &idx) != AFM_OK)
+        if (afm_pose_iter_index_of(it.get(), &p[i], &idx) != AFM_OK)
             fail(AFM_EMISMATCH,
                  "%s: labelled pose (%.3f, %.3f, %.3f, %.4f) of %s is not on this pose grid (labels expanded "
                  "with another resolution, heading count or floor?)",
                  name.c_str(), p[i].x, p[i].y, p[i].z, p[i].theta, sk_.name);
-        d->positive[idx] = 1;
+        l->positive[idx] = 1;
     }
-    for (uint64_t i = 0; i < d->positive.size(); ++i)
-        if (d->positive[i])
-            d->positives.push_back(static_cast<uint32_t>(i));
-    scenes_.push_back(std::move(d));
+    for (uint64_t i = 0; i < l->positive.size(); ++i)
+        if (l->positive[i])
+            l->positives.push_back(static_cast<uint32_t>(i));
+    scenes_.push_back(std::make_shared<SceneData>(name, scene, it.release(), std::move(l)));
 }
 
 uint64_t Dataset::poses() const {
@@ -73,6 +71,17 @@ Dataset Dataset::subset(const std::vector<size_t> &which) const {
     Dataset d(sk_, &grid_, &layout_);
     for (size_t i : which)
         d.scenes_.push_back(scenes_.at(i));
+    return d;
+}
+
+Dataset Dataset::with_layout(const afm_feature_layout_t &l) const {
+    Dataset d(sk_, &grid_, &l);
+    for (const auto &sd : scenes_) {
+        afm_pose_iter_t *it = afm_pose_iter_create(sd->scene, &sk_, &l, &grid_);
+        if (!it)
+            fail(AFM_EMISMATCH, "%s: %s", sd->name.c_str(), afm_error_detail());
+        d.scenes_.push_back(std::make_shared<SceneData>(sd->name, sd->scene, it, sd->labels));
+    }
     return d;
 }
 

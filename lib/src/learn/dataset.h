@@ -22,12 +22,22 @@ struct IterDeleter {
     void operator()(afm_pose_iter_t *it) const { afm_pose_iter_destroy(it); }
 };
 
+// Which poses of a scene are positive; the pose grid's indices.
+struct Positives {
+    std::vector<uint8_t> positive;   // per pose index: 1 = positive
+    std::vector<uint32_t> positives; // their indices, ascending
+};
+
 struct SceneData {
+    SceneData(std::string n, const afm_scene_t *s, afm_pose_iter_t *i, std::shared_ptr<const Positives> l)
+        : name(std::move(n)), scene(s), it(i), labels(std::move(l)), positive(labels->positive),
+          positives(labels->positives) {}
     std::string name;
-    const afm_scene_t *scene = nullptr;                     // borrowed
-    std::unique_ptr<afm_pose_iter_t, IterDeleter> it;       // owned
-    std::vector<uint8_t> positive;                          // per pose index: 1 = positive
-    std::vector<uint32_t> positives;                        // their indices, ascending
+    const afm_scene_t *scene;                         // borrowed
+    std::unique_ptr<afm_pose_iter_t, IterDeleter> it; // owned
+    std::shared_ptr<const Positives> labels;          // shared by every layout's copy
+    const std::vector<uint8_t> &positive;             // = labels->positive
+    const std::vector<uint32_t> &positives;           // = labels->positives
     uint64_t count() const { return positive.size(); }
 };
 
@@ -58,6 +68,10 @@ class Dataset {
     // The scenes with the given indices, sharing their data (for folds and
     // validation splits).
     Dataset subset(const std::vector<size_t> &which) const;
+
+    // The same scenes and positives with features of layout l (new
+    // iterators; the labels are shared).
+    Dataset with_layout(const afm_feature_layout_t &l) const;
 
   private:
     afm_skeleton_t sk_{};

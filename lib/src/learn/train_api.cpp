@@ -51,6 +51,8 @@ void check_params(const afm_train_params_t &p) {
     for (size_t i = 0; i < p.n_c; ++i)
         if (!(p.c[i] > 0) || !std::isfinite(p.c[i]))
             fail(AFM_EINVAL, "afm_train: C must be positive and finite, got %g", p.c[i]);
+    if (p.squares < -1 || p.squares > 1)
+        fail(AFM_EINVAL, "afm_train: squares is -1 (choose), 0 or 1, got %d", p.squares);
     if (p.iterations < 1)
         fail(AFM_EINVAL, "afm_train: iterations must be at least 1, got %d", p.iterations);
     if (!(p.ssvm_epsilon >= 0))
@@ -143,6 +145,46 @@ Trained train_ssvm_c(const Dataset &train, const Dataset &valid, std::vector<dou
     return best;
 }
 
+// One learner trained on one feature map, with its counts at its threshold
+// and its calibration on the validation rooms (the training rooms without).
+struct Fit {
+    std::unique_ptr<Classifier> classifier;
+    double c = 0;
+    LinearModel lm;
+    Counts counts;
+    PlattModel platt;
+    afm_feature_layout_t layout{};
+};
+
+Fit fit_layout(const Dataset &train, const Dataset &valid, const afm_train_params_t &p) {
+    const std::string learner = p.learner;
+    const std::vector<double> cs(p.c, p.c + p.n_c);
+    Trained t;
+    if (learner == "ssvm") {
+        t = train_ssvm_c(train, valid, cs.empty() ? std::vector<double>{1.0} : cs, p);
+    } else {
+        LinearLearnerParams lp;
+        if (!cs.empty())
+            lp.c_grid = cs;
+        lp.nthreads = p.nthreads;
+        if (p.progress)
+            lp.progress = [&](const std::string &s) { say(p, s); };
+        LinearLearnerReport rep;
+        t.classifier = train_linear_learner(learner, train, valid, lp, &rep);
+        t.c = rep.c;
+    }
+    Fit f;
+    if (!t.classifier || !t.classifier->linear(&f.lm))
+        fail(AFM_EINVAL, "afm_train: %s: the learner gave no linear classifier", train.skeleton().name);
+    const Dataset &sel = valid.size() ? valid : train;
+    f.counts = evaluate_linear(sel, f.lm, t.classifier->threshold, kTolerance, p.nthreads);
+    f.platt = platt_fit_dataset(*t.classifier, sel, 0, p.nthreads);
+    f.classifier = std::move(t.classifier);
+    f.c = t.c;
+    f.layout = train.layout();
+    return f;
+}
+
 std::string now_utc() {
     char buf[32];
     std::time_t t = std::time(nullptr);
@@ -230,45 +272,36 @@ int afm_train(const afm_trainset_t *train_set, const afm_trainset_t *valid_set, 
                  name, train_set->grid.theta_steps, valid.skeleton().name, valid_set->grid.theta_steps);
         if (train.positives() == 0)
             fail(AFM_EINVAL, "afm_train: %s: the training rooms hold no positive pose", name);
-        const std::string learner = p.learner;
-        const std::vector<double> cs(p.c, p.c + p.n_c);
-        Trained t;
-        if (learner == "ssvm") {
-            t = train_ssvm_c(train, valid, cs.empty() ? std::vector<double>{1.0} : cs, p);
-        } else {
-            LinearLearnerParams lp;
-            if (!cs.empty())
-                lp.c_grid = cs;
-            lp.nthreads = p.nthreads;
-            if (p.progress)
-                lp.progress = [&](const std::string &s) { say(p, s); };
-            LinearLearnerReport rep;
-            t.classifier = train_linear_learner(learner, train, valid, lp, &rep);
-            t.c = rep.c;
+        // Each feature map asked for, trained on the same rooms; the one
+        // with the better validation F1 is kept (the first on a tie).
+        std::vector<int> maps = p.squares < 0 ? std::vector<int>{0, 1} : std::vector<int>{p.squares};
+        Fit fit;
+        for (int sq : maps) {
+            afm_feature_layout_t l = train.layout();
+            afm_feature_layout_set_squares(&l, sq);
+            if (maps.size() > 1)
+                say(p, format("features: %s", sq ? "with squares" : "raw"));
+            Fit f = fit_layout(train.with_layout(l), valid.with_layout(l), p);
+            if (maps.size() > 1)
+                say(p, format("features %s: validation F1 %.3f", sq ? "with squares" : "raw", f.counts.f1()));
+            if (!fit.classifier || f.counts.f1() > fit.counts.f1())
+                fit = std::move(f);
         }
-        LinearModel lm;
-        if (!t.classifier || !t.classifier->linear(&lm))
-            fail(AFM_EINVAL, "afm_train: %s: the learner gave no linear classifier", name);
-        // The decision threshold's counts and the calibration, on the
-        // validation rooms.
-        const Dataset &sel = valid.size() ? valid : train;
-        const Counts counts = evaluate_linear(sel, lm, t.classifier->threshold, kTolerance, p.nthreads);
-        const PlattModel platt = platt_fit_dataset(*t.classifier, sel, 0, p.nthreads);
-
+        const std::string learner = p.learner;
         afm_model_affordance_t a;
         std::memset(&a, 0, sizeof a);
         a.skeleton = train.skeleton();
-        a.layout = train.layout();
+        a.layout = fit.layout;
         a.theta_steps = train_set->grid.theta_steps;
         a.z_levels = train_set->grid.z_levels;
-        a.weights = lm.w.data();
-        a.bias = lm.b;
-        a.threshold = t.classifier->threshold;
-        a.platt_a = platt.a;
-        a.platt_b = platt.b;
+        a.weights = fit.lm.w.data();
+        a.bias = fit.lm.b;
+        a.threshold = fit.classifier->threshold;
+        a.platt_a = fit.platt.a;
+        a.platt_b = fit.platt.b;
         std::snprintf(a.learner, sizeof a.learner, "%s", learner.c_str());
-        a.c = t.c;
-        a.valid_f1 = valid.size() ? counts.f1() : NAN;
+        a.c = fit.c;
+        a.valid_f1 = valid.size() ? fit.counts.f1() : NAN;
         if (p.trained_on)
             std::snprintf(a.trained_on, sizeof a.trained_on, "%s", p.trained_on);
         else
@@ -277,7 +310,7 @@ int afm_train(const afm_trainset_t *train_set, const afm_trainset_t *valid_set, 
         std::snprintf(a.trained_at, sizeof a.trained_at, "%s", now_utc().c_str());
         if (afm_model_add(model, &a) != AFM_OK)
             fail(AFM_EINVAL, "afm_train: %s", afm_error_detail());
-        fill_eval(counts, on_valid);
+        fill_eval(fit.counts, on_valid);
     });
 }
 
@@ -292,17 +325,14 @@ int afm_evaluate(const afm_model_t *model, const afm_trainset_t *set, int nthrea
         afm_model_affordance_t a;
         afm_model_get(model, static_cast<size_t>(i), &a);
         const afm_pose_grid_t &g = set->grid;
-        const afm_feature_layout_t &l = d.layout();
-        if (a.layout.n_features != l.n_features || a.layout.cube_cells != l.cube_cells ||
-            a.layout.cube_cell_size != l.cube_cell_size || a.theta_steps != g.theta_steps || a.z_levels != g.z_levels)
-            fail(AFM_EMISMATCH, "afm_evaluate: %s: the model's features or pose grid (%d features, %d headings, %d "
-                                "levels) are not the set's (%d, %d, %d)",
-                 d.skeleton().name, a.layout.n_features, a.theta_steps, a.z_levels, l.n_features, g.theta_steps,
-                 g.z_levels);
+        if (a.theta_steps != g.theta_steps || a.z_levels != g.z_levels)
+            fail(AFM_EMISMATCH, "afm_evaluate: %s: the model's pose grid (%d headings, %d levels) is not the set's "
+                                "(%d, %d)",
+                 d.skeleton().name, a.theta_steps, a.z_levels, g.theta_steps, g.z_levels);
         LinearModel lm;
         lm.w.assign(a.weights, a.weights + a.layout.n_features);
         lm.b = a.bias;
-        fill_eval(evaluate_linear(d, lm, a.threshold, kTolerance, nthreads), out);
+        fill_eval(evaluate_linear(d.with_layout(a.layout), lm, a.threshold, kTolerance, nthreads), out);
     });
 }
 

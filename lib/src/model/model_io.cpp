@@ -51,6 +51,7 @@ std::string body_of(const afm_model &m) {
         s += "  \"layout\": {\"version\": " + std::to_string(a.layout.version) +
              ", \"cube_cells\": " + std::to_string(a.layout.cube_cells) +
              ", \"cube_cell_size\": " + num(a.layout.cube_cell_size) +
+             ", \"squares\": " + std::to_string(a.layout.squares) +
              ", \"n_features\": " + std::to_string(a.layout.n_features) + "},\n";
         s += "  \"grid\": {\"theta_steps\": " + std::to_string(a.theta_steps) +
              ", \"z_levels\": " + std::to_string(a.z_levels) + "},\n";
@@ -151,11 +152,14 @@ afm_model_t *parse(const char *bytes, size_t len, const std::string &file) {
         const int cells = rd.integer(rd.at(lay, "cube_cells", p + ".layout"), p + ".layout.cube_cells");
         const float cs = static_cast<float>(rd.number(rd.at(lay, "cube_cell_size", p + ".layout"), p));
         const int nf = rd.integer(rd.at(lay, "n_features", p + ".layout"), p + ".layout.n_features");
-        if (lv != AFM_FEATURE_LAYOUT_VERSION || afm_feature_layout_init(&a.layout, cells, cs) != AFM_OK ||
-            a.layout.n_features != nf)
-            fail(AFM_EMISMATCH, "%s: %s: feature layout (version %d, %d cells of %g m, %d features) is not one this "
-                                "afm computes (version %d)",
-                 file.c_str(), p.c_str(), lv, cells, static_cast<double>(cs), nf, AFM_FEATURE_LAYOUT_VERSION);
+        // Version 1 is version 2 without squares (features.h).
+        const int sq = lv == 1 ? 0 : rd.integer(rd.at(lay, "squares", p + ".layout"), p + ".layout.squares");
+        if ((lv != 1 && lv != AFM_FEATURE_LAYOUT_VERSION) || afm_feature_layout_init(&a.layout, cells, cs) != AFM_OK ||
+            afm_feature_layout_set_squares(&a.layout, sq) != AFM_OK || a.layout.n_features != nf)
+            fail(AFM_EMISMATCH,
+                 "%s: %s: feature layout (version %d, %d cells of %g m, squares %d, %d features) is not one this "
+                 "afm computes (version %d)",
+                 file.c_str(), p.c_str(), lv, cells, static_cast<double>(cs), sq, nf, AFM_FEATURE_LAYOUT_VERSION);
         const json &grid = rd.at(e, "grid", p);
         a.theta_steps = rd.integer(rd.at(grid, "theta_steps", p + ".grid"), p + ".grid.theta_steps");
         a.z_levels = rd.integer(rd.at(grid, "z_levels", p + ".grid"), p + ".grid.z_levels");

@@ -142,7 +142,7 @@ bool marked_span(const Job &j, int t, int iy, int rows, int *x0, int *x1) {
 
 } // namespace
 
-Channels channels_of(const afm_scene &s, const Box &box) {
+Channels channels_of(const afm_scene &s, const Box &box, bool squares) {
     const size_t n = s.occupancy.size();
     Channels c;
     c.box = box;
@@ -159,16 +159,32 @@ Channels channels_of(const afm_scene &s, const Box &box) {
             c.nz[v] = s.normals[3 * v + 2];
         }
     });
+    if (squares) {
+        c.d2.reset(new float[n]);
+        c.nz2.reset(new float[n]);
+        for_each_run(s, box, [&](size_t first, size_t count) {
+            for (size_t v = first; v < first + count; ++v) {
+                c.d2[v] = c.dt[v] * c.dt[v];
+                c.nz2[v] = c.nz[v] * c.nz[v];
+            }
+        });
+    }
     c.live = live_patches(s, box, c);
     return c;
 }
 
-void rotate_normals(const afm_scene &sc, const Channels &ch, const Box &box, float c, float s, float *rx, float *ry) {
+void rotate_normals(const afm_scene &sc, const Channels &ch, const Box &box, float c, float s, float *rx, float *ry,
+                    float *rx2, float *ry2) {
     for_each_run(sc, box, [&](size_t first, size_t count) {
         for (size_t v = first; v < first + count; ++v) {
             rx[v] = c * ch.nx[v] + s * ch.ny[v];
             ry[v] = -s * ch.nx[v] + c * ch.ny[v];
         }
+        if (rx2)
+            for (size_t v = first; v < first + count; ++v) {
+                rx2[v] = rx[v] * rx[v];
+                ry2[v] = ry[v] * ry[v];
+            }
     });
 }
 
@@ -219,7 +235,13 @@ void score_jobs(const afm_scene &scene, const std::vector<Job> &jobs, int nthrea
     }
     if (items.empty())
         return;
-    const Channels ch = channels_of(scene, box);
+    // Squared channels are filled for the groups whose jobs need them.
+    std::vector<char> group_squares(groups.size(), 0);
+    for (size_t g = 0; g < groups.size(); ++g)
+        for (const Job *j : groups[g])
+            group_squares[g] = group_squares[g] || j->it->layout.squares;
+    const bool any_squares = std::find(group_squares.begin(), group_squares.end(), 1) != group_squares.end();
+    const Channels ch = channels_of(scene, box, any_squares);
     const Engine eng = engine();
     const bool simd = eng != Engine::portable;
     const size_t nvox = scene.occupancy.size();
@@ -229,17 +251,23 @@ void score_jobs(const afm_scene &scene, const std::vector<Job> &jobs, int nthrea
     auto worker = [&] {
         uint64_t my_macs = 0;
         try {
-            std::unique_ptr<float[]> rx, ry;
+            std::unique_ptr<float[]> rx, ry, rx2, ry2;
             if (simd) {
                 rx.reset(new float[nvox]);
                 ry.reset(new float[nvox]);
+                if (any_squares) {
+                    rx2.reset(new float[nvox]);
+                    ry2.reset(new float[nvox]);
+                }
             }
             for (size_t i; !failed && (i = next.fetch_add(1)) < items.size();) {
                 const auto &group = groups[items[i].first];
                 const int t = items[i].second;
                 const features::PoseKernel &k = group.front()->it->kernels[t];
+                const bool sq = group_squares[items[i].first];
                 if (simd)
-                    rotate_normals(scene, ch, item_box[i], k.cos_t, k.sin_t, rx.get(), ry.get());
+                    rotate_normals(scene, ch, item_box[i], k.cos_t, k.sin_t, rx.get(), ry.get(),
+                                   sq ? rx2.get() : nullptr, sq ? ry2.get() : nullptr);
                 for (const Job *j : group) {
                     const RowSpan &span = spans[static_cast<size_t>(j - jobs.data())][static_cast<size_t>(t)];
                     for (int iy = span.y0, done; iy <= span.y1; iy += done) {
@@ -250,7 +278,8 @@ void score_jobs(const afm_scene &scene, const std::vector<Job> &jobs, int nthrea
                             continue;
                         }
                         uint64_t *count = macs ? &my_macs : nullptr;
-                        const Row r{j->it, &ch, rx.get(), ry.get(), j->w, j->b, t, iy, j->out, x0, x1, count};
+                        const Row r{j->it, &ch, rx.get(), ry.get(), rx2.get(), ry2.get(), j->w, j->b, t, iy,
+                                    j->out, x0, x1, count};
                         if (eng == Engine::avx512)
                             done = score_rows_avx512(r, left);
                         else if (eng == Engine::avx2)

@@ -33,9 +33,12 @@ constexpr size_t kMaxCells = 32 * 32 * 32;
 // when some voxel of that patch starting at v has a nonzero normal: where it
 // is clear, every normal-cube feature the patch's poses read is zero, and
 // the engines skip those multiply-adds (most of the cube is free air).
+// d2 and nz2, the squares of dt and nz, are filled only for layouts with
+// squares (else NULL).
 struct Channels {
     const float *dt = nullptr;
     std::unique_ptr<float[]> oc, nx, ny, nz;
+    std::unique_ptr<float[]> d2, nz2;
     std::unique_ptr<uint8_t[]> live;
     Box box{};
 };
@@ -44,7 +47,7 @@ struct Channels {
 // kernels stay on the grid, clamped to it.
 Box box_of(const afm_pose_iter &it, int iy0, int iy1);
 Box box_union(const Box &a, const Box &b);
-Channels channels_of(const afm_scene &s, const Box &box);
+Channels channels_of(const afm_scene &s, const Box &box, bool squares);
 
 // A row of poses: every ix and iz of heading t and row iy of the iterator
 // (the first of several rows for engines that score rows together).
@@ -52,11 +55,13 @@ Channels channels_of(const afm_scene &s, const Box &box);
 // voxel, computed with exactly the roundings of features.cpp: rx = c·nx +
 // s·ny, ry = (−s)·nx + c·ny. Rotating every voxel once per heading instead of
 // every cube cell once per pose takes two thirds of the arithmetic out of the
-// inner loop without changing a bit.
+// inner loop without changing a bit. rx2, ry2 are their float squares,
+// for layouts with squares (NULL otherwise).
 struct Row {
     const afm_pose_iter *it;
     const Channels *ch;
     const float *rx, *ry;
+    const float *rx2, *ry2;
     const float *w;
     float b;
     int t, iy;
@@ -66,8 +71,9 @@ struct Row {
 };
 
 // Fills rx, ry (full-grid sized) inside box (within ch.box) for a heading
-// with cos c, sin s.
-void rotate_normals(const afm_scene &sc, const Channels &ch, const Box &box, float c, float s, float *rx, float *ry);
+// with cos c, sin s, and their squares rx2, ry2 unless those are NULL.
+void rotate_normals(const afm_scene &sc, const Channels &ch, const Box &box, float c, float s, float *rx, float *ry,
+                    float *rx2, float *ry2);
 
 // One iterator's poses to score into out (afm_score_poses's arguments).
 // With a mask (NT·NY·NX bytes, index (t·NY + iy)·NX + ix), only the (ix,

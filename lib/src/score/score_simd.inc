@@ -31,25 +31,31 @@ __attribute__((always_inline)) inline void add(Acc<R, V> &acc, float w, const fl
             acc.a[y][v][K] = vfma(wv, vload(x + y * row + v * kVec), acc.a[y][v][K]);
 }
 
-// One cube cell: its rotated normal (rx, ry, nz) into accumulators K0, K1,
-// K2 with weights w[0..2].
-template <int R, int V, int K0, int K1, int K2>
-__attribute__((always_inline)) inline void add_cell(Acc<R, V> &acc, const float *w, const float *rx, const float *ry,
-                                                    const float *nz, long row) {
-    add<R, V, K0>(acc, w[0], rx, row);
-    add<R, V, K1>(acc, w[1], ry, row);
-    add<R, V, K2>(acc, w[2], nz, row);
+// Features I .. 4F − 1 of a group of four cube cells of F features each
+// (3, or 6 with squares): feature I of the group is component I mod F of
+// cell I / F, read from channel ch[I mod F] at that cell's step, into
+// accumulator (O + I) mod 4. Every group starts on accumulator O, since
+// 4F features are a multiple of four.
+template <int R, int V, int O, int F, int I>
+__attribute__((always_inline)) inline void add_group(Acc<R, V> &acc, const float *w, const float *const *ch,
+                                                     const long *cs, long row) {
+    if constexpr (I < 4 * F) {
+        add<R, V, (O + I) % 4>(acc, w[I], ch[I % F] + cs[I / F], row);
+        add_group<R, V, O, F, I + 1>(acc, w, ch, cs, row);
+    }
 }
 
 // Scores the block whose first pose's torso is at voxel index base, pose
-// (ix, iy) of the iterator. Requires the layout's 2·15 joint features and a
-// cube whose cell count is a multiple of four (score_rows checks): then
-// feature 30 + 3c + k goes to accumulator (2 + 3c + k) mod 4, a pattern that
-// repeats every four cells. Lanes [lane0, lane1) of each row are stored, as
-// poses ix + lane.
-template <int R, int V>
+// (ix, iy) of the iterator. Requires the layout's joint features (2·15, or
+// 3·15 with squares) and a cube whose cell count is a multiple of four
+// (score_rows checks): then the cube's features fall on the accumulators
+// in a pattern that repeats every four cells. Lanes [lane0, lane1) of each
+// row are stored, as poses ix + lane.
+template <int R, int V, bool SQ>
 void score_block(const Row &r, long base, int ix, int iz, int lane0, int lane1) {
     static_assert(V * kVec == 16 || (V * kVec == 32 && R == 1), "a block without a bit in Channels::live");
+    constexpr int NJ = (SQ ? 3 : 2) * AFM_JOINT_COUNT; // joint features: d, c (and d²)
+    constexpr int F = SQ ? 6 : 3;                      // features per cube cell
     const afm_pose_iter &it = *r.it;
     const features::PoseKernel &k = it.kernels[r.t];
     const Channels &ch = *r.ch;
@@ -61,29 +67,40 @@ void score_block(const Row &r, long base, int ix, int iz, int lane0, int lane1) 
         for (int v = 0; v < V; ++v)
             for (int a = 0; a < 4; ++a)
                 acc.a[y][v][a] = vzero();
-    // Features 0..29: d_j then c_j; feature i goes to accumulator i mod 4.
-    const float *dt = ch.dt + base, *oc = ch.oc.get() + base;
-    const float *src[32];
+    // The joint features in layout order; feature i goes to accumulator i mod 4.
+    const float *src[NJ];
     for (int j = 0; j < AFM_JOINT_COUNT; ++j) {
-        src[j] = dt + js[j];
-        src[AFM_JOINT_COUNT + j] = oc + js[j];
+        src[j] = ch.dt + base + js[j];
+        src[AFM_JOINT_COUNT + j] = ch.oc.get() + base + js[j];
+        if constexpr (SQ)
+            src[2 * AFM_JOINT_COUNT + j] = ch.d2.get() + base + js[j];
     }
-    for (int i = 0; i < 28; i += 4) {
+    int i = 0;
+    for (; i + 4 <= NJ; i += 4) {
         add<R, V, 0>(acc, w[i], src[i], row);
         add<R, V, 1>(acc, w[i + 1], src[i + 1], row);
         add<R, V, 2>(acc, w[i + 2], src[i + 2], row);
         add<R, V, 3>(acc, w[i + 3], src[i + 3], row);
     }
-    add<R, V, 0>(acc, w[28], src[28], row);
-    add<R, V, 1>(acc, w[29], src[29], row);
+    if constexpr (NJ % 4 > 0)
+        add<R, V, 0>(acc, w[i], src[i], row);
+    if constexpr (NJ % 4 > 1)
+        add<R, V, 1>(acc, w[i + 1], src[i + 1], row);
+    if constexpr (NJ % 4 > 2)
+        add<R, V, 2>(acc, w[i + 2], src[i + 2], row);
 
-    // The cube, four cells at a time (twelve features: the accumulator
-    // pattern repeats). A group of four whose patches of voxels all have
-    // zero normals would add w · 0 to every accumulator, which changes no
-    // accumulator that is not itself zero, and none of them is -0 (they
-    // start at +0, and +0 + (±0) is +0) short of an underflow: it is
-    // skipped, in feature order, so every remaining chain is unchanged.
-    const float *rx = r.rx + base, *ry = r.ry + base, *nz = ch.nz.get() + base;
+    // The cube, four cells at a time. A group of four whose patches of
+    // voxels all have zero normals would add w · 0 to every accumulator
+    // (the squares of zero are zero too), which changes no accumulator that
+    // is not itself zero, and none of them is -0 (they start at +0, and
+    // +0 + (±0) is +0) short of an underflow: it is skipped, in feature
+    // order, so every remaining chain is unchanged.
+    const float *cube[6] = {r.rx + base, r.ry + base, ch.nz.get() + base, nullptr, nullptr, nullptr};
+    if constexpr (SQ) {
+        cube[3] = r.rx2 + base;
+        cube[4] = r.ry2 + base;
+        cube[5] = ch.nz2.get() + base;
+    }
     const uint8_t *live = ch.live.get() + base;
     constexpr uint8_t bit = static_cast<uint8_t>(1u << patch_bit(V * kVec, R));
     const long *cs = k.cell_steps.data();
@@ -95,14 +112,10 @@ void score_block(const Row &r, long base, int ix, int iz, int lane0, int lane1) 
         n_groups += ((live[cs[q]] | live[cs[q + 1]] | live[cs[q + 2]] | live[cs[q + 3]]) & bit) != 0;
     }
     if (r.macs)
-        *r.macs += static_cast<uint64_t>(2 * AFM_JOINT_COUNT + 12 * n_groups) * (R * V * kVec);
-    for (size_t i = 0; i < n_groups; ++i) {
-        const size_t q = 4 * static_cast<size_t>(groups[i]);
-        const float *wc = w + 2 * AFM_JOINT_COUNT + 3 * q;
-        add_cell<R, V, 2, 3, 0>(acc, wc, rx + cs[q], ry + cs[q], nz + cs[q], row);
-        add_cell<R, V, 1, 2, 3>(acc, wc + 3, rx + cs[q + 1], ry + cs[q + 1], nz + cs[q + 1], row);
-        add_cell<R, V, 0, 1, 2>(acc, wc + 6, rx + cs[q + 2], ry + cs[q + 2], nz + cs[q + 2], row);
-        add_cell<R, V, 3, 0, 1>(acc, wc + 9, rx + cs[q + 3], ry + cs[q + 3], nz + cs[q + 3], row);
+        *r.macs += static_cast<uint64_t>(NJ + 4 * F * n_groups) * (R * V * kVec);
+    for (size_t g = 0; g < n_groups; ++g) {
+        const size_t q = 4 * static_cast<size_t>(groups[g]);
+        add_group<R, V, NJ % 4, F, 0>(acc, w + NJ + F * q, cube, cs + q, row);
     }
 
     alignas(64) float lanes[V * kVec];
@@ -153,8 +166,12 @@ template <int R, int V> void score_rows(const Row &r) {
             const int tx = std::min(want, x_max);
             if (yz_inside && tx >= x_min && tx + kLanes > want) {
                 const int end = std::min(r.x1, tx - it.first[0] + kLanes);
-                score_block<R, V>(r, static_cast<long>(s.index(tx, ty, tz)), tx - it.first[0], iz,
-                                  ix - (tx - it.first[0]), end - (tx - it.first[0]));
+                const long base = static_cast<long>(s.index(tx, ty, tz));
+                const int lane0 = ix - (tx - it.first[0]), lane1 = end - (tx - it.first[0]);
+                if (it.layout.squares)
+                    score_block<R, V, true>(r, base, tx - it.first[0], iz, lane0, lane1);
+                else
+                    score_block<R, V, false>(r, base, tx - it.first[0], iz, lane0, lane1);
                 ix = end;
             } else {
                 each_row([&](const Row &one) { score_one(one, ix, iz, scratch); });
