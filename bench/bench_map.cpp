@@ -27,14 +27,18 @@ afm_bench::Room &room() {
 }
 
 // The three built-in skeletons with fixed pseudo-random weights; the
-// threshold passes few poses, as a trained model does.
-afm_model_t *model() {
-    static afm_model_t *m = [] {
+// threshold passes few poses, as a trained model does. With squares, over
+// the layout with squared features (afm/features.h).
+afm_model_t *model(int squares = 0) {
+    static afm_model_t *models[2] = {nullptr, nullptr};
+    afm_model_t *&m = models[squares];
+    if (!m) {
         afm_model_t *mm = afm_model_create();
         for (int k = 0; k < afm_skeleton_builtin_count(); ++k) {
             afm_model_affordance_t a{};
             afm_skeleton_builtin(k, &a.skeleton);
             afm_feature_layout_default(&a.layout);
+            afm_feature_layout_set_squares(&a.layout, squares);
             a.theta_steps = 63;
             a.z_levels = 1;
             std::vector<float> w(static_cast<size_t>(a.layout.n_features));
@@ -47,23 +51,23 @@ afm_model_t *model() {
             if (afm_model_add(mm, &a) != AFM_OK)
                 afm_bench::die("model: %s", afm_error_detail());
         }
-        return mm;
-    }();
+        m = mm;
+    }
     return m;
 }
 
 // The map's poses; *macs: the multiply-adds of the features' definition,
 // *executed: those the scorer does (it skips normal-cube cells in free
 // air), counted in one run of the map's own scoring.
-uint64_t poses_and_macs(uint64_t *macs, uint64_t *executed = nullptr) {
+uint64_t poses_and_macs(uint64_t *macs, uint64_t *executed = nullptr, int squares = 0) {
     uint64_t poses = 0;
     std::vector<afm_pose_iter_t *> its;
     std::vector<std::vector<float>> out;
     std::vector<afm::score::Job> jobs;
-    out.reserve(afm_model_count(model()));
-    for (size_t k = 0; k < afm_model_count(model()); ++k) {
+    out.reserve(afm_model_count(model(squares)));
+    for (size_t k = 0; k < afm_model_count(model(squares)); ++k) {
         afm_model_affordance_t a;
-        afm_model_get(model(), k, &a);
+        afm_model_get(model(squares), k, &a);
         afm_pose_grid_t g;
         afm_pose_grid_default(&g);
         afm_pose_iter_t *it = afm_pose_iter_create(room().scene, &a.skeleton, &a.layout, &g);
@@ -80,24 +84,24 @@ uint64_t poses_and_macs(uint64_t *macs, uint64_t *executed = nullptr) {
     return poses;
 }
 
-void infer_room(benchmark::State &state, int nthreads) {
+void infer_room(benchmark::State &state, int nthreads, int squares) {
     afm_map_params_t p;
     afm_map_params_default(&p);
     p.nthreads = nthreads;
     uint64_t macs = 0;
-    const uint64_t poses = poses_and_macs(&macs);
+    const uint64_t poses = poses_and_macs(&macs, nullptr, squares);
     for (auto _ : state) {
         afm_map_t *m = nullptr;
-        if (afm_map_infer(model(), room().scene, nullptr, nullptr, &p, &m) != AFM_OK)
+        if (afm_map_infer(model(squares), room().scene, nullptr, nullptr, &p, &m) != AFM_OK)
             afm_bench::die("infer: %s", afm_error_detail());
         afm_map_destroy(m);
     }
     afm_bench::rate(state, "poses/s", static_cast<double>(poses));
 }
 
-void dense_reference(benchmark::State &state) {
+void dense_reference(benchmark::State &state, int squares) {
     uint64_t macs = 0, executed = 0;
-    poses_and_macs(&macs, &executed);
+    poses_and_macs(&macs, &executed, squares);
     afm_bench::dense_fma_benchmark(state, executed);
     state.counters["share_done"] = static_cast<double>(executed) / static_cast<double>(macs);
 }
@@ -169,10 +173,10 @@ afm_bench::Room &room_with_table() {
 // map by afm_map_update_scene: only the poses that read a voxel whose
 // features changed are rescored (the `rescored` share of the map's
 // (x, y, θ)), found by comparing the scenes.
-void update_scene(benchmark::State &state) {
+void update_scene(benchmark::State &state, int squares) {
     afm_scene_t *scenes[2] = {room().scene, room_with_table().scene};
     afm_map_t *m = nullptr;
-    if (afm_map_infer(model(), scenes[0], nullptr, nullptr, nullptr, &m) != AFM_OK)
+    if (afm_map_infer(model(squares), scenes[0], nullptr, nullptr, nullptr, &m) != AFM_OK)
         afm_bench::die("infer: %s", afm_error_detail());
     size_t cells = 0;
     for (size_t a = 0; a < afm_map_count(m); ++a) {
@@ -195,18 +199,25 @@ void update_scene(benchmark::State &state) {
 }
 
 const bool registered = [] {
-    benchmark::RegisterBenchmark("map/afm_1thread/room10x10", infer_room, 1)
+    benchmark::RegisterBenchmark("map/afm_1thread/room10x10", infer_room, 1, 0)
         ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
-    benchmark::RegisterBenchmark("map/afm_allthreads/room10x10", infer_room, 0)
+    benchmark::RegisterBenchmark("map/afm_allthreads/room10x10", infer_room, 0, 0)
         ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
-    benchmark::RegisterBenchmark("map/dense_fma_reference/room10x10", dense_reference)
+    benchmark::RegisterBenchmark("map/dense_fma_reference/room10x10", dense_reference, 0)
         ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
     afm_bench::peer("map/afm_allthreads/room10x10", "map/dense_fma_reference/room10x10");
+    benchmark::RegisterBenchmark("map/afm_allthreads_squares/room10x10", infer_room, 0, 1)
+        ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+    benchmark::RegisterBenchmark("map/dense_fma_reference_squares/room10x10", dense_reference, 1)
+        ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
+    afm_bench::peer("map/afm_allthreads_squares/room10x10", "map/dense_fma_reference_squares/room10x10");
     benchmark::RegisterBenchmark("map_update/afm/square1m", update_square, false)
         ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
     benchmark::RegisterBenchmark("map_update/afm/square1m_with_reach", update_square, true)
         ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
-    benchmark::RegisterBenchmark("map_update/afm_scene/table1m", update_scene)
+    benchmark::RegisterBenchmark("map_update/afm_scene/table1m", update_scene, 0)
+        ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
+    benchmark::RegisterBenchmark("map_update/afm_scene_squares/table1m", update_scene, 1)
         ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
     benchmark::RegisterBenchmark("map_update/afm_columns/two_corners", update_two_corners, true)
         ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <memory>
 
 using afm::fail;
@@ -49,6 +50,72 @@ void features_at(const afm_pose_iter &it, uint64_t index, float *out) {
 
 } // namespace
 
+afm_pose_iter *afm::features::create_iter(const afm_scene_t *scene, const afm_skeleton_t *skeleton,
+                                          const afm_feature_layout_t *layout, const afm_pose_grid_t *grid,
+                                          const afm_pose_iter *reuse) {
+    if (!scene || !skeleton)
+        fail(AFM_EINVAL, "afm_pose_iter_create: scene or skeleton is NULL");
+    afm_pose_grid_t g;
+    afm_pose_grid_default(&g);
+    if (grid)
+        g = *grid;
+    if (g.theta_steps < 1 || g.theta_steps > 3600)
+        fail(AFM_EINVAL, "pose grid: theta_steps %d is outside [1, 3600]", g.theta_steps);
+    if (g.z_levels < 0 || g.z_levels > 50)
+        fail(AFM_EINVAL, "pose grid: z_levels %d is outside [0, 50]", g.z_levels);
+    if (!std::isfinite(skeleton->torso_height))
+        fail(AFM_EINVAL, "pose grid: skeleton '%.*s' has a non-finite torso height", AFM_SKELETON_NAME_MAX,
+             skeleton->name);
+    auto it = std::make_unique<afm_pose_iter>();
+    it->scene = scene;
+    it->skeleton = *skeleton;
+    afm_feature_layout_default(&it->layout);
+    if (layout)
+        it->layout = *layout;
+    afm::features::check_layout(it->layout);
+
+    const afm_scene_info_t &info = scene->info;
+    bool any_nan = false;
+    for (int a = 0; a < 2; ++a)
+        any_nan = any_nan || std::isnan(g.region_min[a]) || std::isnan(g.region_max[a]);
+    double lo[2], hi[2];
+    for (int a = 0; a < 2; ++a) {
+        lo[a] = any_nan ? info.bounds_min[a] : g.region_min[a];
+        hi[a] = any_nan ? info.bounds_max[a] : g.region_max[a];
+        if (!any_nan && (std::isinf(lo[a]) || std::isinf(hi[a])))
+            fail(AFM_EINVAL, "pose grid: region bounds must be finite or NaN");
+    }
+    columns(*scene, 0, lo[0], hi[0], it->first[0], it->dims[0]);
+    columns(*scene, 1, lo[1], hi[1], it->first[1], it->dims[1]);
+
+    // z: the voxel holding floor + torso height, ± z_levels, on the grid.
+    const double target = info.floor_z + skeleton->torso_height;
+    const int centre = scene->cell_of(target, 2);
+    const int zlo = std::max(centre - g.z_levels, 0), zhi = std::min(centre + g.z_levels, info.nz - 1);
+    it->first[2] = zlo;
+    it->dims[2] = zhi >= zlo ? zhi - zlo + 1 : 0;
+    it->dims[3] = g.theta_steps;
+
+    const double zero[3] = {0, 0, 0};
+    it->kernel_resolution = info.resolution;
+    it->kernel_nx = info.nx;
+    it->kernel_ny = info.ny;
+    const bool same_kernels = reuse && reuse->dims[3] == g.theta_steps &&
+                              reuse->kernel_resolution == info.resolution && reuse->kernel_nx == info.nx &&
+                              reuse->kernel_ny == info.ny &&
+                              std::memcmp(&reuse->skeleton, skeleton, sizeof *skeleton) == 0 &&
+                              std::memcmp(&reuse->layout, &it->layout, sizeof it->layout) == 0;
+    for (int k = 0; k < g.theta_steps; ++k)
+        it->theta.push_back(2.0 * M_PI * k / g.theta_steps);
+    if (same_kernels)
+        it->kernels = reuse->kernels;
+    else
+        for (int k = 0; k < g.theta_steps; ++k)
+            it->kernels.push_back(afm::features::make_kernel(it->skeleton, it->layout, it->theta[k], zero, *scene));
+    it->count = static_cast<uint64_t>(it->dims[0]) * it->dims[1] * it->dims[2] * it->dims[3];
+    return it.release();
+}
+
 extern "C" {
 
 void afm_pose_grid_default(afm_pose_grid_t *g) {
@@ -62,59 +129,8 @@ void afm_pose_grid_default(afm_pose_grid_t *g) {
 
 afm_pose_iter_t *afm_pose_iter_create(const afm_scene_t *scene, const afm_skeleton_t *skeleton,
                                       const afm_feature_layout_t *layout, const afm_pose_grid_t *grid) {
-    return afm::guard_ptr<afm_pose_iter_t>([&]() -> afm_pose_iter_t * {
-        if (!scene || !skeleton)
-            fail(AFM_EINVAL, "afm_pose_iter_create: scene or skeleton is NULL");
-        afm_pose_grid_t g;
-        afm_pose_grid_default(&g);
-        if (grid)
-            g = *grid;
-        if (g.theta_steps < 1 || g.theta_steps > 3600)
-            fail(AFM_EINVAL, "pose grid: theta_steps %d is outside [1, 3600]", g.theta_steps);
-        if (g.z_levels < 0 || g.z_levels > 50)
-            fail(AFM_EINVAL, "pose grid: z_levels %d is outside [0, 50]", g.z_levels);
-        if (!std::isfinite(skeleton->torso_height))
-            fail(AFM_EINVAL, "pose grid: skeleton '%.*s' has a non-finite torso height", AFM_SKELETON_NAME_MAX,
-                 skeleton->name);
-        auto it = std::make_unique<afm_pose_iter>();
-        it->scene = scene;
-        it->skeleton = *skeleton;
-        afm_feature_layout_default(&it->layout);
-        if (layout)
-            it->layout = *layout;
-        afm::features::check_layout(it->layout);
-
-        const afm_scene_info_t &info = scene->info;
-        bool any_nan = false;
-        for (int a = 0; a < 2; ++a)
-            any_nan = any_nan || std::isnan(g.region_min[a]) || std::isnan(g.region_max[a]);
-        double lo[2], hi[2];
-        for (int a = 0; a < 2; ++a) {
-            lo[a] = any_nan ? info.bounds_min[a] : g.region_min[a];
-            hi[a] = any_nan ? info.bounds_max[a] : g.region_max[a];
-            if (!any_nan && (std::isinf(lo[a]) || std::isinf(hi[a])))
-                fail(AFM_EINVAL, "pose grid: region bounds must be finite or NaN");
-        }
-        columns(*scene, 0, lo[0], hi[0], it->first[0], it->dims[0]);
-        columns(*scene, 1, lo[1], hi[1], it->first[1], it->dims[1]);
-
-        // z: the voxel holding floor + torso height, ± z_levels, on the grid.
-        const double target = info.floor_z + skeleton->torso_height;
-        const int centre = scene->cell_of(target, 2);
-        const int zlo = std::max(centre - g.z_levels, 0), zhi = std::min(centre + g.z_levels, info.nz - 1);
-        it->first[2] = zlo;
-        it->dims[2] = zhi >= zlo ? zhi - zlo + 1 : 0;
-        it->dims[3] = g.theta_steps;
-
-        const double zero[3] = {0, 0, 0};
-        for (int k = 0; k < g.theta_steps; ++k) {
-            it->theta.push_back(2.0 * M_PI * k / g.theta_steps);
-            it->kernels.push_back(
-                afm::features::make_kernel(it->skeleton, it->layout, it->theta.back(), zero, *scene));
-        }
-        it->count = static_cast<uint64_t>(it->dims[0]) * it->dims[1] * it->dims[2] * it->dims[3];
-        return it.release();
-    });
+    return afm::guard_ptr<afm_pose_iter_t>(
+        [&]() -> afm_pose_iter_t * { return afm::features::create_iter(scene, skeleton, layout, grid, nullptr); });
 }
 
 void afm_pose_iter_destroy(afm_pose_iter_t *it) { delete it; }

@@ -35,7 +35,10 @@ void check_region(const double *lo, const double *hi, const char *fn) {
             fail(AFM_EINVAL, "%s: bad region [%g, %g] x [%g, %g]", fn, lo[0], hi[0], lo[1], hi[1]);
 }
 
-afm::map::IterPtr make_iter(const Layer &L, const afm_scene_t *scene, const double *lo, const double *hi) {
+// The poses of layer L on scene, in the region lo, hi (NULL: the whole
+// scene); reuse (may be NULL): an iterator whose kernels to copy if they fit.
+afm::map::IterPtr make_iter(const Layer &L, const afm_scene_t *scene, const double *lo, const double *hi,
+                            const afm_pose_iter *reuse = nullptr) {
     afm_pose_grid_t g;
     afm_pose_grid_default(&g);
     g.theta_steps = L.model.theta_steps;
@@ -45,10 +48,11 @@ afm::map::IterPtr make_iter(const Layer &L, const afm_scene_t *scene, const doub
             g.region_min[a] = lo[a];
             g.region_max[a] = hi[a];
         }
-    afm::map::IterPtr it(afm_pose_iter_create(scene, &L.model.skeleton, &L.model.layout, &g));
-    if (!it)
-        fail(AFM_EINVAL, "map: %s: %s", L.model.skeleton.name, afm_error_detail());
-    return it;
+    try {
+        return afm::map::IterPtr(afm::features::create_iter(scene, &L.model.skeleton, &L.model.layout, &g, reuse));
+    } catch (const afm::Error &e) {
+        fail(e.code(), "map: %s: %s", L.model.skeleton.name, e.what());
+    }
 }
 
 // Distance from the torso voxel's centre to the farthest voxel centre any
@@ -198,7 +202,8 @@ size_t update_scene(afm_map &map, const afm_scene_t *before, const afm_scene_t *
     size_t poses = 0;
     for (size_t a = 0; a < map.layers.size(); ++a) {
         const Layer &L = map.layers[a];
-        iters.push_back(map.whole ? make_iter(L, after, nullptr, nullptr) : make_iter(L, after, lo, hi));
+        iters.push_back(map.whole ? make_iter(L, after, nullptr, nullptr, L.it.get())
+                                  : make_iter(L, after, lo, hi, L.it.get()));
         const afm_pose_iter &it = *iters.back();
         if (!std::equal(it.dims, it.dims + 4, L.dims) || !std::equal(it.first, it.first + 3, L.first))
             fail(AFM_EMISMATCH, "afm_map_update_scene: the poses moved (the floor or the extent changed)");
