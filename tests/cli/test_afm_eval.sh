@@ -61,5 +61,16 @@ set +e
 "$B/afm-eval" --sweep 2 -l ssvm "$tmp/k1" "$tmp/k2" >/dev/null 2>&1; [ $? -eq 2 ] || { echo "--sweep with ssvm only should exit 2"; exit 1; }
 "$B/afm-eval" --curve -l logreg-f1 "$tmp/k1" "$tmp/k2" >/dev/null 2>&1; [ $? -eq 2 ] || { echo "--curve without ssvm should exit 2"; exit 1; }
 "$B/afm-eval" -k 2 --fold 5 "$tmp/k1" "$tmp/k2" >/dev/null 2>&1; [ $? -eq 2 ] || { echo "--fold out of range should exit 2"; exit 1; }
+"$B/afm-eval" -k 2 --features x "$tmp/k1" "$tmp/k2" >/dev/null 2>&1; [ $? -eq 2 ] || { echo "bad --features should exit 2"; exit 1; }
+"$B/afm-eval" -k 2 --sweep 1 --features choose "$tmp/k1" "$tmp/k2" >/dev/null 2>&1; [ $? -eq 2 ] || { echo "--sweep with choose should exit 2"; exit 1; }
+
 set -e
+# --features choose: each fold trains on both maps and says which it kept.
+"$B/afm-eval" -k 3 --fold 1 -a standing-working -l logreg-f1 -c 1 --valid-every 2 --features choose \
+  --csv "$tmp/c.csv" "$tmp/k1" "$tmp/k2" "$tmp/k3" > "$tmp/out" 2> "$tmp/err"
+cat "$tmp/out"
+grep -q "^standing-working *logreg-f1+choose" "$tmp/out"
+grep -Eq "raw validation F1 [0-9.]+; squares validation F1 [0-9.]+; kept (raw|squares)" "$tmp/err" || { cat "$tmp/err"; exit 1; }
+grep -q '^standing-working,logreg-f1+choose,1,' "$tmp/c.csv"
+
 echo "afm-eval: all checks passed"
