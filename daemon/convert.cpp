@@ -85,6 +85,27 @@ afm::affordance_grid_t grid_message(const afm_map_t *map, size_t a, int64_t utim
     return m;
 }
 
+afm::obstacle_grid_t obstacle_message(const afm_grid_t &g, double band_min, double band_max, int64_t utime,
+                                      const std::string &frame) {
+    afm::obstacle_grid_t m;
+    m.utime = utime;
+    m.frame = frame;
+    m.resolution = g.resolution;
+    m.origin_x = g.origin_x;
+    m.origin_y = g.origin_y;
+    m.band_min = band_min;
+    m.band_max = band_max;
+    m.nx = g.nx;
+    m.ny = g.ny;
+    m.cells.assign(static_cast<size_t>(g.ny), std::vector<int8_t>(static_cast<size_t>(g.nx)));
+    for (int iy = 0; iy < g.ny; ++iy)
+        for (int ix = 0; ix < g.nx; ++ix)
+            m.cells[iy][ix] = g.cells[static_cast<size_t>(iy) * g.nx + ix] >= 0.5f
+                                  ? int8_t(afm::obstacle_grid_t::BLOCKED)
+                                  : int8_t(afm::obstacle_grid_t::FREE);
+    return m;
+}
+
 afm::skeleton_map_t skeleton_message(const afm_map_t *map, int64_t utime, const std::string &frame) {
     afm::skeleton_map_t m;
     m.utime = utime;

@@ -9,6 +9,7 @@
 #include "afm/map.h"
 
 #include <lcmtypes/afm/affordance_grid_t.hpp>
+#include <lcmtypes/afm/obstacle_grid_t.hpp>
 #include <lcmtypes/afm/scan_t.hpp>
 #include <lcmtypes/afm/skeleton_map_t.hpp>
 
@@ -38,6 +39,11 @@ std::string scan_from_message(const afm::scan_t &m, const ScanLimits &lim, Scan 
 // The affordance grid message of affordance a of map (likelihood scaled by
 // LIKELIHOOD_SCALE and rounded; best heading in mrad).
 afm::affordance_grid_t grid_message(const afm_map_t *map, size_t a, int64_t utime, const std::string &frame);
+
+// The obstacle grid message of an obstacle grid (cells >= 0.5 blocked) made
+// with the height band [band_min, band_max] above the floor.
+afm::obstacle_grid_t obstacle_message(const afm_grid_t &obstacles, double band_min, double band_max, int64_t utime,
+                                      const std::string &frame);
 
 // Every affordance's skeleton map in one message.
 afm::skeleton_map_t skeleton_message(const afm_map_t *map, int64_t utime, const std::string &frame);

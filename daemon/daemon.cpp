@@ -281,7 +281,9 @@ void Daemon::publish_map(int64_t utime) {
     lcm_->publish(channel("SKELETONS"), &s);
     map_utime_ = utime;
     try {
-        auto v = make_view(map, world_->scene(), cfg_.robot_radius, utime);
+        std::shared_ptr<const View> v = make_view(map, world_->scene(), cfg_.robot_radius, utime);
+        const afm::obstacle_grid_t o = obstacle_message(v->raw_obstacles.g, v->band_min, v->band_max, utime, cfg_.frame);
+        lcm_->publish(channel("OBSTACLES"), &o);
         std::lock_guard<std::mutex> l(view_mu_);
         view_ = std::move(v);
     } catch (const std::exception &e) {

@@ -34,9 +34,12 @@ std::shared_ptr<const View> make_view(const afm_map_t *map, const afm_scene_t *s
         afm_map_skeletons(map, a, &s, &n);
         v->skeletons.emplace_back(s, s + n);
     }
-    OwnedGrid raw;
-    if (afm_plan_occupancy(scene, nullptr, &raw.g) != AFM_OK ||
-        afm_plan_inflate(&raw.g, robot_radius, &v->obstacles.g) != AFM_OK)
+    afm_plan_occupancy_params_t op;
+    afm_plan_occupancy_params_default(&op);
+    v->band_min = op.z_min;
+    v->band_max = op.z_max;
+    if (afm_plan_occupancy(scene, &op, &v->raw_obstacles.g) != AFM_OK ||
+        afm_plan_inflate(&v->raw_obstacles.g, robot_radius, &v->obstacles.g) != AFM_OK)
         throw std::runtime_error(std::string("view: obstacles: ") + afm_error_detail());
     return v;
 }

@@ -29,8 +29,10 @@ struct View {
     std::vector<std::string> names;     // affordances, in the model's order
     std::vector<std::unique_ptr<OwnedGrid>> likelihood; // per affordance, the map's geometry
     std::vector<std::vector<afm_map_skeleton_t>> skeletons;
-    OwnedGrid obstacles;                // inflated by the robot's radius: 1 blocked, 0 free
+    OwnedGrid raw_obstacles;            // afm_plan_occupancy of the scene, defaults: 1 blocked, 0 free
+    OwnedGrid obstacles;                // raw_obstacles inflated by the robot's radius
     double robot_radius = 0;
+    double band_min = 0, band_max = 0;  // the robot's height band of raw_obstacles, metres above the floor
 
     // Index of an affordance, or -1.
     int find(const std::string &name) const {

@@ -15,6 +15,7 @@ Client::Client(const std::string &url, const std::string &prefix) : lcm_(url), p
     subs_->add<afm::affordance_grid_t>(prefix + "GRID_.*",
                                        [this](const afm::affordance_grid_t &m) { grids[m.affordance] = m; });
     subs_->add<afm::skeleton_map_t>(prefix + "SKELETONS", [this](const afm::skeleton_map_t &m) { skeletons = m; });
+    subs_->add<afm::obstacle_grid_t>(prefix + "OBSTACLES", [this](const afm::obstacle_grid_t &m) { obstacles = m; });
     subs_->add<afm::plan_reply_t>(prefix + "PLAN_REPLY",
                                   [this](const afm::plan_reply_t &m) { plan_replies[m.request_id] = m; });
     subs_->add<afm::search_reply_t>(prefix + "SEARCH_REPLY",

@@ -39,6 +39,7 @@ class Client {
     std::optional<afm::status_t> status;
     std::map<std::string, afm::affordance_grid_t> grids; // by affordance
     std::optional<afm::skeleton_map_t> skeletons;
+    std::optional<afm::obstacle_grid_t> obstacles;
     std::map<int64_t, afm::plan_reply_t> plan_replies;
     std::map<int64_t, afm::search_reply_t> search_replies;
 

@@ -48,6 +48,14 @@ const afm::affordance_grid_t *grid_for(Client &c, const std::vector<std::string>
     return c.grids.empty() ? nullptr : &c.grids.begin()->second;
 }
 
+// The obstacles of grid g's update (the walls of the picture), or NULL when
+// none arrive soon after it: afmd publishes them right after the grids.
+const afm::obstacle_grid_t *obstacles_for(Client &c, const afm::affordance_grid_t &g, double timeout) {
+    const auto same = [&] { return c.obstacles && c.obstacles->utime == g.utime; };
+    c.wait_until(same, std::min(timeout, 2.0));
+    return same() ? &*c.obstacles : nullptr;
+}
+
 } // namespace
 
 int status(const Options &o) {
@@ -122,7 +130,7 @@ int plan(const Options &o) {
             std::fprintf(stderr, "afmctl: no grid arrived to draw the path over\n");
             return 1;
         }
-        if (!draw_plan(*g, a, o.start, o.goal, o.png))
+        if (!draw_plan(*g, obstacles_for(c, *g, o.timeout), a, o.start, o.goal, o.png))
             return 1;
         std::printf("  drew %s\n", o.png.c_str());
     }
@@ -164,7 +172,7 @@ int search(const Options &o) {
             std::fprintf(stderr, "afmctl: no grid arrived to draw the viewpoints over\n");
             return 1;
         }
-        if (!draw_search(*g, a, o.start, o.png))
+        if (!draw_search(*g, obstacles_for(c, *g, o.timeout), a, o.start, o.png))
             return 1;
         std::printf("  drew %s\n", o.png.c_str());
     }

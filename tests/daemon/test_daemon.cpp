@@ -19,6 +19,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -85,6 +86,10 @@ class Harness {
         subs_->add<afm::search_reply_t>("AFM_SEARCH_REPLY", [this](const afm::search_reply_t &m) { on_search(m); });
         subs_->add<afm::status_t>("AFM_STATUS", [this](const afm::status_t &m) { on_status(m); });
         subs_->add<afm::affordance_grid_t>("AFM_GRID_.*", [this](const afm::affordance_grid_t &m) { on_grid(m); });
+        subs_->add<afm::obstacle_grid_t>("AFM_OBSTACLES", [this](const afm::obstacle_grid_t &m) {
+            std::lock_guard<std::mutex> l(mu);
+            obstacles = m;
+        });
         thread_ = std::thread([this] { daemon_->run(); });
     }
     ~Harness() {
@@ -123,6 +128,7 @@ class Harness {
     afm::status_t status{};
     bool have_status = false;
     std::map<std::string, afm::affordance_grid_t> grids;
+    std::optional<afm::obstacle_grid_t> obstacles;
 
   private:
     void on_plan(const afm::plan_reply_t &m) {
@@ -251,6 +257,39 @@ TEST(Afmd, MapsTheRoomAndAnswersEveryRequestOnce) {
     EXPECT_EQ(g.likelihood.size(), static_cast<size_t>(g.ny));
     double a[2], b[2];
     free_points(a, b);
+
+    // The obstacles of the same update: on the grid's cell edges, covering
+    // it, free where the camera stood, blocked outside the scan.
+    ASSERT_TRUE(h.wait([&] { return h.obstacles && h.obstacles->utime == h.grids["sitting-working"].utime; }, 10));
+    const afm::obstacle_grid_t o = *h.obstacles;
+    EXPECT_EQ(o.frame, "map");
+    EXPECT_DOUBLE_EQ(o.resolution, g.resolution);
+    const double dx = (g.origin_x - o.origin_x) / g.resolution, dy = (g.origin_y - o.origin_y) / g.resolution;
+    EXPECT_NEAR(dx, std::round(dx), 1e-6);
+    EXPECT_NEAR(dy, std::round(dy), 1e-6);
+    EXPECT_GE(dx, -1e-6);
+    EXPECT_GE(dy, -1e-6);
+    EXPECT_GE(o.nx, g.nx + std::lround(dx));
+    EXPECT_GE(o.ny, g.ny + std::lround(dy));
+    EXPECT_LT(o.band_min, o.band_max);
+    ASSERT_EQ(o.cells.size(), static_cast<size_t>(o.ny));
+    size_t blocked = 0;
+    for (const auto &row : o.cells) {
+        ASSERT_EQ(row.size(), static_cast<size_t>(o.nx));
+        for (int8_t v : row) {
+            EXPECT_TRUE(v == afm::obstacle_grid_t::FREE || v == afm::obstacle_grid_t::BLOCKED) << int(v);
+            blocked += v == afm::obstacle_grid_t::BLOCKED;
+        }
+    }
+    EXPECT_GT(blocked, 0u);
+    EXPECT_LT(blocked, static_cast<size_t>(o.nx) * o.ny);
+    EXPECT_EQ(o.cells[0][0], +afm::obstacle_grid_t::BLOCKED); // the margin beyond the walls: no floor seen
+    for (const double *p : {a, b}) {
+        const size_t ix = static_cast<size_t>((p[0] - o.origin_x) / o.resolution);
+        const size_t iy = static_cast<size_t>((p[1] - o.origin_y) / o.resolution);
+        EXPECT_EQ(o.cells.at(iy).at(ix), +afm::obstacle_grid_t::FREE) << "camera stop " << p[0] << ", " << p[1];
+    }
+
     h.publish("AFM_PLAN_REQUEST", plan_request(1, a[0], a[1], b[0], b[1]));
     h.publish("AFM_PLAN_REQUEST", plan_request(2, -50, 0, b[0], b[1]));
     h.publish("AFM_PLAN_REQUEST", plan_request(3, a[0], a[1], 50, 50));

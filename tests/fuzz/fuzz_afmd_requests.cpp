@@ -243,6 +243,7 @@ void every_type(const uint8_t *d, size_t n) {
     any<afm::search_reply_t>("afm.search_reply_t", d, n);
     any<afm::human_detection_t>("afm.human_detection_t", d, n);
     any<afm::status_t>("afm.status_t", d, n);
+    any<afm::obstacle_grid_t>("afm.obstacle_grid_t", d, n);
 }
 
 // ---- seeds -------------------------------------------------------------------

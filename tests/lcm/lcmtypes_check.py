@@ -18,7 +18,7 @@ import afm
 
 UTIME0 = 1700000000000000
 TYPES = ["scan_t", "affordance_grid_t", "skeleton_map_t", "plan_request_t", "plan_reply_t",
-         "search_request_t", "search_reply_t", "human_detection_t", "status_t"]
+         "search_request_t", "search_reply_t", "human_detection_t", "status_t", "obstacle_grid_t"]
 
 
 def fail(msg):
@@ -65,6 +65,11 @@ def check_fields(name, m):
     elif name == "status_t":
         expect(m.state == afm.status_t.STATE_READY and m.scans_dropped == 2, "status_t counters")
         expect(m.last_error == "map update: out of memory", "status_t.last_error")
+    elif name == "obstacle_grid_t":
+        expect((m.ny, m.nx) == (3, 4) and (m.band_min, m.band_max) == (0.05, 1.5), "obstacle_grid_t header")
+        expect(m.cells[0][0] == afm.obstacle_grid_t.BLOCKED and m.cells[0][1] == afm.obstacle_grid_t.FREE,
+               "obstacle_grid_t cells")
+        expect(list(m.cells[2]) == [1, 1, 1, 1], "obstacle_grid_t layout [iy][ix]")
 
 
 def main():

@@ -28,6 +28,7 @@ inline const std::vector<std::string> &types() {
         "afm.scan_t",          "afm.affordance_grid_t", "afm.skeleton_map_t",
         "afm.plan_request_t",  "afm.plan_reply_t",      "afm.search_request_t",
         "afm.search_reply_t",  "afm.human_detection_t", "afm.status_t",
+        "afm.obstacle_grid_t",
     };
     return t;
 }
@@ -230,6 +231,27 @@ inline afm::status_t status() {
     return m;
 }
 
+inline afm::obstacle_grid_t obstacle_grid() {
+    afm::obstacle_grid_t m;
+    m.utime = kUtime + 9;
+    m.frame = "map";
+    m.resolution = 0.1;
+    m.origin_x = -1.0;
+    m.origin_y = 2.0;
+    m.band_min = 0.05;
+    m.band_max = 1.5;
+    m.ny = 3;
+    m.nx = 4;
+    for (int iy = 0; iy < m.ny; ++iy) {
+        std::vector<int8_t> row;
+        for (int ix = 0; ix < m.nx; ++ix) // a wall along x = 0 and along the top row
+            row.push_back(ix == 0 || iy == m.ny - 1 ? int8_t(afm::obstacle_grid_t::BLOCKED)
+                                                    : int8_t(afm::obstacle_grid_t::FREE));
+        m.cells.push_back(row);
+    }
+    return m;
+}
+
 // Encodes m (fingerprint first, as on the wire) into out. Returns false
 // when the binding refuses.
 template <class T> bool encode(const T &m, std::vector<uint8_t> &out) {
@@ -250,6 +272,7 @@ template <class F> bool for_each_encoded(F f) {
     ok = ok && encode(search_reply(), b) && f("afm.search_reply_t", b);
     ok = ok && encode(human_detection(), b) && f("afm.human_detection_t", b);
     ok = ok && encode(status(), b) && f("afm.status_t", b);
+    ok = ok && encode(obstacle_grid(), b) && f("afm.obstacle_grid_t", b);
     return ok;
 }
 
@@ -258,7 +281,8 @@ template <class F> bool for_each_encoded(F f) {
 inline std::vector<int64_t> fingerprints() {
     return {afm::scan_t::getHash(),          afm::affordance_grid_t::getHash(), afm::skeleton_map_t::getHash(),
             afm::plan_request_t::getHash(),  afm::plan_reply_t::getHash(),      afm::search_request_t::getHash(),
-            afm::search_reply_t::getHash(),  afm::human_detection_t::getHash(), afm::status_t::getHash()};
+            afm::search_reply_t::getHash(),  afm::human_detection_t::getHash(), afm::status_t::getHash(),
+            afm::obstacle_grid_t::getHash()};
 }
 
 } // namespace afm_samples

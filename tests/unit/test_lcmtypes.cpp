@@ -44,6 +44,7 @@ AFM_C_BINDING(search_request_t);
 AFM_C_BINDING(search_reply_t);
 AFM_C_BINDING(human_detection_t);
 AFM_C_BINDING(status_t);
+AFM_C_BINDING(obstacle_grid_t);
 #undef AFM_C_BINDING
 
 // Decodes wire with the C binding and re-encodes it: the bytes must come
@@ -144,6 +145,7 @@ TEST(LcmTypes, CAndCppAgree) {
     expect_c_round_trip<C_search_reply_t>(s.at("afm.search_reply_t"), "search_reply_t");
     expect_c_round_trip<C_human_detection_t>(s.at("afm.human_detection_t"), "human_detection_t");
     expect_c_round_trip<C_status_t>(s.at("afm.status_t"), "status_t");
+    expect_c_round_trip<C_obstacle_grid_t>(s.at("afm.obstacle_grid_t"), "obstacle_grid_t");
 
     expect_cpp_round_trip<afm::scan_t>(s.at("afm.scan_t"), "scan_t");
     expect_cpp_round_trip<afm::affordance_grid_t>(s.at("afm.affordance_grid_t"), "affordance_grid_t");
@@ -154,6 +156,7 @@ TEST(LcmTypes, CAndCppAgree) {
     expect_cpp_round_trip<afm::search_reply_t>(s.at("afm.search_reply_t"), "search_reply_t");
     expect_cpp_round_trip<afm::human_detection_t>(s.at("afm.human_detection_t"), "human_detection_t");
     expect_cpp_round_trip<afm::status_t>(s.at("afm.status_t"), "status_t");
+    expect_cpp_round_trip<afm::obstacle_grid_t>(s.at("afm.obstacle_grid_t"), "obstacle_grid_t");
 }
 
 // The grid's [ny][nx] layout reaches C as rows of constant y.
@@ -288,6 +291,7 @@ std::map<std::string, DecodeBoth> decoders() {
         {"afm.search_reply_t", decoder<C_search_reply_t, afm::search_reply_t>("afm.search_reply_t")},
         {"afm.human_detection_t", decoder<C_human_detection_t, afm::human_detection_t>("afm.human_detection_t")},
         {"afm.status_t", decoder<C_status_t, afm::status_t>("afm.status_t")},
+        {"afm.obstacle_grid_t", decoder<C_obstacle_grid_t, afm::obstacle_grid_t>("afm.obstacle_grid_t")},
     };
 }
 
