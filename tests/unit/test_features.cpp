@@ -2,12 +2,14 @@
 // the one-pose path.
 #include "afm/features.h"
 
+#include "features/pose_iter_impl.h"
 #include "scene_fixtures.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstring>
+#include <memory>
 #include <vector>
 
 using fixtures::make_cloud;
@@ -320,6 +322,40 @@ TEST(PoseIter, RegionOutsideTheSceneIsEmptyAndBadGridsAreRefused) {
     EXPECT_NE(std::string(afm_error_detail()).find("theta_steps"), std::string::npos);
     EXPECT_EQ(afm_pose_iter_create(nullptr, &sk, nullptr, nullptr), nullptr);
     afm_pose_iter_destroy(nullptr);
+}
+
+// An iterator built with another's kernels (what a map update does) equals
+// one built from scratch, and kernels of another grid are not taken.
+TEST(PoseIter, ReusedKernelsAreTheFreshOnesAndOnlyOnTheSameGrid) {
+    auto cloud = make_cloud(fixtures::small_room());
+    auto a = make_scene(cloud.get()), b = make_scene(cloud.get()), wide = make_scene(cloud.get(), 0.1, 1.7);
+    afm_skeleton_t sk = ruler_skeleton(0.62f);
+    sk.joints[AFM_JOINT_HEAD][1] = 0.137f;
+    afm_pose_grid_t g;
+    afm_pose_grid_default(&g);
+    g.theta_steps = 7;
+    afm_pose_iter_t *first = afm_pose_iter_create(a.get(), &sk, nullptr, &g);
+    ASSERT_NE(first, nullptr);
+    auto same = [](const afm_pose_iter &x, const afm_pose_iter &y) {
+        if (x.kernels.size() != y.kernels.size())
+            return false;
+        for (size_t t = 0; t < x.kernels.size(); ++t)
+            if (x.kernels[t].joint_steps != y.kernels[t].joint_steps ||
+                x.kernels[t].cell_steps != y.kernels[t].cell_steps || x.kernels[t].cells != y.kernels[t].cells)
+                return false;
+        return true;
+    };
+    for (const afm_scene_t *s : {b.get(), wide.get()}) {
+        std::unique_ptr<afm_pose_iter> reused(afm::features::create_iter(s, &sk, nullptr, &g, first));
+        std::unique_ptr<afm_pose_iter> fresh(afm::features::create_iter(s, &sk, nullptr, &g, nullptr));
+        EXPECT_TRUE(same(*reused, *fresh));
+        EXPECT_EQ(reused->scene, s);
+        EXPECT_EQ(reused->count, fresh->count);
+    }
+    EXPECT_NE(info_of(wide.get()).nx, info_of(a.get()).nx);
+    std::unique_ptr<afm_pose_iter> other(afm::features::create_iter(wide.get(), &sk, nullptr, &g, nullptr));
+    EXPECT_FALSE(same(*other, *first)) << "a wider grid has other index steps";
+    afm_pose_iter_destroy(first);
 }
 
 TEST(PoseIter, IndexOfInvertsGet) {
