@@ -6,7 +6,8 @@
 # and writes data/models/default.afm.
 set -euo pipefail
 BUILD=${BUILD:-build}
-LEARNER=${LEARNER:-logreg-f1}
+LEARNER=${LEARNER:-ssvm}
+FEATURES=${FEATURES:-choose}
 rooms=$BUILD/rooms
 out=${OUT:-data/models/default.afm}
 mkdir -p "$(dirname "$out")"
@@ -14,6 +15,8 @@ if [ ! -f "$rooms/workshop-05/labels.json" ]; then
   echo "== afm-synth --benchmark $rooms"
   "$BUILD/bin/afm-synth" -q --benchmark "$rooms"
 fi
-echo "== afm-train --learner $LEARNER"
-"$BUILD/bin/afm-train" --learner "$LEARNER" -o "$out" $(ls -d "$rooms"/*/ | sed 's:/$::')
+args=(--learner "$LEARNER" --features "$FEATURES")
+[ "$LEARNER" = ssvm ] && args+=(--ssvm-init logreg-f1 --iterations 20)
+echo "== afm-train ${args[*]}"
+"$BUILD/bin/afm-train" "${args[@]}" -o "$out" $(ls -d "$rooms"/*/ | sed 's:/$::')
 echo "wrote $out"
