@@ -86,6 +86,7 @@ AFMD_FUZZ_C_BINDING(search_request_t)
 AFMD_FUZZ_C_BINDING(search_reply_t)
 AFMD_FUZZ_C_BINDING(human_detection_t)
 AFMD_FUZZ_C_BINDING(status_t)
+AFMD_FUZZ_C_BINDING(obstacle_grid_t)
 #undef AFMD_FUZZ_C_BINDING
 
 // afmd's Daemon::decode for one received buffer: afm_lcm_check, then the
