@@ -127,7 +127,7 @@ void walk_scans(benchmark::State &state, bool revisit) {
         for (size_t i = 1; i < walk().size(); ++i)
             w.integrate(walk()[i]);
     size_t next = 1, full = 0, unchanged = 0;
-    double octree = 0, scene = 0, map = 0, rescored = 0, flips = 0;
+    double octree = 0, scene = 0, map = 0, rescored = 0, flips = 0, pca_reused = 0;
     for (auto _ : state) {
         const auto t0 = std::chrono::steady_clock::now();
         const afmd::Update u = w.integrate(walk()[next]);
@@ -137,19 +137,21 @@ void walk_scans(benchmark::State &state, bool revisit) {
         octree += u.ms_octree, scene += u.ms_scene, map += u.ms_map;
         rescored += u.full ? 1.0 : u.rescored_fraction;
         flips += static_cast<double>(u.flips);
+        pca_reused += u.pca_reused;
         next = next + 1 < walk().size() ? next + 1 : 1;
     }
     state.counters["points"] = points_per_scan();
     state.counters["full_updates"] = static_cast<double>(full);
     state.counters["unchanged"] = static_cast<double>(unchanged);
-    // Where a scan's time goes (ms, mean per scan), and the share of the
-    // map's cells rescored.
+    // Where a scan's time goes (ms, mean per scan), the share of the
+    // map's cells rescored, and of the scene's normals kept.
     const auto mean = [&](double v) { return benchmark::Counter(v, benchmark::Counter::kAvgIterations); };
     state.counters["octree_ms"] = mean(octree);
     state.counters["scene_ms"] = mean(scene);
     state.counters["map_ms"] = mean(map);
     state.counters["rescored"] = mean(rescored);
     state.counters["flips"] = mean(flips);
+    state.counters["pca_reused"] = mean(pca_reused);
 }
 
 // The scan of one stop repeated: the first 10 settle the OctoMap (a voxel

@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstring>
 #include <iterator>
+#include <new>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
@@ -68,7 +69,11 @@ WorldParams::WorldParams() {
 }
 
 World::World(const afm_model_t *model, const WorldParams &p)
-    : model_(model), p_(p), tree_(std::make_unique<octomap::OcTree>(p.octree_resolution)) {}
+    : model_(model), p_(p), tree_(std::make_unique<octomap::OcTree>(p.octree_resolution)),
+      builder_(afm_scene_builder_create(&p.scene)) {
+    if (!builder_)
+        throw std::bad_alloc();
+}
 
 World::~World() = default;
 
@@ -134,9 +139,12 @@ void World::rebuild(Update &u) {
     // snapshot does (cloud_impl.h), so both build the same scene.
     afm_cloud cloud;
     afm::io::cloud_from_keys(occupied_, tree_->getResolution(), cloud);
-    std::unique_ptr<afm_scene_t, SceneDeleter> scene(afm_scene_create(&cloud, &p_.scene));
+    std::unique_ptr<afm_scene_t, SceneDeleter> scene(afm_scene_builder_build(builder_.get(), &cloud));
     if (!scene)
         fail("scene");
+    size_t computed = 0, reused = 0;
+    afm_scene_builder_counts(builder_.get(), &computed, &reused);
+    u.pca_reused = computed + reused ? static_cast<double>(reused) / static_cast<double>(computed + reused) : 0;
     u.ms_scene = ms_since(t0);
     t0 = std::chrono::steady_clock::now();
     afm_scene_info_t gn, go;

@@ -50,6 +50,7 @@ struct Update {
     double region_min[2] = {0, 0}, region_max[2] = {0, 0};
     double rescored_fraction = 0;
     size_t flips = 0;       // OctoMap voxels whose occupancy the scan changed
+    double pca_reused = 0;  // share of the new scene's PCA normals kept from the last (afm_scene_builder_t)
     double ms_octree = 0, ms_scene = 0, ms_map = 0;
 };
 
@@ -98,6 +99,12 @@ class World {
     struct MapDeleter {
         void operator()(afm_map_t *m) const { afm_map_destroy(m); }
     };
+    struct BuilderDeleter {
+        void operator()(afm_scene_builder_t *b) const { afm_scene_builder_destroy(b); }
+    };
+    // Builds each scene as afm_scene_create would, computing again only the
+    // normals near voxels that changed.
+    std::unique_ptr<afm_scene_builder_t, BuilderDeleter> builder_;
     std::unique_ptr<afm_scene_t, SceneDeleter> scene_;
     std::unique_ptr<afm_map_t, MapDeleter> map_;
     uint64_t scans_ = 0;

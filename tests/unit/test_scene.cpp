@@ -234,6 +234,111 @@ TEST(Scene, DistanceIsEuclideanToNearestOccupiedVoxel) {
             }
 }
 
+namespace {
+
+// Every bit a scene exposes: its facts, occupancy, normals and distances.
+void expect_same_scene(const afm_scene_t *a, const afm_scene_t *b, const std::string &what) {
+    const afm_scene_info_t ia = info_of(a), ib = info_of(b);
+    ASSERT_EQ(std::memcmp(&ia, &ib, sizeof ia), 0) << what;
+    const size_t n = size_t(ia.nx) * ia.ny * ia.nz;
+    EXPECT_EQ(std::memcmp(afm_scene_occupancy(a), afm_scene_occupancy(b), n), 0) << what;
+    EXPECT_EQ(std::memcmp(afm_scene_normals(a), afm_scene_normals(b), 3 * n * sizeof(float)), 0) << what;
+    EXPECT_EQ(std::memcmp(afm_scene_distance(a), afm_scene_distance(b), n * sizeof(float)), 0) << what;
+}
+
+} // namespace
+
+// A builder's scenes are afm_scene_create's, bit for bit, while the cloud
+// changes as a robot's map does: points appear (a box), go (a patch of
+// wall), move by less than a fine cell, and come back; the box's own
+// points make some fine cells denser. Only a few PCAs are computed again,
+// and none for the same cloud twice.
+TEST(SceneBuilder, EveryBuildIsTheSceneCreatedAfreshAndOnlyChangesAreComputedAgain) {
+    const std::vector<float> room = fixtures::small_room();
+    std::vector<float> with_box = room;
+    fixtures::add_box(with_box, 1.32, 1.12, 0.02, 1.58, 1.38, 0.46, 0.02);
+    std::vector<float> without_patch; // a 30 cm square of the x = 0.02 wall gone
+    for (size_t i = 0; i < room.size(); i += 3)
+        if (!(room[i] < 0.05f && room[i + 1] > 1.0f && room[i + 1] < 1.3f && room[i + 2] > 1.0f && room[i + 2] < 1.3f))
+            without_patch.insert(without_patch.end(), &room[i], &room[i] + 3);
+    std::vector<float> nudged = room; // a patch of floor moved 4 mm: other moments, mostly the same fine cells
+    for (size_t i = 0; i < nudged.size(); i += 3)
+        if (nudged[i] > 2.11f && nudged[i] < 2.39f && nudged[i + 1] > 1.11f && nudged[i + 1] < 1.39f &&
+            nudged[i + 2] < 0.05f)
+            nudged[i] += 0.004f;
+    const std::vector<std::pair<const char *, const std::vector<float> *>> steps = {
+        {"room", &room},       {"room again", &room}, {"box", &with_box}, {"patch gone", &without_patch},
+        {"nudged", &nudged}, {"room back", &room},
+    };
+    afm_scene_params_t p;
+    afm_scene_params_default(&p);
+    afm_scene_builder_t *b = afm_scene_builder_create(&p);
+    ASSERT_NE(b, nullptr);
+    size_t fine_cells = 0;
+    for (const auto &step : steps) {
+        auto cloud = make_cloud(*step.second);
+        fixtures::Scene fresh(afm_scene_create(cloud.get(), &p));
+        fixtures::Scene built(afm_scene_builder_build(b, cloud.get()));
+        ASSERT_TRUE(fresh && built) << step.first << ": " << afm_error_detail();
+        expect_same_scene(fresh.get(), built.get(), step.first);
+        size_t computed = 0, reused = 0;
+        afm_scene_builder_counts(b, &computed, &reused);
+        const std::string name = step.first;
+        if (name == "room") {
+            EXPECT_EQ(reused, 0u);
+            fine_cells = computed;
+        } else if (name == "room again") {
+            EXPECT_EQ(computed, 0u);
+            EXPECT_EQ(reused, fine_cells);
+        } else {
+            EXPECT_GT(computed, 0u) << name;
+            EXPECT_GT(reused, computed) << name; // a change here and there, most kept
+        }
+    }
+    afm_scene_builder_destroy(b);
+}
+
+// A cloud with normals, one with a sensor origin, a grid that grows, a
+// failed build and another resolution: still afm_scene_create's scenes.
+TEST(SceneBuilder, OtherCloudsGridsAndFailuresStillGiveTheFreshScene) {
+    std::vector<float> room = fixtures::small_room();
+    std::vector<float> normals(room.size(), 0.0f);
+    for (size_t i = 2; i < normals.size(); i += 3)
+        normals[i] = 1.0f;
+    std::vector<float> bigger = room;
+    const double lo[2] = {0.02, 0.02}, hi[2] = {2.0, 2.0};
+    fixtures::add_plane(bigger, 2, 0.02, lo, hi, 0.02);
+    for (size_t i = 0; i < bigger.size(); i += 3)
+        bigger[i] += 0.5f; // the whole room moved: another grid
+    afm_scene_params_t p;
+    afm_scene_params_default(&p);
+    afm_scene_builder_t *b = afm_scene_builder_create(&p);
+    ASSERT_NE(b, nullptr);
+    auto plain = make_cloud(room), with_normals = make_cloud(room, &normals), moved = make_cloud(bigger);
+    auto seen = make_cloud(room);
+    const double origin[3] = {2.0, 1.5, 1.2};
+    ASSERT_EQ(afm_cloud_set_sensor_origin(seen.get(), origin), AFM_OK);
+    const std::vector<float> one = {1, 1, 1};
+    auto tiny = make_cloud(one);
+    afm_scene_params_t strict = p;
+    strict.min_points = 5; // the one point makes no voxel: the build fails
+    afm_scene_builder_t *fails = afm_scene_builder_create(&strict);
+    ASSERT_NE(fails, nullptr);
+    EXPECT_EQ(afm_scene_builder_build(fails, tiny.get()), nullptr);
+    EXPECT_NE(std::string(afm_error_detail()).find("min_points"), std::string::npos);
+    afm_scene_builder_destroy(fails);
+    for (const auto &c : {&plain, &with_normals, &plain, &seen, &moved, &plain}) {
+        fixtures::Scene fresh(afm_scene_create(c->get(), &p));
+        fixtures::Scene built(afm_scene_builder_build(b, c->get()));
+        ASSERT_TRUE(fresh && built) << afm_error_detail();
+        expect_same_scene(fresh.get(), built.get(), "cloud of " + std::to_string(afm_cloud_size(c->get())));
+        EXPECT_EQ(afm_scene_builder_build(b, nullptr), nullptr); // refused, and the builder goes on
+    }
+    afm_scene_builder_destroy(b);
+    afm_scene_builder_destroy(nullptr);
+    EXPECT_EQ(afm_scene_builder_build(nullptr, plain.get()), nullptr);
+}
+
 TEST(Scene, RefusesBadInput) {
     std::vector<float> xyz = {0, 0, 0, 1, 1, 1};
     auto cloud = make_cloud(xyz);

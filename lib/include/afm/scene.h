@@ -97,6 +97,31 @@ AFM_API afm_scene_t *afm_scene_create(const afm_cloud_t *cloud, const afm_scene_
 /* Frees a scene. A no-op on NULL. */
 AFM_API void afm_scene_destroy(afm_scene_t *scene);
 
+/* A scene builder, for a cloud that changes a little from one scene to the
+ * next (a robot's map, scan after scan). Each scene it builds is
+ * afm_scene_create's of the same cloud and params, bit for bit; it keeps
+ * the last build's PCA normals and computes again only those of fine cells
+ * whose 3×3×3 neighbourhood gained, lost or changed a point. Clouds with
+ * their own normals have no PCA to keep (each build is a plain one). Not
+ * safe to share between threads without a lock; its scenes are independent
+ * of it. */
+typedef struct afm_scene_builder afm_scene_builder_t;
+
+/* A new builder with these params (NULL: the defaults), checked at each
+ * build. Returns NULL only when out of memory. */
+AFM_API afm_scene_builder_t *afm_scene_builder_create(const afm_scene_params_t *params);
+
+/* Builds the scene of cloud, as afm_scene_create() (same errors: NULL and
+ * afm_error_detail()). A failed build leaves the builder as it was. */
+AFM_API afm_scene_t *afm_scene_builder_build(afm_scene_builder_t *builder, const afm_cloud_t *cloud);
+
+/* How many fine-cell PCAs the last successful build computed and how many it
+ * took from the build before (either may be NULL). */
+AFM_API void afm_scene_builder_counts(const afm_scene_builder_t *builder, size_t *computed, size_t *reused);
+
+/* Frees a builder. A no-op on NULL. */
+AFM_API void afm_scene_builder_destroy(afm_scene_builder_t *builder);
+
 /* Copies the scene's facts to *out. Returns 0 or AFM_EINVAL. */
 AFM_API int afm_scene_info(const afm_scene_t *scene, afm_scene_info_t *out);
 

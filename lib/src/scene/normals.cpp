@@ -16,6 +16,7 @@
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
+#include <cstring>
 #include <unordered_map>
 
 namespace afm {
@@ -119,9 +120,55 @@ class CellIndex {
     std::unordered_map<uint64_t, uint32_t> sparse_;
 };
 
+bool same_moments(const FineCell &a, const FineCell &b) {
+    return a.count == b.count && std::memcmp(a.sum, b.sum, sizeof a.sum) == 0 &&
+           std::memcmp(a.sum_sq, b.sum_sq, sizeof a.sum_sq) == 0;
+}
+
+// For each cell, the slot + 1 in prev.cells of a PCA that can be taken as
+// it is (0: compute it): the cell's own moments and those of every fine
+// cell of its 3×3×3 neighbourhood are unchanged since prev, none appeared
+// and none went. Empty when prev is of another grid, or the grid too large
+// for a dense table of changes.
+std::vector<uint32_t> reusable_pcas(const std::vector<FineCell> &cells, const FineGrid &g, const PcaMemo &prev) {
+    const uint64_t n = static_cast<uint64_t>(g.n[0]) * static_cast<uint64_t>(g.n[1]) * static_cast<uint64_t>(g.n[2]);
+    if (!(prev.grid == g) || prev.pca.size() != 3 * prev.cells.size() || n > (uint64_t{1} << 26))
+        return {};
+    std::vector<uint8_t> near_change(static_cast<size_t>(n), 0); // within one fine cell of a change
+    const auto changed = [&](uint64_t key) {
+        int ijk[3];
+        g.unkey(key, ijk);
+        for (int k = std::max(0, ijk[2] - 1); k <= std::min(g.n[2] - 1, ijk[2] + 1); ++k)
+            for (int j = std::max(0, ijk[1] - 1); j <= std::min(g.n[1] - 1, ijk[1] + 1); ++j)
+                for (int i = std::max(0, ijk[0] - 1); i <= std::min(g.n[0] - 1, ijk[0] + 1); ++i)
+                    near_change[static_cast<size_t>(g.key(i, j, k))] = 1;
+    };
+    std::vector<uint32_t> from(cells.size(), 0);
+    // Both lists are sorted by key: one merge finds what appeared, went or changed.
+    size_t a = 0, b = 0;
+    while (a < cells.size() || b < prev.cells.size()) {
+        if (b == prev.cells.size() || (a < cells.size() && cells[a].key < prev.cells[b].key)) {
+            changed(cells[a++].key);
+        } else if (a == cells.size() || prev.cells[b].key < cells[a].key) {
+            changed(prev.cells[b++].key);
+        } else {
+            if (same_moments(cells[a], prev.cells[b]))
+                from[a] = static_cast<uint32_t>(b + 1);
+            else
+                changed(cells[a].key);
+            ++a, ++b;
+        }
+    }
+    for (size_t i = 0; i < cells.size(); ++i)
+        if (near_change[static_cast<size_t>(cells[i].key)])
+            from[i] = 0;
+    return from;
+}
+
 } // namespace
 
-void compute_normals(const afm_cloud &cloud, std::vector<FineCell> &cells, afm_scene &s, int nthreads) {
+void compute_normals(const afm_cloud &cloud, std::vector<FineCell> &cells, afm_scene &s, int nthreads,
+                     const PcaMemo *prev, PcaMemo *next) {
     const FineGrid g = fine_grid_of(s);
     const bool given = !cloud.normals.empty();
     const Eigen::Vector3d origin(cloud.origin[0], cloud.origin[1], cloud.origin[2]);
@@ -130,10 +177,16 @@ void compute_normals(const afm_cloud &cloud, std::vector<FineCell> &cells, afm_s
     if (!given) {
         const CellIndex slot(cells, g);
         std::vector<Eigen::Vector3d> pca(cells.size());
+        const std::vector<uint32_t> from = next && prev ? reusable_pcas(cells, g, *prev) : std::vector<uint32_t>();
         // Every cell's PCA reads its neighbours' moments only: any split
         // over threads gives the same bits.
         parallel_for(cells.size(), workers, [&](size_t b, size_t e, int) {
             for (size_t i = b; i < e; ++i) {
+                if (!from.empty() && from[i]) {
+                    const double *v = &prev->pca[3 * (from[i] - 1)];
+                    pca[i] = Eigen::Vector3d(v[0], v[1], v[2]);
+                    continue;
+                }
                 int ijk[3];
                 g.unkey(cells[i].key, ijk);
                 const FineCell *nb[27];
@@ -150,6 +203,15 @@ void compute_normals(const afm_cloud &cloud, std::vector<FineCell> &cells, afm_s
                 pca[i] = pca_normal(nb, m);
             }
         });
+        if (next) {
+            next->grid = g;
+            next->pca.resize(3 * cells.size());
+            for (size_t i = 0; i < cells.size(); ++i)
+                for (int a = 0; a < 3; ++a)
+                    next->pca[3 * i + a] = pca[i][a];
+            next->reused = static_cast<size_t>(std::count_if(from.begin(), from.end(), [](uint32_t f) { return f != 0; }));
+            next->computed = cells.size() - next->reused;
+        }
         // Orient only after every PCA is done: the vote reads occupancy only.
         parallel_for(cells.size(), workers, [&](size_t b, size_t e, int) {
             for (size_t i = b; i < e; ++i) {

@@ -31,6 +31,52 @@ void check_params(const afm_scene_params_t &p) {
 
 } // namespace
 
+namespace afm {
+namespace scene {
+
+afm_scene *create_scene(const afm_cloud &cloud, const afm_scene_params_t &p, PcaMemo *memo) {
+    if (cloud.xyz.empty())
+        fail(AFM_EEMPTY, "scene: the cloud has no points");
+    check_params(p);
+    auto s = std::make_unique<afm_scene>();
+    size_grid(cloud, p, *s);
+    std::vector<FineCell> cells = build_fine_cells(cloud, *s);
+    fill_occupancy(cells, p.min_points, *s);
+    keep_surface(cells, *s);
+    if (s->info.n_occupied == 0)
+        fail(AFM_EEMPTY, "scene: no voxel holds min_points = %d points", p.min_points);
+    // A new memo is filled beside the old one and replaces it at the end,
+    // so that a failure leaves the old one whole.
+    PcaMemo next;
+    const bool memoise = memo && cloud.normals.empty();
+    compute_normals(cloud, cells, *s, p.nthreads, memoise ? memo : nullptr, memoise ? &next : nullptr);
+    s->info.normals_from_cloud = cloud.normals.empty() ? 0 : 1;
+    if (std::isnan(p.floor_z)) {
+        s->info.floor_z = estimate_floor(cloud, cells, *s, p.floor_min_share);
+        s->info.floor_estimated = 1;
+    } else {
+        s->info.floor_z = p.floor_z;
+        s->info.floor_estimated = 0;
+    }
+    s->distance.resize(s->occupancy.size());
+    int rc = afm_edt_compute(s->occupancy.data(), s->info.nx, s->info.ny, s->info.nz,
+                             static_cast<float>(s->info.resolution), p.nthreads, s->distance.data());
+    if (rc != AFM_OK)
+        fail(rc, "scene: distance transform failed: %s", afm_error_detail());
+    afm::log(AFM_LOG_INFO, "scene: %llu points -> %d x %d x %d voxels at %.3f m, %llu occupied, floor %.3f m",
+             static_cast<unsigned long long>(s->info.n_points), s->info.nx, s->info.ny, s->info.nz,
+             s->info.resolution, static_cast<unsigned long long>(s->info.n_occupied), s->info.floor_z);
+    if (memo) {
+        if (memoise)
+            next.cells = std::move(cells);
+        *memo = std::move(next); // a cloud with normals leaves an empty memo: no PCA to keep
+    }
+    return s.release();
+}
+
+} // namespace scene
+} // namespace afm
+
 extern "C" {
 
 void afm_scene_params_default(afm_scene_params_t *p) {
@@ -50,39 +96,11 @@ afm_scene_t *afm_scene_create(const afm_cloud_t *cloud, const afm_scene_params_t
     return afm::guard_ptr<afm_scene_t>([&]() -> afm_scene_t * {
         if (!cloud)
             fail(AFM_EINVAL, "scene: cloud is NULL");
-        if (cloud->xyz.empty())
-            fail(AFM_EEMPTY, "scene: the cloud has no points");
         afm_scene_params_t p;
         afm_scene_params_default(&p);
         if (params)
             p = *params;
-        check_params(p);
-
-        auto s = std::make_unique<afm_scene>();
-        afm::scene::size_grid(*cloud, p, *s);
-        std::vector<afm::scene::FineCell> cells = afm::scene::build_fine_cells(*cloud, *s);
-        afm::scene::fill_occupancy(cells, p.min_points, *s);
-        afm::scene::keep_surface(cells, *s);
-        if (s->info.n_occupied == 0)
-            fail(AFM_EEMPTY, "scene: no voxel holds min_points = %d points", p.min_points);
-        afm::scene::compute_normals(*cloud, cells, *s, p.nthreads);
-        s->info.normals_from_cloud = cloud->normals.empty() ? 0 : 1;
-        if (std::isnan(p.floor_z)) {
-            s->info.floor_z = afm::scene::estimate_floor(*cloud, cells, *s, p.floor_min_share);
-            s->info.floor_estimated = 1;
-        } else {
-            s->info.floor_z = p.floor_z;
-            s->info.floor_estimated = 0;
-        }
-        s->distance.resize(s->occupancy.size());
-        int rc = afm_edt_compute(s->occupancy.data(), s->info.nx, s->info.ny, s->info.nz,
-                                 static_cast<float>(s->info.resolution), p.nthreads, s->distance.data());
-        if (rc != AFM_OK)
-            fail(rc, "scene: distance transform failed: %s", afm_error_detail());
-        afm::log(AFM_LOG_INFO, "scene: %llu points -> %d x %d x %d voxels at %.3f m, %llu occupied, floor %.3f m",
-                 static_cast<unsigned long long>(s->info.n_points), s->info.nx, s->info.ny, s->info.nz,
-                 s->info.resolution, static_cast<unsigned long long>(s->info.n_occupied), s->info.floor_z);
-        return s.release();
+        return afm::scene::create_scene(*cloud, p, nullptr);
     });
 }
 

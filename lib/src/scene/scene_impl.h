@@ -59,13 +59,7 @@ void fill_occupancy(const std::vector<FineCell> &cells, int min_points, afm_scen
 // voxel (voxelize.cpp).
 void keep_surface(const std::vector<FineCell> &cells, afm_scene &s);
 
-// Without cloud normals: a local PCA normal per fine cell, oriented
-// (normals.cpp). Either way, orients towards the sensor when the cloud has
-// one, then stores the point-weighted mean per voxel in s.normals. nthreads
-// (<= 0: every core) changes no bit.
-void compute_normals(const afm_cloud &cloud, std::vector<FineCell> &cells, afm_scene &s, int nthreads);
-
-// Fine-grid geometry shared by the steps above.
+// Fine-grid geometry shared by the steps below.
 struct FineGrid {
     int n[3];
     double origin[3];
@@ -79,8 +73,36 @@ struct FineGrid {
         ijk[1] = static_cast<int>(key % n[1]);
         ijk[2] = static_cast<int>(key / n[1]);
     }
+    bool operator==(const FineGrid &o) const {
+        return n[0] == o.n[0] && n[1] == o.n[1] && n[2] == o.n[2] && origin[0] == o.origin[0] &&
+               origin[1] == o.origin[1] && origin[2] == o.origin[2] && res == o.res;
+    }
 };
 FineGrid fine_grid_of(const afm_scene &s);
+
+// The PCA normals of one scene's fine cells (before orientation), kept by
+// SceneBuilder so that the next scene of a slowly changing cloud computes
+// only those whose 3×3×3 neighbourhood changed: a PCA reads nothing else.
+struct PcaMemo {
+    FineGrid grid{};               // the fine grid of cells; n all 0 while empty
+    std::vector<FineCell> cells;   // sorted by key; their moments are what the PCAs read
+    std::vector<double> pca;       // 3 per cell
+    size_t computed = 0, reused = 0; // by the build that filled it
+};
+
+// Without cloud normals: a local PCA normal per fine cell, oriented
+// (normals.cpp). Either way, orients towards the sensor when the cloud has
+// one, then stores the point-weighted mean per voxel in s.normals. nthreads
+// (<= 0: every core) changes no bit. With next (clouds without normals
+// only), next->grid, pca and counts receive this build's PCAs, and those of
+// prev (if not NULL) are taken where nothing they read has changed: the
+// same bits as computing them. The caller moves the cells into next->cells.
+void compute_normals(const afm_cloud &cloud, std::vector<FineCell> &cells, afm_scene &s, int nthreads,
+                     const PcaMemo *prev = nullptr, PcaMemo *next = nullptr);
+
+// afm_scene_create's pipeline; with memo, as compute_normals, and memo
+// takes this build's cells. memo is left as it was if this throws.
+afm_scene *create_scene(const afm_cloud &cloud, const afm_scene_params_t &p, PcaMemo *memo);
 
 // Estimates the floor height from upward-facing fine cells or voxels
 // (floor.cpp).

@@ -95,9 +95,12 @@ std::vector<FineCell> build_fine_cells(const afm_cloud &cloud, const afm_scene &
     }
     std::vector<uint32_t> order(n);
     std::iota(order.begin(), order.end(), 0u);
-    std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
-        return keys[a] != keys[b] ? keys[a] < keys[b] : a < b;
-    });
+    // Clouds made from a voxel map (afmd's OctoMap, key order z, y, x) come
+    // in key order already: the sort would not move a point.
+    if (!std::is_sorted(keys.begin(), keys.end()))
+        std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
+            return keys[a] != keys[b] ? keys[a] < keys[b] : a < b;
+        });
 
     std::vector<FineCell> cells;
     for (size_t r = 0; r < n;) {
