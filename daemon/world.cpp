@@ -94,7 +94,7 @@ Update World::integrate(const Scan &scan) {
         apply_changes(st.now_occupied, st.now_free);
         stale_ = true;
     }
-    tree_->updateInnerOccupancy();
+    inner_stale_ = true; // leaves only, as OctoMap's lazy evaluation: see octree()
     ++scans_;
     u.ms_octree = ms_since(t0);
     rebuild(u);
@@ -191,7 +191,19 @@ void World::rebuild(Update &u) {
     u.ms_map = ms_since(t0);
 }
 
-void World::save(const std::string &path) const {
+void World::refresh_inner_nodes() {
+    if (inner_stale_)
+        tree_->updateInnerOccupancy();
+    inner_stale_ = false;
+}
+
+const octomap::OcTree &World::octree() {
+    refresh_inner_nodes();
+    return *tree_;
+}
+
+void World::save(const std::string &path) {
+    refresh_inner_nodes();
     std::ostringstream out;
     if (!tree_->write(out))
         throw std::runtime_error(path + ": OctoMap could not serialise the map");
@@ -222,7 +234,8 @@ bool World::load(const std::string &path) {
     auto old_scene = std::move(scene_);
     auto old_map = std::move(map_);
     std::vector<uint64_t> old_occupied = std::move(occupied_);
-    const bool old_stale = stale_;
+    const bool old_stale = stale_, old_inner_stale = inner_stale_;
+    inner_stale_ = false; // as read
     try {
         try {
             occupied_ = afm::io::occupied_keys(*tree_, path, p_.max_points);
@@ -240,6 +253,7 @@ bool World::load(const std::string &path) {
         map_ = std::move(old_map);
         occupied_ = std::move(old_occupied);
         stale_ = old_stale;
+        inner_stale_ = old_inner_stale;
         throw;
     }
     return true;

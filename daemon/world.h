@@ -74,13 +74,17 @@ class World {
     bool has_map() const { return map_ != nullptr; }
     const afm_map_t *map() const { return map_.get(); }
     const afm_scene_t *scene() const { return scene_.get(); }
-    const octomap::OcTree &octree() const { return *tree_; }
+    // The OctoMap, its inner nodes brought up to date first (integrate
+    // updates leaves only: refreshing the whole tree's inner nodes costs
+    // 8 ms a scan, and only a reader of the tree needs them).
+    const octomap::OcTree &octree();
     uint64_t scans() const { return scans_; }
 
-    // Writes the OctoMap (.ot, every log-odds kept) to path atomically:
-    // temporary file, fsync, rename, fsync of the directory. A crash at any
-    // point leaves either the old file or the new one. Throws on failure.
-    void save(const std::string &path) const;
+    // Writes the OctoMap (.ot, every log-odds kept, inner nodes brought up
+    // to date) to path atomically: temporary file, fsync, rename, fsync of
+    // the directory. A crash at any point leaves either the old file or the
+    // new one. Throws on failure.
+    void save(const std::string &path);
     // Replaces the OctoMap by the one in path and rebuilds scene and map.
     // Returns false when path does not exist; throws when it cannot be used
     // (the world is unchanged then).
@@ -88,6 +92,7 @@ class World {
 
   private:
     void rebuild(Update &u);
+    void refresh_inner_nodes();
     void apply_changes(const std::vector<octomap::OcTreeKey> &occupied, const std::vector<octomap::OcTreeKey> &freed);
 
     const afm_model_t *model_;
@@ -114,6 +119,7 @@ class World {
     // scene in hand was built.
     std::vector<uint64_t> occupied_;
     bool stale_ = false;
+    bool inner_stale_ = false; // the OctoMap's inner nodes lag its leaves
 };
 
 } // namespace afmd

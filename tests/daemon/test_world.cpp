@@ -9,7 +9,9 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <memory>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -80,7 +82,7 @@ void expect_same_map(const afm_map_t *a, const afm_map_t *b, const std::string &
 }
 
 // A fresh World from a snapshot of w's OctoMap: everything inferred anew.
-void expect_same_as_fresh(const afmd::World &w, const std::string &when) {
+void expect_same_as_fresh(afmd::World &w, const std::string &when) {
     char dir[] = "/tmp/afm-world-XXXXXX";
     ASSERT_NE(mkdtemp(dir), nullptr);
     const std::string path = std::string(dir) + "/map.ot";
@@ -135,6 +137,45 @@ TEST(World, ASettledViewChangesNothingAndTheMapStillHolds) {
     const afmd::Update u = w.integrate(walk[0]);
     (void)u;
     expect_same_as_fresh(w, "after a view again");
+}
+
+// OctoMap's invariant for inner nodes: each holds the largest log-odds of
+// its children. Returns the number of inner nodes that break it.
+size_t stale_inner_nodes(const octomap::OcTree &t, const octomap::OcTreeNode *n) {
+    if (!t.nodeHasChildren(n))
+        return 0;
+    size_t bad = 0;
+    float most = -1e30f;
+    for (unsigned i = 0; i < 8; ++i)
+        if (t.nodeChildExists(n, i)) {
+            const octomap::OcTreeNode *c = t.getNodeChild(n, i);
+            most = std::max(most, c->getLogOdds());
+            bad += stale_inner_nodes(t, c);
+        }
+    return bad + (n->getLogOdds() != most);
+}
+
+// Scans update the OctoMap's leaves only; what reads the tree (its
+// snapshot, octree()) sees every inner node brought up to date.
+TEST(World, SnapshotsAndReadersSeeInnerNodesUpToDate) {
+    const std::vector<afmd::Scan> walk = scans();
+    afmd::World w(model(), afmd::WorldParams());
+    for (const afmd::Scan &s : walk)
+        w.integrate(s);
+    char dir[] = "/tmp/afm-world-XXXXXX";
+    ASSERT_NE(mkdtemp(dir), nullptr);
+    const std::string path = std::string(dir) + "/map.ot";
+    w.save(path);
+    std::unique_ptr<octomap::AbstractOcTree> read(octomap::AbstractOcTree::read(path));
+    std::remove(path.c_str());
+    rmdir(dir);
+    const auto *tree = dynamic_cast<const octomap::OcTree *>(read.get());
+    ASSERT_NE(tree, nullptr);
+    ASSERT_NE(tree->getRoot(), nullptr);
+    EXPECT_EQ(stale_inner_nodes(*tree, tree->getRoot()), 0u);
+    w.integrate(walk[0]);
+    const octomap::OcTree &live = w.octree();
+    EXPECT_EQ(stale_inner_nodes(live, live.getRoot()), 0u);
 }
 
 } // namespace
