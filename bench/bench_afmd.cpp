@@ -16,6 +16,9 @@
 //                                   beside octree_insert/octomap/office7,
 //                                   OctoMap's insertPointCloud (discretized,
 //                                   lazy), and afm_1thread
+//   afmd/scan_to_grid/office7       the revisits over udpm://: a scan
+//                                   published until the first grid from it
+//                                   arrives (what a robot waits)
 //   lcm_rt/afmd_plan/<req>/<reply>  a plan request to afmd over udpm:// and
 //                                   its reply, paired with the bare LCM echo
 //                                   of the same sizes (lcm_rt/echo_udpm/...)
@@ -178,51 +181,81 @@ void same_view(benchmark::State &state) {
     state.counters["octree_ms"] = benchmark::Counter(octree, benchmark::Counter::kAvgIterations);
 }
 
-// A plan round trip to an afmd running in this process (its own lcm_t and
-// threads) over udpm://.
+const char kUdpm[] = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=8388608";
+
+// The walk's scan i as the message a robot sends.
+afm::scan_t scan_message(size_t i, int64_t utime) {
+    const afmd::Scan &s = walk()[i];
+    afm::scan_t m{};
+    m.utime = utime;
+    m.frame = "map";
+    for (int k = 0; k < 3; ++k)
+        m.sensor_position[k] = s.origin[k];
+    m.sensor_orientation[0] = 1;
+    m.max_range = static_cast<float>(s.max_range);
+    m.npoints = static_cast<int32_t>(s.xyz.size() / 3);
+    for (size_t k = 0; k < s.xyz.size(); k += 3) {
+        m.x.push_back(s.xyz[k]);
+        m.y.push_back(s.xyz[k + 1]);
+        m.z.push_back(s.xyz[k + 2]);
+    }
+    return m;
+}
+
+// An afmd running in this process (its own lcm_t and threads) on udpm://,
+// and a client of it that has sent it the walk, as a robot would.
+struct LiveDaemon {
+    afmd::Config config;
+    std::unique_ptr<afmd::Daemon> daemon;
+    std::thread thread;
+    lcm::LCM client{kUdpm};
+    afmd::Subscriptions subs{client.getUnderlyingLCM()};
+
+    LiveDaemon() {
+        config.model = kModel;
+        config.lcm_url = kUdpm;
+        config.quiet = getenv("AFMD_LOUD") == nullptr;
+        config.robot_radius = 0.1;
+        daemon = std::make_unique<afmd::Daemon>(config);
+        thread = std::thread([this] { daemon->run(); });
+    }
+    ~LiveDaemon() {
+        afmd::Daemon::stop();
+        thread.join();
+    }
+    void send_walk() {
+        for (size_t i = 0; i < walk().size(); ++i) {
+            const afm::scan_t m = scan_message(i, static_cast<int64_t>(i + 1));
+            client.publish("AFM_SCAN", &m);
+            std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        }
+    }
+    // Handles messages until done() or timeout_ms; returns done().
+    template <typename Fn> bool wait(Fn &&done, int timeout_ms) {
+        const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+        while (!done() && std::chrono::steady_clock::now() < end)
+            client.handleTimeout(10);
+        return done();
+    }
+};
+
+// A plan round trip to afmd over udpm://.
 void plan_round_trip(benchmark::State &state) {
     if (!g_netns_error.empty()) {
         state.SkipWithError(("no private network namespace (" + g_netns_error + "): not measured").c_str());
         return;
     }
-    const std::string url = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=8388608";
-    afmd::Config c;
-    c.model = kModel;
-    c.lcm_url = url;
-    c.quiet = true;
-    c.robot_radius = 0.1;
-    afmd::Daemon d(c);
-    std::thread t([&] { d.run(); });
-    lcm::LCM client(url);
+    LiveDaemon d;
     afm::plan_reply_t reply{};
     bool got = false;
-    struct {
-        int64_t want = 0;
-    } h;
-    afmd::Subscriptions subs(client.getUnderlyingLCM());
-    subs.add<afm::plan_reply_t>("AFM_PLAN_REPLY", [&](const afm::plan_reply_t &m) {
-        if (m.request_id == h.want) {
+    int64_t want = 0;
+    d.subs.add<afm::plan_reply_t>("AFM_PLAN_REPLY", [&](const afm::plan_reply_t &m) {
+        if (m.request_id == want) {
             reply = m;
             got = true;
         }
     });
-    // Map the room first: scans through the bus, as a robot sends them.
-    for (const auto &s : walk()) {
-        afm::scan_t m{};
-        m.frame = "map";
-        for (int k = 0; k < 3; ++k)
-            m.sensor_position[k] = s.origin[k];
-        m.sensor_orientation[0] = 1;
-        m.max_range = static_cast<float>(s.max_range);
-        m.npoints = static_cast<int32_t>(s.xyz.size() / 3);
-        for (size_t i = 0; i < s.xyz.size(); i += 3) {
-            m.x.push_back(s.xyz[i]);
-            m.y.push_back(s.xyz[i + 1]);
-            m.z.push_back(s.xyz[i + 2]);
-        }
-        client.publish("AFM_SCAN", &m);
-        std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    }
+    d.send_walk();
     const auto &a = walk().front().origin;
     afm::plan_request_t q{};
     q.frame = "map";
@@ -231,13 +264,10 @@ void plan_round_trip(benchmark::State &state) {
     q.w = -1, q.path_threshold = -1, q.robot_radius = -1;
     int64_t id = 1;
     auto ask = [&](int timeout_ms) {
-        q.request_id = h.want = id++;
+        q.request_id = want = id++;
         got = false;
-        client.publish("AFM_PLAN_REQUEST", &q);
-        const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
-        while (!got && std::chrono::steady_clock::now() < end)
-            client.handleTimeout(10);
-        return got;
+        d.client.publish("AFM_PLAN_REQUEST", &q);
+        return d.wait([&] { return got; }, timeout_ms);
     };
     // Wait until the map is up, then take the farthest camera stop a path
     // reaches from the first (stops are free floor, but the robot's radius
@@ -253,8 +283,6 @@ void plan_round_trip(benchmark::State &state) {
             std::this_thread::sleep_for(std::chrono::milliseconds(500));
     }
     if (reply.status != afm::plan_reply_t::STATUS_OK) {
-        afmd::Daemon::stop();
-        t.join();
         state.SkipWithError(("no plan: " + reply.message).c_str());
         return;
     }
@@ -264,8 +292,54 @@ void plan_round_trip(benchmark::State &state) {
     state.counters["request_bytes"] = q.getEncodedSize();
     state.counters["reply_bytes"] = reply.getEncodedSize();
     state.counters["planning_ms"] = reply.planning_ms;
-    afmd::Daemon::stop();
-    t.join();
+}
+
+// What a robot sees: a scan published on udpm:// until the first
+// affordance grid computed from it arrives (afmd publishes every grid once
+// the map is up to date), the room already mapped (the walk again: the
+// revisits of afmd/world_revisit, plus the message's encoding, transport,
+// decoding, validation and the grids' publication).
+void scan_to_grid(benchmark::State &state) {
+    if (!g_netns_error.empty()) {
+        state.SkipWithError(("no private network namespace (" + g_netns_error + "): not measured").c_str());
+        return;
+    }
+    LiveDaemon d;
+    int64_t want = 0, last = 0;
+    size_t grid_bytes = 0;
+    d.subs.add<afm::affordance_grid_t>("AFM_GRID_.*", [&](const afm::affordance_grid_t &g) {
+        last = std::max(last, g.utime);
+        grid_bytes = static_cast<size_t>(g.getEncodedSize());
+    });
+    // The walk once, each scan after the last one's grid (afmd's queue
+    // drops the oldest scan when full: the room must be mapped as
+    // afmd/world_revisit maps it before timing).
+    for (size_t i = 0; i < walk().size(); ++i) {
+        const afm::scan_t m = scan_message(i, static_cast<int64_t>(i + 1));
+        d.client.publish("AFM_SCAN", &m);
+        d.wait([&] { return last == m.utime; }, i == 0 ? 300000 : 10000);
+    }
+    if (last == 0) {
+        state.SkipWithError("no grid came from the walk");
+        return;
+    }
+    size_t next = 0, unchanged = 0;
+    int64_t utime = static_cast<int64_t>(walk().size());
+    for (auto _ : state) {
+        const afm::scan_t m = scan_message(next, want = ++utime);
+        const auto t0 = std::chrono::steady_clock::now();
+        d.client.publish("AFM_SCAN", &m);
+        // A scan that changes no occupied voxel gets no grid: such
+        // iterations are counted, and timed until afmd had it done.
+        if (!d.wait([&] { return last == want; }, 5000))
+            ++unchanged;
+        state.SetIterationTime(ms_since(t0));
+        next = (next + 1) % walk().size();
+    }
+    state.counters["points"] = points_per_scan();
+    state.counters["scan_bytes"] = static_cast<double>(scan_message(0, 0).getEncodedSize());
+    state.counters["grid_bytes"] = static_cast<double>(grid_bytes);
+    state.counters["unchanged"] = static_cast<double>(unchanged);
 }
 
 // Scans of the walk in turn into one OctoMap, each timed with the inner
@@ -337,6 +411,8 @@ const bool registered = [] {
         ->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(40);
     afm_bench::peer("octree_insert/afm/office7", "octree_insert/octomap/office7");
     afm_bench::peer("octree_insert/afm_1thread/office7", "octree_insert/octomap/office7");
+    benchmark::RegisterBenchmark("afmd/scan_to_grid/office7", scan_to_grid)
+        ->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(20);
     benchmark::RegisterBenchmark("lcm_rt/afmd_plan/128/512", plan_round_trip)
         ->UseRealTime()->Unit(benchmark::kMicrosecond)->Iterations(200);
     benchmark::RegisterBenchmark("lcm_rt/echo_udpm/128/512", echo_udpm)
