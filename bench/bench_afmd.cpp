@@ -371,12 +371,12 @@ void octree_insert(benchmark::State &state, int threads) {
     state.counters["points"] = points_per_scan();
 }
 
-void echo_udpm(benchmark::State &state) {
+// The bare LCM echo of a request and reply of these sizes (bytes).
+void echo_udpm(benchmark::State &state, size_t request, size_t reply) {
     if (!g_netns_error.empty()) {
         state.SkipWithError(("no private network namespace (" + g_netns_error + "): not measured").c_str());
         return;
     }
-    const size_t request = 128, reply = 512;
     const std::string url = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304";
     std::string error;
     auto echo = afm_lcm::Echo::start(url, afm_lcm::kPingChannel, afm_lcm::kPongChannel, reply, &error);
@@ -413,9 +413,13 @@ const bool registered = [] {
     afm_bench::peer("octree_insert/afm_1thread/office7", "octree_insert/octomap/office7");
     benchmark::RegisterBenchmark("afmd/scan_to_grid/office7", scan_to_grid)
         ->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(20);
+    // A scan of the walk is about 650 kB, a grid 22 kB.
+    benchmark::RegisterBenchmark("lcm_rt/echo_udpm/655360/22528", echo_udpm, 655360, 22528)
+        ->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(50);
+    afm_bench::peer("afmd/scan_to_grid/office7", "lcm_rt/echo_udpm/655360/22528");
     benchmark::RegisterBenchmark("lcm_rt/afmd_plan/128/512", plan_round_trip)
         ->UseRealTime()->Unit(benchmark::kMicrosecond)->Iterations(200);
-    benchmark::RegisterBenchmark("lcm_rt/echo_udpm/128/512", echo_udpm)
+    benchmark::RegisterBenchmark("lcm_rt/echo_udpm/128/512", echo_udpm, 128, 512)
         ->UseRealTime()->Unit(benchmark::kMicrosecond)->Iterations(200);
     afm_bench::peer("lcm_rt/afmd_plan/128/512", "lcm_rt/echo_udpm/128/512");
     return true;
