@@ -117,27 +117,34 @@ std::vector<RowSpan> rows_to_score(const Job &j) {
     return out;
 }
 
-// The span [x0, x1) of the poses marked in rows iy .. iy + rows - 1 of
-// heading t of a masked job; false when none is.
-bool marked_span(const Job &j, int t, int iy, int rows, int *x0, int *x1) {
+// The spans [x0, x1) to score so that every pose marked in rows iy .. iy +
+// rows - 1 of heading t of a masked job is in one: the marks' runs, with
+// gaps narrower than `gap` poses (a vector block) bridged, since scoring
+// them costs no more than starting another block. Empty when none is
+// marked.
+void marked_spans(const Job &j, int t, int iy, int rows, int gap, std::vector<std::pair<int, int>> &spans) {
     const int NX = j.it->dims[0], NY = j.it->dims[1];
-    int lo = NX, hi = -1;
-    for (int y = iy; y < iy + rows; ++y) {
-        const uint8_t *m = j.mask + (static_cast<size_t>(t) * NY + y) * NX;
-        for (int x = 0; x < lo; ++x)
-            if (m[x]) {
-                lo = x;
-                break;
-            }
-        for (int x = NX - 1; x > hi; --x)
-            if (m[x]) {
-                hi = x;
-                break;
-            }
+    spans.clear();
+    int x = 0;
+    const auto marked = [&](int xx) {
+        for (int y = iy; y < iy + rows; ++y)
+            if (j.mask[(static_cast<size_t>(t) * NY + y) * NX + xx])
+                return true;
+        return false;
+    };
+    while (x < NX) {
+        while (x < NX && !marked(x))
+            ++x;
+        if (x == NX)
+            break;
+        const int x0 = x;
+        int last = x; // the last marked pose of this span
+        for (++x; x < NX && x - last < gap; ++x)
+            if (marked(x))
+                last = x;
+        spans.emplace_back(x0, last + 1);
+        x = last + 1;
     }
-    *x0 = lo;
-    *x1 = hi + 1;
-    return hi >= 0;
 }
 
 } // namespace
@@ -252,6 +259,7 @@ void score_jobs(const afm_scene &scene, const std::vector<Job> &jobs, int nthrea
         uint64_t my_macs = 0;
         try {
             std::unique_ptr<float[]> rx, ry, rx2, ry2;
+            std::vector<std::pair<int, int>> x_spans;
             if (simd) {
                 rx.reset(new float[nvox]);
                 ry.reset(new float[nvox]);
@@ -272,21 +280,25 @@ void score_jobs(const afm_scene &scene, const std::vector<Job> &jobs, int nthrea
                     const RowSpan &span = spans[static_cast<size_t>(j - jobs.data())][static_cast<size_t>(t)];
                     for (int iy = span.y0, done; iy <= span.y1; iy += done) {
                         const int left = span.y1 + 1 - iy; // never past the span: the channels end there
-                        int x0 = 0, x1 = j->it->dims[0];
-                        if (j->mask && !marked_span(*j, t, iy, std::min(left, kMaxRows), &x0, &x1)) {
-                            done = std::min(left, kMaxRows); // nothing marked in these rows
-                            continue;
-                        }
-                        uint64_t *count = macs ? &my_macs : nullptr;
-                        const Row r{j->it, &ch, rx.get(), ry.get(), rx2.get(), ry2.get(), j->w, j->b, t, iy,
-                                    j->out, x0, x1, count};
-                        if (eng == Engine::avx512)
-                            done = score_rows_avx512(r, left);
-                        else if (eng == Engine::avx2)
-                            done = score_rows_avx2(r, left);
-                        else {
-                            score_row_portable(r);
-                            done = 1;
+                        x_spans.assign(1, {0, j->it->dims[0]});
+                        // An engine scores at most kMaxRows rows, and as many for
+                        // every span of them (the count depends on `left` alone):
+                        // the spans of kMaxRows rows serve whichever it does.
+                        if (j->mask)
+                            marked_spans(*j, t, iy, std::min(left, kMaxRows), kBlockGap, x_spans);
+                        done = std::min(left, kMaxRows); // when nothing is marked in these rows
+                        for (const auto &x : x_spans) {
+                            uint64_t *count = macs ? &my_macs : nullptr;
+                            const Row r{j->it, &ch, rx.get(), ry.get(), rx2.get(), ry2.get(), j->w, j->b, t, iy,
+                                        j->out, x.first, x.second, count};
+                            if (eng == Engine::avx512)
+                                done = score_rows_avx512(r, left);
+                            else if (eng == Engine::avx2)
+                                done = score_rows_avx2(r, left);
+                            else {
+                                score_row_portable(r);
+                                done = 1;
+                            }
                         }
                     }
                 }

@@ -90,6 +90,11 @@ struct Job {
 // The most rows an engine scores at once (score_rows_avx512).
 constexpr int kMaxRows = 4;
 
+// A masked job's marks in a row are scored as spans: a gap of this many
+// unmarked poses or more starts a new span (the vector blocks' width along
+// x for several rows; a narrower gap costs no more than a new block).
+constexpr int kBlockGap = 16;
+
 // Scores every job. All jobs share one scene; each heading's normals are
 // rotated once for every job with the same θ grid. Work items are (θ grid,
 // heading) pairs, each pose scored by exactly one item, so nthreads (<= 0:
