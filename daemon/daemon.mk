@@ -30,6 +30,16 @@ $(AFMD_TEST_BIN): $(AFMD_TEST_OBJS) $(AFMD_LIB) $(LIB_A) $(LCMTYPES_LIB)
 	$(CXX) $(LDFLAGS_ALL) -o $@ $(AFMD_TEST_OBJS) $(AFMD_LIB) $(LIB_A) $(LCMTYPES_LIBS) $(LIBS_ALL) $(DDS_LIBS) \
 		-lgtest -lgtest_main
 
+# Experiments on afmd's World (experiments/afmd_*.cpp, see the Makefile's
+# experiments): linked with the daemon's parts.
+AFMD_EXPERIMENTS := $(patsubst experiments/%.cpp,$(BUILD)/experiments/%,$(wildcard experiments/afmd_*.cpp))
+AFMD_EXPERIMENT_OBJS := $(AFMD_EXPERIMENTS:$(BUILD)/experiments/%=$(BUILD)/obj/experiments/%.o)
+$(AFMD_EXPERIMENT_OBJS): CXXFLAGS_ALL += $(LCMTYPES_CFLAGS) -Idaemon
+$(AFMD_EXPERIMENT_OBJS): | $(LCMTYPES_HDRS)
+$(AFMD_EXPERIMENTS): $(BUILD)/experiments/%: $(BUILD)/obj/experiments/%.o $(AFMD_LIB) $(LIB_A) $(LCMTYPES_LIB)
+	@mkdir -p $(dir $@)
+	$(CXX) $(LDFLAGS_ALL) -o $@ $< $(AFMD_LIB) $(LIB_A) $(LCMTYPES_LIBS) $(LIBS_ALL) $(DDS_LIBS)
+
 .PHONY: afmd
 afmd: $(AFMD_BIN)
 all: $(AFMD_BIN)
