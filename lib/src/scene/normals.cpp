@@ -237,23 +237,35 @@ void compute_normals(const afm_cloud &cloud, std::vector<FineCell> &cells, afm_s
         }
     }
 
-    // Voxel normal = point-weighted mean of its fine cells' normals.
+    // Voxel normal = point-weighted mean of its fine cells' normals, summed
+    // in cell order. The sums are kept per voxel that has a cell (a slot
+    // each), not per voxel of the grid: most of a room is air.
     const size_t nvox = s.occupancy.size();
     s.normals.assign(3 * nvox, 0.0f);
-    std::vector<double> acc(3 * nvox, 0.0);
-    std::vector<uint32_t> count(nvox, 0);
+    std::vector<uint32_t> slot(nvox, 0); // 1 + the voxel's slot in sums, 0: no cell
+    struct Sum {
+        size_t voxel;
+        double n[3];
+        uint64_t count;
+    };
+    std::vector<Sum> sums;
     for (const FineCell &c : cells) {
         int ijk[3];
         g.unkey(c.key, ijk);
-        size_t v = s.index(ijk[0] / 2, ijk[1] / 2, ijk[2] / 2);
+        const size_t v = s.index(ijk[0] / 2, ijk[1] / 2, ijk[2] / 2);
+        if (!slot[v]) {
+            sums.push_back(Sum{v, {0, 0, 0}, 0});
+            slot[v] = static_cast<uint32_t>(sums.size());
+        }
+        Sum &sum = sums[slot[v] - 1];
         for (int a = 0; a < 3; ++a)
-            acc[3 * v + a] += c.nsum[a];
-        count[v] += c.count;
+            sum.n[a] += c.nsum[a];
+        sum.count += c.count;
     }
-    for (size_t v = 0; v < nvox; ++v)
-        if (s.occupancy[v] && count[v] > 0)
+    for (const Sum &sum : sums)
+        if (s.occupancy[sum.voxel] && sum.count > 0)
             for (int a = 0; a < 3; ++a)
-                s.normals[3 * v + a] = static_cast<float>(acc[3 * v + a] / count[v]);
+                s.normals[3 * sum.voxel + a] = static_cast<float>(sum.n[a] / static_cast<double>(sum.count));
 }
 
 } // namespace scene

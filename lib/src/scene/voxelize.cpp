@@ -102,7 +102,11 @@ std::vector<FineCell> build_fine_cells(const afm_cloud &cloud, const afm_scene &
             return keys[a] != keys[b] ? keys[a] < keys[b] : a < b;
         });
 
+    size_t distinct = n > 0;
+    for (size_t r = 1; r < n; ++r)
+        distinct += keys[order[r]] != keys[order[r - 1]];
     std::vector<FineCell> cells;
+    cells.reserve(distinct);
     for (size_t r = 0; r < n;) {
         FineCell c{};
         c.key = keys[order[r]];
