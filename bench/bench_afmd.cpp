@@ -23,8 +23,9 @@
 //                                   its reply, paired with the bare LCM echo
 //                                   of the same sizes (lcm_rt/echo_udpm/...)
 //
-// The world cases time afmd's World (daemon/world.h) directly: scan in,
-// map up to date; LCM's part is the echo's. udpm:// runs inside a private
+// The world cases time afmd's World (daemon/world.h) directly, with the
+// parameters afmd runs with by default: scan in, map up to date; LCM's
+// part is the echo's. udpm:// runs inside a private
 // network namespace (bench/lcm/netns.h), entered before main.
 #include "bench_util.h"
 
@@ -113,7 +114,7 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 
 void first_scan(benchmark::State &state) {
     for (auto _ : state) {
-        afmd::World w(model(), afmd::WorldParams());
+        afmd::World w(model(), afmd::world_params(afmd::Config()));
         const auto t0 = std::chrono::steady_clock::now();
         w.integrate(walk()[0]);
         state.SetIterationTime(ms_since(t0));
@@ -124,7 +125,7 @@ void first_scan(benchmark::State &state) {
 // One iteration per scan of the walk after the first; revisit: the walk
 // is integrated once before timing starts.
 void walk_scans(benchmark::State &state, bool revisit) {
-    afmd::World w(model(), afmd::WorldParams());
+    afmd::World w(model(), afmd::world_params(afmd::Config()));
     w.integrate(walk()[0]);
     if (revisit)
         for (size_t i = 1; i < walk().size(); ++i)
@@ -161,7 +162,7 @@ void walk_scans(benchmark::State &state, bool revisit) {
 // seen the same way each time only gains confidence), then every repeat is
 // timed.
 void same_view(benchmark::State &state) {
-    afmd::World w(model(), afmd::WorldParams());
+    afmd::World w(model(), afmd::world_params(afmd::Config()));
     for (const afmd::Scan &s : walk())
         w.integrate(s);
     const afmd::Scan &scan = walk()[walk().size() / 2];

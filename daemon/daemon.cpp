@@ -65,14 +65,7 @@ bool make_dirs(const std::string &path) {
 
 } // namespace
 
-Daemon::Daemon(const Config &c)
-    : cfg_(c), scans_(static_cast<size_t>(c.scan_queue)), requests_(static_cast<size_t>(c.request_queue)),
-      answers_(c.frame, c.social_cost == "proxemic"), started_(Clock::now()) {
-    stop_ = false; // a new daemon runs until the next stop()
-    afm_model_t *m = nullptr;
-    if (afm_model_load(c.model.c_str(), &m) != AFM_OK)
-        throw std::runtime_error(std::string("model: ") + afm_error_detail());
-    model_.reset(m);
+WorldParams world_params(const Config &c) {
     WorldParams wp;
     wp.octree_resolution = c.octree_resolution;
     wp.occupancy_hysteresis = static_cast<float>(c.occupancy_hysteresis);
@@ -81,7 +74,18 @@ Daemon::Daemon(const Config &c)
     wp.scene.bounds_quantum = c.bounds_quantum;
     if (std::isfinite(c.floor_z))
         wp.scene.floor_z = c.floor_z;
-    world_ = std::make_unique<World>(model_.get(), wp);
+    return wp;
+}
+
+Daemon::Daemon(const Config &c)
+    : cfg_(c), scans_(static_cast<size_t>(c.scan_queue)), requests_(static_cast<size_t>(c.request_queue)),
+      answers_(c.frame, c.social_cost == "proxemic"), started_(Clock::now()) {
+    stop_ = false; // a new daemon runs until the next stop()
+    afm_model_t *m = nullptr;
+    if (afm_model_load(c.model.c_str(), &m) != AFM_OK)
+        throw std::runtime_error(std::string("model: ") + afm_error_detail());
+    model_.reset(m);
+    world_ = std::make_unique<World>(model_.get(), world_params(c));
     if (!c.state_dir.empty()) {
         if (!make_dirs(c.state_dir))
             throw std::runtime_error(c.state_dir + ": cannot create the state directory: " + std::strerror(errno));

@@ -53,6 +53,9 @@ class Latency {
     int64_t n_ = 0;
 };
 
+// The World's parameters for a configuration: what afmd runs with.
+WorldParams world_params(const Config &c);
+
 class Daemon {
   public:
     // Loads the model, restores the last snapshot, opens LCM. Throws
