@@ -35,6 +35,7 @@
 #include "daemon.h"
 #include "lcm_subscribe.h"
 #include "octree_insert.h"
+#include "synth_scans.h"
 #include "world.h"
 
 #include "afm/afm.h"
@@ -67,26 +68,11 @@ const std::vector<afmd::Scan> &walk() {
         afm_synth_params_t p;
         afm_synth_params_default(&p);
         p.seed = 7;
-        p.keep_stop_scans = 1;
-        afm_synth_room_t *room = afm_synth_room_create(&p);
-        if (!room)
-            afm_bench::die("synth: %s", afm_error_detail());
-        size_t n = 0;
-        afm_synth_room_camera_path(room, &n);
-        std::vector<afmd::Scan> out;
-        for (size_t i = 0; i < n; ++i) {
-            afm_cloud_t *c = nullptr;
-            if (afm_synth_room_stop_scan(room, i, &c) != AFM_OK)
-                continue;
-            afmd::Scan s;
-            afm_cloud_sensor_origin(c, s.origin);
-            s.xyz.assign(afm_cloud_points(c), afm_cloud_points(c) + 3 * afm_cloud_size(c));
-            s.max_range = p.range_max + 0.5;
-            out.push_back(std::move(s));
-            afm_cloud_destroy(c);
+        try {
+            return afmd::synth_scans(p);
+        } catch (const std::exception &e) {
+            afm_bench::die("%s", e.what());
         }
-        afm_synth_room_destroy(room);
-        return out;
     }();
     return scans;
 }

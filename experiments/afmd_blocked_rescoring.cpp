@@ -19,6 +19,7 @@
 // Prints, per scan, the changes and the work of rescoring every marked pose
 // whole (what afm_map_update_scene does) against blocked rescoring; then the
 // totals, with the checkpoint variants.
+#include "synth_scans.h"
 #include "world.h"
 
 #include "afm/afm.h"
@@ -31,34 +32,6 @@
 
 namespace {
 
-std::vector<afmd::Scan> walk() {
-    afm_synth_params_t p;
-    afm_synth_params_default(&p);
-    p.seed = 7;
-    p.keep_stop_scans = 1;
-    afm_synth_room_t *room = afm_synth_room_create(&p);
-    if (!room) {
-        std::fprintf(stderr, "synth: %s\n", afm_error_detail());
-        std::exit(2);
-    }
-    size_t n = 0;
-    afm_synth_room_camera_path(room, &n);
-    std::vector<afmd::Scan> out;
-    for (size_t i = 0; i < n; ++i) {
-        afm_cloud_t *c = nullptr;
-        if (afm_synth_room_stop_scan(room, i, &c) != AFM_OK)
-            continue;
-        afmd::Scan s;
-        afm_cloud_sensor_origin(c, s.origin);
-        s.xyz.assign(afm_cloud_points(c), afm_cloud_points(c) + 3 * afm_cloud_size(c));
-        s.max_range = p.range_max + 0.5;
-        out.push_back(std::move(s));
-        afm_cloud_destroy(c);
-    }
-    afm_synth_room_destroy(room);
-    return out;
-}
-
 constexpr uint16_t kJoints = 0x8000; // the joint block's bit; bit l: cube layer l
 
 } // namespace
@@ -69,7 +42,10 @@ int main() {
         std::fprintf(stderr, "model: %s (run from the repository's root)\n", afm_error_detail());
         return 2;
     }
-    const std::vector<afmd::Scan> scans = walk();
+    afm_synth_params_t p;
+    afm_synth_params_default(&p);
+    p.seed = 7; // bench_afmd's walk
+    const std::vector<afmd::Scan> scans = afmd::synth_scans(p);
     afmd::World w(model, afmd::WorldParams());
     for (const afmd::Scan &s : scans)
         w.integrate(s);

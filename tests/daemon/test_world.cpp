@@ -2,6 +2,7 @@
 // the map it keeps up to date in place (rescored round changed columns,
 // left alone when no occupied voxel appeared or went) equals, bit for bit,
 // the map a fresh World infers from a snapshot of the same OctoMap.
+#include "synth_scans.h"
 #include "world.h"
 
 #include "afm/afm.h"
@@ -33,33 +34,15 @@ afm_model_t *model() {
     return m.get();
 }
 
-// The stop scans of a small synthetic office.
+// The first four stop scans of a small synthetic office.
 std::vector<afmd::Scan> scans() {
     afm_synth_params_t p;
     afm_synth_params_default(&p);
     p.kind = AFM_ROOM_OFFICE;
     p.seed = 5;
     p.room_min = p.room_max = 4.0;
-    p.keep_stop_scans = 1;
     p.voxel = 0.05;
-    afm_synth_room_t *room = afm_synth_room_create(&p);
-    EXPECT_NE(room, nullptr) << afm_error_detail();
-    size_t stops = 0;
-    afm_synth_room_camera_path(room, &stops);
-    std::vector<afmd::Scan> out;
-    for (size_t i = 0; i < stops && out.size() < 4; ++i) {
-        afm_cloud_t *c = nullptr;
-        if (afm_synth_room_stop_scan(room, i, &c) != AFM_OK)
-            continue;
-        afmd::Scan s;
-        afm_cloud_sensor_origin(c, s.origin);
-        s.xyz.assign(afm_cloud_points(c), afm_cloud_points(c) + 3 * afm_cloud_size(c));
-        s.max_range = 4.5;
-        out.push_back(std::move(s));
-        afm_cloud_destroy(c);
-    }
-    afm_synth_room_destroy(room);
-    return out;
+    return afmd::synth_scans(p, 4, 4.5);
 }
 
 void expect_same_map(const afm_map_t *a, const afm_map_t *b, const std::string &when) {
