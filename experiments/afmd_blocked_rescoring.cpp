@@ -18,7 +18,8 @@
 //
 // Prints, per scan, the changes and the work of rescoring every marked pose
 // whole (what afm_map_update_scene does) against blocked rescoring; then the
-// totals, with the checkpoint variants.
+// totals, the same in vector blocks (16 poses along x in 4 rows, which
+// compute the union of their poses' blocks), and the checkpoint variants.
 #include "synth_scans.h"
 #include "world.h"
 
@@ -27,6 +28,7 @@
 #include "scene/scene_impl.h"
 
 #include <cstdio>
+#include <algorithm>
 #include <cstring>
 #include <vector>
 
@@ -50,7 +52,7 @@ int main() {
     for (const afmd::Scan &s : scans)
         w.integrate(s);
     const std::vector<std::vector<int>> checkpoint_sets = {{5}, {3, 6}, {2, 4, 6, 8}, {1, 2, 3, 4, 5, 6, 7, 8, 9}};
-    double whole = 0, blocked = 0, map_work = 0;
+    double whole = 0, blocked = 0, map_work = 0, vector_whole = 0, vector_blocked = 0;
     std::vector<double> resumed(checkpoint_sets.size(), 0.0);
     for (size_t i = 1; i < scans.size(); ++i) {
         const afm_scene &a = *w.scene();
@@ -110,7 +112,8 @@ int main() {
                 // The marked blocks, and adding the block sums up again.
                 scan_blocked += ((q & kJoints) ? NJ : 0) + __builtin_popcount(q & 0x7fff) * layer + layers;
                 const int first = (q & kJoints) ? -1 : __builtin_ctz(q & 0x7fff);
-                for (size_t s = 0; s < checkpoint_sets.size(); ++s) {
+                std::printf("in vector blocks of 16 x 4 poses: blocked %.3f of whole\n", vector_blocked / vector_whole);
+    for (size_t s = 0; s < checkpoint_sets.size(); ++s) {
                     int from = 0;
                     for (int c : checkpoint_sets[s])
                         if (c <= first)
@@ -118,6 +121,23 @@ int main() {
                     resumed[s] += from == 0 ? full : (layers - from) * layer;
                 }
             }
+            // As the vector engines would: 16 poses along x in 4 rows share
+            // their loads, so a block of them computes the union of its
+            // poses' blocks (whole poses: every block) once any is marked.
+            for (int t = 0; t < NT; ++t)
+                for (int pz = 0; pz < NZ; ++pz)
+                    for (int py = 0; py < NY; py += 4)
+                        for (int px = 0; px < NX; px += 16) {
+                            uint16_t u = 0;
+                            int lanes = 0;
+                            for (int y = py; y < std::min(NY, py + 4); ++y)
+                                for (int x = px; x < std::min(NX, px + 16); ++x, ++lanes)
+                                    u |= mark[((static_cast<size_t>(y) * NX + x) * NZ + pz) * NT + t];
+                            if (!u)
+                                continue;
+                            vector_whole += lanes * full;
+                            vector_blocked += lanes * (((u & kJoints) ? NJ : 0) + __builtin_popcount(u & 0x7fff) * layer);
+                        }
             map_work += static_cast<double>(mark.size()) * full;
             afm_pose_iter_destroy(it);
         }
@@ -128,6 +148,7 @@ int main() {
     }
     std::printf("marked poses: %.3f of the map's work\n", whole / map_work);
     std::printf("blocked rescoring: %.3f of rescoring the marked poses whole\n", blocked / whole);
+    std::printf("in vector blocks of 16 x 4 poses: blocked %.3f of whole\n", vector_blocked / vector_whole);
     for (size_t s = 0; s < checkpoint_sets.size(); ++s)
         std::printf("checkpoints at %zu layer boundaries: %.3f\n", checkpoint_sets[s].size(), resumed[s] / whole);
     afm_model_destroy(model);
