@@ -292,37 +292,55 @@ void scan_to_grid(benchmark::State &state) {
         return;
     }
     LiveDaemon d;
-    int64_t want = 0, last = 0;
+    int64_t last = 0; // the newest grid's utime, and when it came
+    std::chrono::steady_clock::time_point last_at;
     size_t grid_bytes = 0;
     d.subs.add<afm::affordance_grid_t>("AFM_GRID_.*", [&](const afm::affordance_grid_t &g) {
-        last = std::max(last, g.utime);
+        if (g.utime > last)
+            last = g.utime, last_at = std::chrono::steady_clock::now();
         grid_bytes = static_cast<size_t>(g.getEncodedSize());
     });
-    // The walk once, each scan after the last one's grid (afmd's queue
-    // drops the oldest scan when full: the room must be mapped as
-    // afmd/world_revisit maps it before timing).
-    for (size_t i = 0; i < walk().size(); ++i) {
-        const afm::scan_t m = scan_message(i, static_cast<int64_t>(i + 1));
+    // Sends scan i of the walk as the n-th scan, and handles messages until
+    // its first grid came or afmd was done with it without one (it changed
+    // no occupied voxel). afmd publishes a scan's grids before it counts the
+    // scan done, so once the count is seen a grid is already on its way.
+    // Returns whether a grid came, and when it, or the count, was seen.
+    const auto send = [&](size_t i, int64_t n, int timeout_ms, std::chrono::steady_clock::time_point &done) {
+        const afm::scan_t m = scan_message(i, n);
         d.client.publish("AFM_SCAN", &m);
-        d.wait([&] { return last == m.utime; }, i == 0 ? 300000 : 10000);
-    }
+        d.wait([&] { return last >= n || d.daemon->scans_processed() >= n; }, timeout_ms);
+        done = std::chrono::steady_clock::now();
+        d.wait([&] { return last >= n; }, 20);
+        if (last >= n)
+            done = last_at;
+        return last >= n;
+    };
+    // The walk once, each scan after the last one's (afmd's queue drops the
+    // oldest scan when full: the room must be mapped as afmd/world_revisit
+    // maps it before timing).
+    std::chrono::steady_clock::time_point done;
+    for (size_t i = 0; i < walk().size(); ++i)
+        send(i, static_cast<int64_t>(i + 1), i == 0 ? 300000 : 30000, done);
     if (last == 0) {
         state.SkipWithError("no grid came from the walk");
         return;
     }
     size_t next = 0, unchanged = 0;
-    int64_t utime = static_cast<int64_t>(walk().size());
+    double grid_ms = 0;
+    int64_t n = static_cast<int64_t>(walk().size());
     for (auto _ : state) {
-        const afm::scan_t m = scan_message(next, want = ++utime);
         const auto t0 = std::chrono::steady_clock::now();
-        d.client.publish("AFM_SCAN", &m);
-        // A scan that changes no occupied voxel gets no grid: such
-        // iterations are counted, and timed until afmd had it done.
-        if (!d.wait([&] { return last == want; }, 5000))
-            ++unchanged;
-        state.SetIterationTime(ms_since(t0));
+        // A scan that changes no occupied voxel gets no grid: it is timed
+        // until afmd was done with it, and counted.
+        const bool grid = send(next, ++n, 30000, done);
+        const double ms = std::chrono::duration<double, std::milli>(done - t0).count();
+        state.SetIterationTime(ms / 1e3);
+        unchanged += !grid;
+        grid_ms += grid ? ms : 0;
         next = (next + 1) % walk().size();
     }
+    const double with_grid = static_cast<double>(state.iterations()) - static_cast<double>(unchanged);
+    state.counters["grid_ms"] = with_grid > 0 ? grid_ms / with_grid : 0; // mean over the scans that changed the map
     state.counters["points"] = points_per_scan();
     state.counters["scan_bytes"] = static_cast<double>(scan_message(0, 0).getEncodedSize());
     state.counters["grid_bytes"] = static_cast<double>(grid_bytes);

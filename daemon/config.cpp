@@ -50,6 +50,16 @@ const char kUsage[] =
     "                             threshold when a scan takes it across, so that voxels\n"
     "                             at the edge of what the views see stop flickering\n"
     "                             (default 2; 0: OctoMap's own rule)\n"
+    "      --surface-margin N     a ray crossing a voxel within N voxels of one of its\n"
+    "                             scan's hits gives it only --margin-miss-scale of a\n"
+    "                             miss, so rays grazing a surface do not erase it\n"
+    "                             (default 1; 0: OctoMap's own sensor model)\n"
+    "      --margin-miss-scale S  the share of a miss such a voxel gets, in [0, 1]\n"
+    "                             (default 0: what an object taken off a surface\n"
+    "                             leaves within N voxels of it stays; 0.25 erases it\n"
+    "                             in a few visits, but a robot that stands still\n"
+    "                             then erodes what it sees at a grazing angle, as\n"
+    "                             OctoMap's model does at 1; docs/benchmarks.md)\n"
     "      --robot-radius M       obstacle inflation for planning (default 0.3)\n"
     "      --social-cost KIND     planning's social cost: proxemic (an oriented Gaussian\n"
     "                             round each predicted person; default, it keeps\n"
@@ -84,7 +94,9 @@ const Option kOptions[] = {{"model", true},          {"config", true},          
                            {"recv-buf-size", true},  {"lcm-queue", true},        {"channel-prefix", true},
                            {"frame", true},          {"state-dir", true},        {"snapshot-period", true},
                            {"publish-period", true}, {"scan-queue", true},       {"request-queue", true},
-                           {"max-scan-points", true}, {"max-range", true},  {"max-extent", true},       {"octree-resolution", true}, {"occupancy-hysteresis", true},
+                           {"max-scan-points", true}, {"max-range", true},  {"max-extent", true},
+                           {"octree-resolution", true}, {"occupancy-hysteresis", true}, {"surface-margin", true},
+                           {"margin-miss-scale", true},
                            {"robot-radius", true},   {"bounds-quantum", true},  {"social-cost", true},   {"floor", true},   {"threads", true},  {"write-map", true},          {"dds", false},
                            {"dds-domain", true},     {"quiet", false},           {"help", false}};
 
@@ -136,6 +148,8 @@ bool apply(Config &c, const std::string &name, const std::string &value, std::st
     else if (name == "max-extent") { if (!num(1, 1500)) return false; c.max_extent = v; }
     else if (name == "octree-resolution") { if (!num(0.01, 0.5)) return false; c.octree_resolution = v; }
     else if (name == "occupancy-hysteresis") { if (!num(0, 10)) return false; c.occupancy_hysteresis = v; }
+    else if (name == "surface-margin") { if (!num(0, 8)) return false; c.surface_margin = static_cast<int>(v); }
+    else if (name == "margin-miss-scale") { if (!num(0, 1)) return false; c.margin_miss_scale = v; }
     else if (name == "robot-radius") { if (!num(0, 5)) return false; c.robot_radius = v; }
     else if (name == "social-cost") {
         if (value != "proxemic" && value != "affordance") {

@@ -26,6 +26,8 @@ struct Config {
     double max_extent = 50.0;           // metres: sensors farther from the origin are refused
     double octree_resolution = 0.05;    // metres
     double occupancy_hysteresis = 2.0;  // log-odds (world.h)
+    int surface_margin = 1;             // voxels (world.h)
+    double margin_miss_scale = 0.0;     // share of a miss in the margin (world.h)
     double robot_radius = 0.3;          // metres, obstacle inflation for planning
     std::string social_cost = "proxemic"; // or "affordance" (eq. 7.1 on the likelihood grids)
     double bounds_quantum = 1.0;        // metres: the map's box grows in blocks this big

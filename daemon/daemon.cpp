@@ -69,6 +69,8 @@ WorldParams world_params(const Config &c) {
     WorldParams wp;
     wp.octree_resolution = c.octree_resolution;
     wp.occupancy_hysteresis = static_cast<float>(c.occupancy_hysteresis);
+    wp.surface_margin = c.surface_margin;
+    wp.margin_miss_scale = static_cast<float>(c.margin_miss_scale);
     wp.max_range = c.max_range;
     wp.map.nthreads = c.threads;
     wp.scene.bounds_quantum = c.bounds_quantum;
@@ -252,12 +254,15 @@ void Daemon::integrate(ScanJob &job) {
         note_error(std::string("scan not integrated: ") + e.what());
         return;
     }
-    ++scans_processed_;
-    if (!u.changed)
+    if (!u.changed) {
+        ++scans_processed_;
         return;
+    }
     ++map_updates_;
     dirty_ = true;
     publish_map(scan.utime);
+    ++scans_processed_; // after the grids: whoever sees the count can expect them sent
+
     if (!cfg_.write_map.empty())
         write_map();
     const double ms = ms_between(job.received, Clock::now());

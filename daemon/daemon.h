@@ -71,6 +71,10 @@ class Daemon {
     // For tests over memq:// (one lcm_t carries everything): the daemon's
     // bus, to publish into and subscribe on before run() starts.
     lcm::LCM &bus() { return *lcm_; }
+    // Scans integrated so far (the status message's scans_processed), each
+    // counted once its grids, if it changed the map, were published: for
+    // tests and benchmarks that run the daemon in their own process.
+    int64_t scans_processed() const { return scans_processed_; }
 
   private:
     using Clock = std::chrono::steady_clock;

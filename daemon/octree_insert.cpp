@@ -1,6 +1,6 @@
 // insert_scan (octree_insert.h): OctoMap's discretized insertPointCloud,
 // on a bitmap instead of hash sets, one descent per voxel, on threads,
-// with optional hysteresis.
+// with optional hysteresis and surface margin.
 #include "octree_insert.h"
 
 #include "common/parallel.h"
@@ -51,6 +51,47 @@ struct Bits {
     void set(size_t i) { w[i >> 6] |= uint64_t{1} << (i & 63); }
     bool test(size_t i) const { return (w[i >> 6] >> (i & 63)) & 1; }
 };
+
+// dst |= src moved by k bits (k < 0: towards bit 0); bits moved off either
+// end are dropped.
+void or_shifted(Bits &dst, const Bits &src, long k) {
+    const long n = static_cast<long>(src.w.size());
+    const long words = (k >= 0 ? k : -k) / 64;
+    const unsigned bits = static_cast<unsigned>((k >= 0 ? k : -k) % 64);
+    for (long i = 0; i < n; ++i) {
+        uint64_t v;
+        if (k >= 0) { // bit j of src lands on bit j + k
+            const long a = i - words, b = a - 1;
+            v = a >= 0 ? src.w[a] << bits : 0;
+            if (bits && b >= 0)
+                v |= src.w[b] >> (64 - bits);
+        } else {
+            const long a = i + words, b = a + 1;
+            v = a < n ? src.w[a] >> bits : 0;
+            if (bits && b < n)
+                v |= src.w[b] << (64 - bits);
+        }
+        dst.w[i] |= v;
+    }
+}
+
+// The voxels within Chebyshev distance m of a set bit, one axis at a time.
+// Moving the flat bitmap by one voxel along x carries a row's last voxel
+// onto the next row's first, so the set bits must stay m voxels clear of
+// the box's faces (insert_scan's box leaves that margin round every end).
+Bits dilate(const Bits &b, const KeyBox &box, int m) {
+    Bits cur = b;
+    const long step[3] = {1, box.n[0], static_cast<long>(box.n[0]) * box.n[1]};
+    for (int a = 0; a < 3; ++a) {
+        Bits next = cur;
+        for (int d = 1; d <= m; ++d) {
+            or_shifted(next, cur, d * step[a]);
+            or_shifted(next, cur, -d * step[a]);
+        }
+        cur = std::move(next);
+    }
+    return cur;
+}
 
 // Beyond this many voxels in the scan's box (32 MB a bitmap), hash sets.
 constexpr size_t kMaxBoxCells = size_t{1} << 28;
@@ -152,7 +193,8 @@ void update_keys(OcTree &tree, const std::vector<OcTreeKey> &keys, float delta, 
 // computeDiscreteUpdate finds them, with hash sets: for scans whose box
 // is too large for a bitmap.
 void collect_sparse(const OcTree &tree, const point3d &o, const std::vector<OcTreeKey> &ends, double max_range,
-                    std::vector<OcTreeKey> &free_keys, std::vector<OcTreeKey> &occ_keys, size_t &n_ends) {
+                    int margin, std::vector<OcTreeKey> &free_keys, std::vector<OcTreeKey> &margin_keys,
+                    std::vector<OcTreeKey> &occ_keys, size_t &n_ends) {
     octomap::KeySet seen, free_set, occ_set;
     octomap::KeyRay ray;
     for (const OcTreeKey &k : ends) {
@@ -166,16 +208,26 @@ void collect_sparse(const OcTree &tree, const point3d &o, const std::vector<OcTr
             occ_set.insert(k);
     }
     n_ends = seen.size();
+    octomap::KeySet near; // the voxels within the margin of a hit
+    for (const OcTreeKey &k : occ_set)
+        for (int dz = -margin; dz <= margin; ++dz)
+            for (int dy = -margin; dy <= margin; ++dy)
+                for (int dx = -margin; dx <= margin; ++dx) {
+                    const int q[3] = {k[0] + dx, k[1] + dy, k[2] + dz};
+                    if (std::min({q[0], q[1], q[2]}) >= 0 && std::max({q[0], q[1], q[2]}) <= 65535)
+                        near.insert(OcTreeKey(static_cast<octomap::key_type>(q[0]), static_cast<octomap::key_type>(q[1]),
+                                              static_cast<octomap::key_type>(q[2])));
+                }
     for (const OcTreeKey &k : free_set)
         if (!occ_set.count(k))
-            free_keys.push_back(k);
+            (margin > 0 && near.count(k) ? margin_keys : free_keys).push_back(k);
     occ_keys.assign(occ_set.begin(), occ_set.end());
 }
 
 // The same on a bitmap over the box, the rays cast on threads.
 void collect_dense(const OcTree &tree, const point3d &o, const std::vector<OcTreeKey> &ends, const KeyBox &box,
-                   double max_range, int threads, std::vector<OcTreeKey> &free_keys, std::vector<OcTreeKey> &occ_keys,
-                   size_t &n_ends) {
+                   double max_range, int margin, int threads, std::vector<OcTreeKey> &free_keys,
+                   std::vector<OcTreeKey> &margin_keys, std::vector<OcTreeKey> &occ_keys, size_t &n_ends) {
     std::vector<OcTreeKey> uniq;
     Bits seen(box.cells());
     for (const OcTreeKey &k : ends) {
@@ -217,13 +269,18 @@ void collect_dense(const OcTree &tree, const point3d &o, const std::vector<OcTre
     for (size_t t = 1; t < nt; ++t)
         for (size_t w = 0; w < f.size(); ++w)
             f[w] |= free_bits[t].w[w];
-    for (size_t w = 0; w < f.size(); ++w) {
-        uint64_t bits = f[w] & ~occ.w[w];
+    const Bits near = margin > 0 ? dilate(occ, box, margin) : Bits(0);
+    const auto keys_of = [&](std::vector<OcTreeKey> &out, size_t w, uint64_t bits) {
         while (bits) {
             const int b = __builtin_ctzll(bits);
             bits &= bits - 1;
-            free_keys.push_back(box.key(w * 64 + static_cast<size_t>(b)));
+            out.push_back(box.key(w * 64 + static_cast<size_t>(b)));
         }
+    };
+    for (size_t w = 0; w < f.size(); ++w) {
+        const uint64_t crossed = f[w] & ~occ.w[w], in_margin = margin > 0 ? near.w[w] : 0;
+        keys_of(free_keys, w, crossed & ~in_margin);
+        keys_of(margin_keys, w, crossed & in_margin);
     }
     octomap::KeySet extra;
     for (const auto &v : outside)
@@ -238,6 +295,8 @@ void insert_scan(OcTree &tree, const std::vector<float> &xyz, const double origi
                  InsertStats *stats) {
     if (!(p.hysteresis >= 0) || p.threads < 1)
         throw std::invalid_argument("insert_scan: hysteresis must be >= 0 and threads >= 1");
+    if (p.surface_margin < 0 || p.surface_margin > 8 || !(p.margin_miss_scale >= 0 && p.margin_miss_scale <= 1))
+        throw std::invalid_argument("insert_scan: surface_margin must be in [0, 8] and margin_miss_scale in [0, 1]");
     auto t0 = std::chrono::steady_clock::now();
     const point3d o(static_cast<float>(origin[0]), static_cast<float>(origin[1]), static_cast<float>(origin[2]));
     OcTreeKey ko;
@@ -245,7 +304,8 @@ void insert_scan(OcTree &tree, const std::vector<float> &xyz, const double origi
         throw std::runtime_error("sensor origin (" + std::to_string(origin[0]) + ", " + std::to_string(origin[1]) +
                                  ", " + std::to_string(origin[2]) + ") m is outside the OctoMap's range");
     // Every ray runs from the origin's voxel to an end voxel, so the box of
-    // those holds them all (a voxel of margin for rounding at its faces).
+    // those holds them all (a voxel of margin for rounding at its faces,
+    // and at least the surface margin, which dilate() needs).
     std::vector<OcTreeKey> ends;
     ends.reserve(xyz.size() / 3);
     int lo[3] = {ko[0], ko[1], ko[2]}, hi[3] = {ko[0], ko[1], ko[2]};
@@ -258,25 +318,32 @@ void insert_scan(OcTree &tree, const std::vector<float> &xyz, const double origi
             lo[a] = std::min<int>(lo[a], k[a]), hi[a] = std::max<int>(hi[a], k[a]);
     }
     KeyBox box;
+    const int pad = std::max(1, p.surface_margin);
+    bool clear_of_faces = true; // no end within the margin of the key range's faces
     for (int a = 0; a < 3; ++a) {
-        box.lo[a] = std::max(lo[a] - 1, 0);
-        box.n[a] = std::min(hi[a] + 1, 65535) - box.lo[a] + 1;
+        box.lo[a] = std::max(lo[a] - pad, 0);
+        box.n[a] = std::min(hi[a] + pad, 65535) - box.lo[a] + 1;
+        clear_of_faces = clear_of_faces && lo[a] - pad >= 0 && hi[a] + pad <= 65535;
     }
-    std::vector<OcTreeKey> free_keys, occ_keys;
+    std::vector<OcTreeKey> free_keys, margin_keys, occ_keys;
     size_t n_ends = 0;
-    if (box.cells() <= kMaxBoxCells) {
-        collect_dense(tree, o, ends, box, p.max_range, p.threads, free_keys, occ_keys, n_ends);
+    if (box.cells() <= kMaxBoxCells && clear_of_faces) {
+        collect_dense(tree, o, ends, box, p.max_range, p.surface_margin, p.threads, free_keys, margin_keys, occ_keys,
+                      n_ends);
     } else {
-        collect_sparse(tree, o, ends, p.max_range, free_keys, occ_keys, n_ends);
+        collect_sparse(tree, o, ends, p.max_range, p.surface_margin, free_keys, margin_keys, occ_keys, n_ends);
     }
     const double ms_rays = ms_since(t0);
     t0 = std::chrono::steady_clock::now();
     InsertStats st;
     update_keys(tree, free_keys, tree.getProbMissLog(), p.hysteresis, p.threads, st);
+    if (p.margin_miss_scale > 0) // each voxel is in one of the three sets: the order is free
+        update_keys(tree, margin_keys, tree.getProbMissLog() * p.margin_miss_scale, p.hysteresis, p.threads, st);
     update_keys(tree, occ_keys, tree.getProbHitLog(), p.hysteresis, p.threads, st);
     if (stats) {
         st.end_voxels = n_ends;
-        st.free = free_keys.size();
+        st.free = free_keys.size() + (p.margin_miss_scale > 0 ? margin_keys.size() : 0);
+        st.margin = margin_keys.size();
         st.occupied = occ_keys.size();
         st.ms_rays = ms_rays;
         st.ms_update = ms_since(t0);

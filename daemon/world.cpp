@@ -82,10 +82,13 @@ Update World::integrate(const Scan &scan) {
     auto t0 = std::chrono::steady_clock::now();
     // Rays from the sensor: end voxels hit, the voxels crossed free (a
     // chair that leaves is erased), as OctoMap's insertPointCloud, with
-    // hysteresis on each voxel's occupancy (octree_insert.h).
+    // hysteresis on each voxel's occupancy and a margin round the scan's
+    // surfaces (octree_insert.h).
     InsertParams ip;
     ip.max_range = scan.max_range > 0 ? scan.max_range : p_.max_range;
     ip.hysteresis = p_.occupancy_hysteresis;
+    ip.surface_margin = p_.surface_margin;
+    ip.margin_miss_scale = p_.margin_miss_scale;
     ip.threads = afm::thread_count(p_.map.nthreads);
     InsertStats st;
     insert_scan(*tree_, scan.xyz, scan.origin, ip, &st);

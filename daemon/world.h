@@ -34,6 +34,13 @@ struct WorldParams {
     // scan takes it across (octree_insert.h): voxels at the edge of what
     // the views see stop flickering, and with them the scene and map.
     float occupancy_hysteresis = 2.0f;
+    // A ray crossing a voxel within this many voxels of one of its scan's
+    // hits gives it margin_miss_scale of a miss (octree_insert.h): rays
+    // that graze a surface no longer erase the voxels of it that scan did
+    // not happen to hit, so a revisit or a robot standing still changes
+    // almost nothing.
+    int surface_margin = 1;
+    float margin_miss_scale = 0.0f;
     uint64_t max_points = 20000000;  // occupied finest voxels the map may hold
     afm_scene_params_t scene;        // voxels, floor (afm_scene_params_default)
     afm_map_params_t map;            // threads, suppression (afm_map_params_default)

@@ -1,9 +1,11 @@
-// insert_scan against its definitions: without hysteresis, the tree OctoMap's
-// own insertPointCloud (discretized, lazy) makes, byte for byte, on any
-// number of threads and through pruned leaves; with hysteresis, every
-// voxel's log-odds equal a per-voxel replay of the rule on OctoMap's own
-// free and occupied sets.
+// insert_scan against its definitions: without hysteresis or margin, the
+// tree OctoMap's own insertPointCloud (discretized, lazy) makes, byte for
+// byte, on any number of threads and through pruned leaves; with them,
+// every voxel's log-odds equal a per-voxel replay of the rules on OctoMap's
+// own free and occupied sets. And what the surface margin is for, on
+// afm-synth's office.
 #include "octree_insert.h"
+#include "synth_scans.h"
 
 #include "io/cloud_impl.h"
 
@@ -14,6 +16,8 @@
 #include <random>
 #include <set>
 #include <sstream>
+#include <string>
+#include <utility>
 #include <tuple>
 #include <vector>
 
@@ -115,17 +119,29 @@ float replay(float prev, bool known, float delta, float h, const octomap::OcTree
     return v;
 }
 
-TEST(OctreeInsert, HysteresisEqualsAPerVoxelReplayOfTheRule) {
-    const float h = 1.0f;
+// Replays insert_scan's rules voxel by voxel on OctoMap's own free and
+// occupied sets (computeDiscreteUpdate) over ten random scans, the fourth
+// with points 150 m off (a box too big for a bitmap: the hash-set path),
+// and checks every voxel's log-odds, the flips and the reported changes.
+void expect_replay_of_the_rules(float h, int margin, float scale) {
     std::mt19937 rng(11);
     octomap::OcTree tree(0.05), sets(0.05); // sets: only asked for OctoMap's free/occupied sets
     std::map<std::tuple<int, int, int>, float> oracle;
-    size_t flips = 0, expected_flips = 0;
+    size_t flips = 0, expected_flips = 0, in_margin = 0;
     std::set<uint64_t> occupied;
     for (int scan = 0; scan < 10; ++scan) {
-        const RandomScan s = random_scan(rng, 2000);
+        RandomScan s = random_scan(rng, 2000);
+        if (scan == 3)
+            s.xyz.insert(s.xyz.end(), {150.f, 160.f, 5.f, -140.f, 150.f, 2.f, 3.f, -150.f, 1.f});
         octomap::KeySet free_cells, occupied_cells;
         sets.computeDiscreteUpdate(cloud_of(s), origin_of(s), free_cells, occupied_cells, 3.5);
+        // The margin: every voxel within Chebyshev distance `margin` of a hit.
+        std::set<std::tuple<int, int, int>> near;
+        for (const auto &k : occupied_cells)
+            for (int dx = -margin; dx <= margin; ++dx)
+                for (int dy = -margin; dy <= margin; ++dy)
+                    for (int dz = -margin; dz <= margin; ++dz)
+                        near.insert(std::make_tuple(k[0] + dx, k[1] + dy, k[2] + dz));
         auto apply = [&](const octomap::OcTreeKey &k, float delta) {
             const auto key = std::make_tuple(k[0], k[1], k[2]);
             auto it = oracle.find(key);
@@ -135,17 +151,30 @@ TEST(OctreeInsert, HysteresisEqualsAPerVoxelReplayOfTheRule) {
             expected_flips += known && (prev >= 0) != (v >= 0);
             oracle[key] = v;
         };
-        for (const auto &k : free_cells)
-            apply(k, tree.getProbMissLog());
+        size_t scan_margin = 0;
+        for (const auto &k : free_cells) {
+            if (near.count(std::make_tuple(k[0], k[1], k[2]))) {
+                ++scan_margin;
+                if (scale > 0)
+                    apply(k, tree.getProbMissLog() * scale);
+            } else {
+                apply(k, tree.getProbMissLog());
+            }
+        }
         for (const auto &k : occupied_cells)
             apply(k, tree.getProbHitLog());
         afmd::InsertParams p;
         p.max_range = 3.5;
         p.hysteresis = h;
+        p.surface_margin = margin;
+        p.margin_miss_scale = scale;
         p.threads = 2;
         afmd::InsertStats st;
         afmd::insert_scan(tree, s.xyz, s.origin, p, &st);
         flips += st.flips;
+        EXPECT_EQ(st.margin, scan_margin) << "scan " << scan;
+        EXPECT_EQ(st.free, free_cells.size() - (scale > 0 ? 0 : scan_margin)) << "scan " << scan;
+        in_margin += st.margin;
         track(occupied, st, tree);
         if (scan == 4)
             tree.prune(); // changes reported through pruned leaves too
@@ -165,6 +194,52 @@ TEST(OctreeInsert, HysteresisEqualsAPerVoxelReplayOfTheRule) {
     }
     EXPECT_EQ(flips, expected_flips);
     EXPECT_GT(flips, 0u); // the scans do cross the threshold: the rule was exercised
+    if (margin > 0) {
+        EXPECT_GT(in_margin, 1000u); // and rays do cross the margin
+    }
+}
+
+TEST(OctreeInsert, HysteresisEqualsAPerVoxelReplayOfTheRule) { expect_replay_of_the_rules(1.0f, 0, 0.f); }
+
+TEST(OctreeInsert, SurfaceMarginEqualsAPerVoxelReplayOfTheRule) {
+    for (const auto &[margin, scale] : {std::pair<int, float>{1, 0.f}, {1, 0.5f}, {2, 0.25f}}) {
+        SCOPED_TRACE("margin " + std::to_string(margin) + ", scale " + std::to_string(scale));
+        expect_replay_of_the_rules(1.0f, margin, scale);
+    }
+}
+
+// A robot that stands at one stop of afm-synth's office and looks, once the
+// walk mapped the room: under OctoMap's sensor model its rays erase
+// thousands of the surfaces they graze (voxels the walk's other views hit,
+// this view's scan does not); with a voxel of margin, a few.
+TEST(OctreeInsert, SurfaceMarginStopsARobotThatStandsStillErasingWhatItSees) {
+    afm_synth_params_t sp;
+    afm_synth_params_default(&sp);
+    sp.seed = 7;
+    const std::vector<afmd::Scan> walk = afmd::synth_scans(sp);
+    ASSERT_GT(walk.size(), 10u);
+    size_t erased[2] = {0, 0};
+    for (int margin : {0, 1}) {
+        octomap::OcTree tree(0.05);
+        afmd::InsertParams p;
+        p.hysteresis = 2;
+        p.surface_margin = margin;
+        p.threads = 2;
+        for (const afmd::Scan &s : walk) {
+            p.max_range = s.max_range;
+            afmd::insert_scan(tree, s.xyz, s.origin, p);
+        }
+        const afmd::Scan &stop = walk[walk.size() / 2];
+        p.max_range = stop.max_range;
+        for (int i = 0; i < 10; ++i) {
+            afmd::InsertStats st;
+            afmd::insert_scan(tree, stop.xyz, stop.origin, p, &st);
+            erased[margin] += st.now_free.size();
+        }
+    }
+    // Measured: 3 915 and 174 (experiments/afmd_guard_dynamic.cpp).
+    EXPECT_GT(erased[0], 2000u);
+    EXPECT_LT(erased[1] * 10, erased[0]);
 }
 
 TEST(OctreeInsert, HysteresisStopsAVoxelAtTheThresholdFromFlickering) {
@@ -204,6 +279,17 @@ TEST(OctreeInsert, RefusesAnOriginOutsideTheOctoMapAndLeavesTheTreeAlone) {
     EXPECT_THROW(afmd::insert_scan(tree, pts, o, bad), std::invalid_argument);
     bad.hysteresis = NAN;
     EXPECT_THROW(afmd::insert_scan(tree, pts, o, bad), std::invalid_argument);
+    bad = afmd::InsertParams();
+    bad.surface_margin = -1;
+    EXPECT_THROW(afmd::insert_scan(tree, pts, o, bad), std::invalid_argument);
+    bad.surface_margin = 9;
+    EXPECT_THROW(afmd::insert_scan(tree, pts, o, bad), std::invalid_argument);
+    bad.surface_margin = 1;
+    bad.margin_miss_scale = NAN;
+    EXPECT_THROW(afmd::insert_scan(tree, pts, o, bad), std::invalid_argument);
+    bad.margin_miss_scale = 1.5f;
+    EXPECT_THROW(afmd::insert_scan(tree, pts, o, bad), std::invalid_argument);
+    EXPECT_EQ(tree.size(), 0u);
 }
 
 } // namespace
