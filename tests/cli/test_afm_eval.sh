@@ -6,7 +6,7 @@ set -eu
 B=${AFM_BUILD:-build}/bin
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 
-"$B/afm-eval" --help | grep -q "usage: afm-eval"
+"$B/afm-eval" --help | grep "usage: afm-eval" >/dev/null
 set +e
 "$B/afm-eval" >/dev/null 2>&1; [ $? -eq 2 ] || { echo "no rooms should exit 2"; exit 1; }
 "$B/afm-eval" -l nope a b >/dev/null 2>&1; [ $? -eq 2 ] || { echo "bad learner should exit 2"; exit 1; }

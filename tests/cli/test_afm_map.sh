@@ -10,7 +10,7 @@ model=$root/data/models/default.afm
 data=${AFM_SHARED_DATA:-$(cd "$root/.." && pwd)/shared/data}
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 
-"$bin/afm-map" --help | grep -q "usage: afm-map"
+"$bin/afm-map" --help | grep "usage: afm-map" >/dev/null
 set +e
 "$bin/afm-map" >/dev/null 2>&1; [ $? -eq 2 ] || { echo "no arguments should exit 2"; exit 1; }
 "$bin/afm-map" -o "$tmp/x" scan.ply >/dev/null 2>&1; [ $? -eq 2 ] || { echo "no --model should exit 2"; exit 1; }

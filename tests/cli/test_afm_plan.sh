@@ -20,8 +20,8 @@ png() { [ -s "$1" ] && [ "$(head -c 8 "$1" | od -An -tx1 | tr -d ' \n')" = 89504
   { echo "$1 is not a PNG"; exit 1; }; }
 json_ok() { if command -v python3 >/dev/null; then python3 -c 'import json,sys; json.load(open(sys.argv[1]))' "$1"; fi; }
 
-"$bin/afm-plan" --help | grep -q "usage: afm-plan --model MODEL --start X,Y --goal X,Y"
-"$bin/afm-plan" --help | grep -q "^exit status:"
+"$bin/afm-plan" --help | grep "usage: afm-plan --model MODEL --start X,Y --goal X,Y" >/dev/null
+"$bin/afm-plan" --help | grep "^exit status:" >/dev/null
 fails 2 "give the scan" "$bin/afm-plan"
 fails 2 "start and --goal are required" "$bin/afm-plan" -m "$model" scan.ply
 fails 2 "needs X,Y" "$bin/afm-plan" -m "$model" --start 1 --goal 2,3 scan.ply

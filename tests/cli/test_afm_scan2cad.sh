@@ -10,8 +10,8 @@ data=${AFM_SHARED_DATA:-../shared/data}
 bin=$build/bin/afm-scan2cad
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 
-"$bin" --help | grep -q "usage: afm-scan2cad"
-"$bin" --help | grep -q -- "--annotation"
+"$bin" --help | grep "usage: afm-scan2cad" >/dev/null
+"$bin" --help | grep -- "--annotation" >/dev/null
 set +e
 "$bin" >/dev/null 2>&1; [ $? -eq 2 ] || { echo "no --out or --report should exit 2"; exit 1; }
 "$bin" --report extra >/dev/null 2>&1; [ $? -eq 2 ] || { echo "a stray argument should exit 2"; exit 1; }

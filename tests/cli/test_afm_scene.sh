@@ -6,7 +6,7 @@ bin=${AFM_BUILD:-build}/bin/afm-scene
 data=${AFM_SHARED_DATA:-$(cd "$(dirname "$0")/../../.." && pwd)/shared/data}
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 
-"$bin" --help | grep -q "usage: afm-scene"
+"$bin" --help | grep "usage: afm-scene" >/dev/null
 set +e
 "$bin" >/dev/null 2>&1; [ $? -eq 2 ] || { echo "no SCAN should exit 2"; exit 1; }
 "$bin" --resolution abc x.ply >/dev/null 2>&1; [ $? -eq 2 ] || { echo "bad number should exit 2"; exit 1; }

@@ -18,8 +18,8 @@ fails() { # fails STATUS PATTERN CMD...: CMD exits STATUS and says PATTERN on st
 }
 json_ok() { if command -v python3 >/dev/null; then python3 -c 'import json,sys; json.load(open(sys.argv[1]))' "$1"; fi; }
 
-"$bin/afm-search" --help | grep -q "usage: afm-search --model MODEL --start X,Y"
-"$bin/afm-search" --help | grep -q "^exit status:"
+"$bin/afm-search" --help | grep "usage: afm-search --model MODEL --start X,Y" >/dev/null
+"$bin/afm-search" --help | grep "^exit status:" >/dev/null
 fails 2 "give the scan" "$bin/afm-search"
 fails 2 "start is required" "$bin/afm-search" -m "$model" scan.ply
 fails 2 "give --model" "$bin/afm-search" --start 1,1 scan.ply

@@ -9,7 +9,7 @@ bin=${AFM_BUILD:-build}/bin
 model=$root/data/models/default.afm
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 
-"$bin/afm-sim" --help | grep -q "usage: afm-sim nav|search"
+"$bin/afm-sim" --help | grep "usage: afm-sim nav|search" >/dev/null
 set +e
 "$bin/afm-sim" >/dev/null 2>&1; [ $? -eq 2 ] || { echo "no mode should exit 2"; exit 1; }
 "$bin/afm-sim" fly >/dev/null 2>&1; [ $? -eq 2 ] || { echo "an unknown mode should exit 2"; exit 1; }

@@ -7,8 +7,8 @@ bin=${AFM_BUILD:-build}/bin/afm-synth
 scene=${AFM_BUILD:-build}/bin/afm-scene
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 
-"$bin" --help | grep -q "usage: afm-synth"
-"$bin" --help | grep -q -- "--benchmark"
+"$bin" --help | grep "usage: afm-synth" >/dev/null
+"$bin" --help | grep -- "--benchmark" >/dev/null
 set +e
 "$bin" >/dev/null 2>&1; [ $? -eq 2 ] || { echo "no --out should exit 2"; exit 1; }
 "$bin" --kind garage --out "$tmp/x" >/dev/null 2>&1; [ $? -eq 2 ] || { echo "bad kind should exit 2"; exit 1; }

@@ -11,7 +11,7 @@ bin=$build/bin/afm-test
 model=data/models/default.afm
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 
-"$bin" --help | grep -q "usage: afm-test"
+"$bin" --help | grep "usage: afm-test" >/dev/null
 set +e
 "$bin" "$tmp" >/dev/null 2>&1; [ $? -eq 2 ] || { echo "no model should exit 2"; exit 1; }
 "$bin" -m "$model" >/dev/null 2>&1; [ $? -eq 2 ] || { echo "no room should exit 2"; exit 1; }

@@ -5,7 +5,7 @@ set -eu
 B=${AFM_BUILD:-build}/bin
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 
-"$B/afm-train" --help | grep -q "usage: afm-train"
+"$B/afm-train" --help | grep "usage: afm-train" >/dev/null
 set +e
 "$B/afm-train" >/dev/null 2>&1; [ $? -eq 2 ] || { echo "no --out should exit 2"; exit 1; }
 "$B/afm-train" -o "$tmp/m.afm" --learner nope x >/dev/null 2>&1; [ $? -eq 2 ] || { echo "bad learner should exit 2"; exit 1; }

@@ -21,8 +21,8 @@ writer=$build/tests/afm-dds-writer
 for b in "$reader" "$writer"; do
   [ -x "$b" ] || { echo "$b not built"; exit 1; }
 done
-"$reader" --help | grep -q "usage: afm-dds-reader"
-"$writer" --help | grep -q "usage: afm-dds-writer"
+"$reader" --help | grep "usage: afm-dds-reader" >/dev/null
+"$writer" --help | grep "usage: afm-dds-writer" >/dev/null
 if "$reader" --domain 233 >/dev/null 2>&1; then echo "reader accepted domain 233"; exit 1; fi
 
 if [ "${AFM_NETNS:-}" != 1 ]; then

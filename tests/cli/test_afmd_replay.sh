@@ -11,8 +11,8 @@ log=$root/data/logs/office-3.lcmlog
 model=$root/data/models/default.afm
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 
-"$bin/afmd" --help | grep -q "usage: afmd"
-"$bin/afmctl" --help | grep -q "usage: afmctl"
+"$bin/afmd" --help | grep "usage: afmd" >/dev/null
+"$bin/afmctl" --help | grep "usage: afmctl" >/dev/null
 set +e
 "$bin/afmd" >/dev/null 2>&1; [ $? -eq 2 ] || { echo "afmd without --model should exit 2"; exit 1; }
 "$bin/afmd" --model "$model" --scan-queue 0 >/dev/null 2>&1; [ $? -eq 2 ] || { echo "a bad setting should exit 2"; exit 1; }

@@ -9,7 +9,7 @@ build=${AFM_BUILD:-build}
 echo_bin=$build/tests/afm-lcm-echo
 [ -x "$echo_bin" ] || { echo "$echo_bin not built"; exit 1; }
 
-"$echo_bin" --help | grep -q "usage: afm-lcm-echo"
+"$echo_bin" --help | grep "usage: afm-lcm-echo" >/dev/null
 
 if [ "${AFM_NETNS:-}" != 1 ]; then
   exec "$here/netns.sh" bash "$0" "$@"
