@@ -10,6 +10,9 @@
 //   afmd/world_same_view/office7    one stop's scan again and again, once the
 //                                   OctoMap has settled there: a robot that
 //                                   stands and looks
+//   afmd/world_*_octomap/office7    revisits and the same view under
+//                                   OctoMap's sensor model (no surface
+//                                   margin), beside afmd's
 //   octree_insert/afm/office7       one scan of the walk into the OctoMap
 //                                   (insert_scan, all cores, no hysteresis:
 //                                   the same log-odds as OctoMap's own),
@@ -108,10 +111,18 @@ void first_scan(benchmark::State &state) {
     state.counters["points"] = walk()[0].xyz.size() / 3.0;
 }
 
+// afmd's parameters, with OctoMap's sensor model if asked (octree_insert.h).
+afmd::WorldParams params(bool octomap_model) {
+    afmd::Config c;
+    if (octomap_model)
+        c.surface_margin = 0;
+    return afmd::world_params(c);
+}
+
 // One iteration per scan of the walk after the first; revisit: the walk
 // is integrated once before timing starts.
-void walk_scans(benchmark::State &state, bool revisit) {
-    afmd::World w(model(), afmd::world_params(afmd::Config()));
+void walk_scans(benchmark::State &state, bool revisit, bool octomap_model) {
+    afmd::World w(model(), params(octomap_model));
     w.integrate(walk()[0]);
     if (revisit)
         for (size_t i = 1; i < walk().size(); ++i)
@@ -147,8 +158,8 @@ void walk_scans(benchmark::State &state, bool revisit) {
 // The scan of one stop repeated: the first 10 settle the OctoMap (a voxel
 // seen the same way each time only gains confidence), then every repeat is
 // timed.
-void same_view(benchmark::State &state) {
-    afmd::World w(model(), afmd::world_params(afmd::Config()));
+void same_view(benchmark::State &state, bool octomap_model) {
+    afmd::World w(model(), params(octomap_model));
     for (const afmd::Scan &s : walk())
         w.integrate(s);
     const afmd::Scan &scan = walk()[walk().size() / 2];
@@ -401,12 +412,18 @@ void echo_udpm(benchmark::State &state, size_t request, size_t reply) {
 const bool registered = [] {
     benchmark::RegisterBenchmark("afmd/world_first_scan/office7", first_scan)
         ->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(3);
-    benchmark::RegisterBenchmark("afmd/world_new_view/office7", walk_scans, false)
+    benchmark::RegisterBenchmark("afmd/world_new_view/office7", walk_scans, false, false)
         ->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(20);
-    benchmark::RegisterBenchmark("afmd/world_revisit/office7", walk_scans, true)
+    benchmark::RegisterBenchmark("afmd/world_revisit/office7", walk_scans, true, false)
         ->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(20);
-    benchmark::RegisterBenchmark("afmd/world_same_view/office7", same_view)
+    benchmark::RegisterBenchmark("afmd/world_revisit_octomap/office7", walk_scans, true, true)
         ->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(20);
+    afm_bench::peer("afmd/world_revisit/office7", "afmd/world_revisit_octomap/office7");
+    benchmark::RegisterBenchmark("afmd/world_same_view/office7", same_view, false)
+        ->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(20);
+    benchmark::RegisterBenchmark("afmd/world_same_view_octomap/office7", same_view, true)
+        ->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(20);
+    afm_bench::peer("afmd/world_same_view/office7", "afmd/world_same_view_octomap/office7");
     const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     benchmark::RegisterBenchmark("octree_insert/afm/office7", octree_insert, cores)
         ->UseManualTime()->Unit(benchmark::kMillisecond)->Iterations(40);
