@@ -21,6 +21,7 @@
 #include "synth_scans.h"
 
 #include "afm/afm.h"
+#include "synth/raycast.h"
 
 #include <algorithm>
 #include <cmath>
@@ -28,30 +29,6 @@
 #include <cstdlib>
 #include <vector>
 
-namespace {
-
-// Whether segment o -> p crosses the box [lo, hi] before p (slab test).
-bool occluded(const double o[3], const float *p, const double lo[3], const double hi[3]) {
-    double t0 = 0, t1 = 0.999;
-    for (int a = 0; a < 3; ++a) {
-        const double d = p[a] - o[a];
-        if (std::fabs(d) < 1e-12) {
-            if (o[a] < lo[a] || o[a] > hi[a])
-                return false;
-            continue;
-        }
-        double ta = (lo[a] - o[a]) / d, tb = (hi[a] - o[a]) / d;
-        if (ta > tb)
-            std::swap(ta, tb);
-        t0 = std::max(t0, ta);
-        t1 = std::min(t1, tb);
-        if (t0 > t1)
-            return false;
-    }
-    return true;
-}
-
-} // namespace
 
 int main(int argc, char **argv) {
     afm_synth_params_t p;
@@ -69,12 +46,23 @@ int main(int argc, char **argv) {
     const double ox = argc > 1 ? atof(argv[1]) : 0, oy = argc > 2 ? atof(argv[2]) : 0;
     const double lo[3] = {cx + ox - 0.2, cy + oy - 0.2, zmin}, hi[3] = {cx + ox + 0.2, cy + oy + 0.2, zmin + 0.4};
     std::printf("box [%.2f %.2f %.2f] - [%.2f %.2f %.2f]\n", lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]);
+    // What the box hides from each stop is left out of its scan.
+    afm_synth_prim_t box{};
+    box.type = AFM_PRIM_BOX;
+    for (int a = 0; a < 3; ++a)
+        box.center[a] = (lo[a] + hi[a]) / 2, box.size[a] = hi[a] - lo[a];
+    box.item = -1;
+    const std::vector<afm_synth_prim_t> prims = {box};
+    const afm::synth::Bvh bvh(prims);
     std::vector<afmd::Scan> with_box = scans;
     for (afmd::Scan &s : with_box) {
         std::vector<float> xyz;
-        for (size_t i = 0; i < s.xyz.size(); i += 3)
-            if (!occluded(s.origin, &s.xyz[i], lo, hi))
+        for (size_t i = 0; i < s.xyz.size(); i += 3) {
+            const double d[3] = {s.xyz[i] - s.origin[0], s.xyz[i + 1] - s.origin[1], s.xyz[i + 2] - s.origin[2]};
+            afm::synth::Hit hit;
+            if (!bvh.cast(s.origin, d, 0.0, 0.999, hit))
                 xyz.insert(xyz.end(), &s.xyz[i], &s.xyz[i] + 3);
+        }
         // The box's faces that face the sensor, every centimetre.
         for (int a = 0; a < 3; ++a)
             for (int side = 0; side < 2; ++side) {
