@@ -90,15 +90,15 @@ struct Option {
     bool takes_value;
 };
 
-const Option kOptions[] = {{"model", true},          {"config", true},           {"lcm-url", true},
-                           {"recv-buf-size", true},  {"lcm-queue", true},        {"channel-prefix", true},
-                           {"frame", true},          {"state-dir", true},        {"snapshot-period", true},
-                           {"publish-period", true}, {"scan-queue", true},       {"request-queue", true},
-                           {"max-scan-points", true}, {"max-range", true},  {"max-extent", true},
-                           {"octree-resolution", true}, {"occupancy-hysteresis", true}, {"surface-margin", true},
-                           {"margin-miss-scale", true},
-                           {"robot-radius", true},   {"bounds-quantum", true},  {"social-cost", true},   {"floor", true},   {"threads", true},  {"write-map", true},          {"dds", false},
-                           {"dds-domain", true},     {"quiet", false},           {"help", false}};
+const Option kOptions[] = {
+    {"model", true}, {"config", true}, {"lcm-url", true}, {"recv-buf-size", true}, {"lcm-queue", true},
+    {"channel-prefix", true}, {"frame", true}, {"state-dir", true}, {"snapshot-period", true},
+    {"publish-period", true}, {"scan-queue", true}, {"request-queue", true}, {"max-scan-points", true},
+    {"max-range", true}, {"max-extent", true}, {"octree-resolution", true},
+    {"occupancy-hysteresis", true}, {"surface-margin", true}, {"margin-miss-scale", true},
+    {"robot-radius", true}, {"bounds-quantum", true}, {"social-cost", true}, {"floor", true},
+    {"threads", true}, {"write-map", true}, {"dds", false}, {"dds-domain", true}, {"quiet", false},
+    {"help", false}};
 
 bool number(const std::string &s, double lo, double hi, double &out) {
     char *end = nullptr;
@@ -113,11 +113,22 @@ bool number(const std::string &s, double lo, double hi, double &out) {
 // Applies one setting; false with err set when the value is bad.
 bool apply(Config &c, const std::string &name, const std::string &value, std::string &err) {
     double v = 0;
+    const auto range = [](double lo, double hi) {
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "[%g, %g]", lo, hi);
+        return std::string(buf);
+    };
     auto num = [&](double lo, double hi) {
         if (number(value, lo, hi, v))
             return true;
-        err = name + " needs a number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got '" + value +
-              "'";
+        err = name + " needs a number in " + range(lo, hi) + ", got '" + value + "'";
+        return false;
+    };
+    // Counts, sizes and ids: 2.5 is refused, not cut to 2.
+    auto whole = [&](double lo, double hi) {
+        if (number(value, lo, hi, v) && v == std::floor(v))
+            return true;
+        err = name + " needs a whole number in " + range(lo, hi) + ", got '" + value + "'";
         return false;
     };
     auto flag = [&](bool &b) {
@@ -137,18 +148,18 @@ bool apply(Config &c, const std::string &name, const std::string &value, std::st
     else if (name == "frame") c.frame = value;
     else if (name == "state-dir") c.state_dir = value;
     else if (name == "write-map") c.write_map = value;
-    else if (name == "recv-buf-size") { if (!num(0, 1 << 30)) return false; c.recv_buf_size = static_cast<int>(v); }
-    else if (name == "lcm-queue") { if (!num(1, 100000)) return false; c.lcm_queue = static_cast<int>(v); }
+    else if (name == "recv-buf-size") { if (!whole(0, 1 << 30)) return false; c.recv_buf_size = static_cast<int>(v); }
+    else if (name == "lcm-queue") { if (!whole(1, 100000)) return false; c.lcm_queue = static_cast<int>(v); }
     else if (name == "snapshot-period") { if (!num(0.1, 1e6)) return false; c.snapshot_period = v; }
     else if (name == "publish-period") { if (!num(0.1, 1e6)) return false; c.publish_period = v; }
-    else if (name == "scan-queue") { if (!num(1, 10000)) return false; c.scan_queue = static_cast<int>(v); }
-    else if (name == "request-queue") { if (!num(1, 100000)) return false; c.request_queue = static_cast<int>(v); }
-    else if (name == "max-scan-points") { if (!num(1, 1e9)) return false; c.max_scan_points = static_cast<int64_t>(v); }
+    else if (name == "scan-queue") { if (!whole(1, 10000)) return false; c.scan_queue = static_cast<int>(v); }
+    else if (name == "request-queue") { if (!whole(1, 100000)) return false; c.request_queue = static_cast<int>(v); }
+    else if (name == "max-scan-points") { if (!whole(1, 1e9)) return false; c.max_scan_points = static_cast<int64_t>(v); }
     else if (name == "max-range") { if (!num(0.1, 1000)) return false; c.max_range = v; }
     else if (name == "max-extent") { if (!num(1, 1500)) return false; c.max_extent = v; }
     else if (name == "octree-resolution") { if (!num(0.01, 0.5)) return false; c.octree_resolution = v; }
     else if (name == "occupancy-hysteresis") { if (!num(0, 10)) return false; c.occupancy_hysteresis = v; }
-    else if (name == "surface-margin") { if (!num(0, 8)) return false; c.surface_margin = static_cast<int>(v); }
+    else if (name == "surface-margin") { if (!whole(0, 8)) return false; c.surface_margin = static_cast<int>(v); }
     else if (name == "margin-miss-scale") { if (!num(0, 1)) return false; c.margin_miss_scale = v; }
     else if (name == "robot-radius") { if (!num(0, 5)) return false; c.robot_radius = v; }
     else if (name == "social-cost") {
@@ -160,8 +171,8 @@ bool apply(Config &c, const std::string &name, const std::string &value, std::st
     }
     else if (name == "bounds-quantum") { if (!num(0, 100)) return false; c.bounds_quantum = v; }
     else if (name == "floor") { if (!num(-1e4, 1e4)) return false; c.floor_z = v; }
-    else if (name == "threads") { if (!num(0, 256)) return false; c.threads = static_cast<int>(v); }
-    else if (name == "dds-domain") { if (!num(0, 232)) return false; c.dds_domain = static_cast<int>(v); }
+    else if (name == "threads") { if (!whole(0, 256)) return false; c.threads = static_cast<int>(v); }
+    else if (name == "dds-domain") { if (!whole(0, 232)) return false; c.dds_domain = static_cast<int>(v); }
     else if (name == "dds") return flag(c.dds);
     else if (name == "quiet") return flag(c.quiet);
     else {

@@ -17,6 +17,10 @@ set +e
 "$bin/afmd" >/dev/null 2>&1; [ $? -eq 2 ] || { echo "afmd without --model should exit 2"; exit 1; }
 "$bin/afmd" --model "$model" --scan-queue 0 >/dev/null 2>&1; [ $? -eq 2 ] || { echo "a bad setting should exit 2"; exit 1; }
 "$bin/afmd" --model "$model" --social-cost bogus >/dev/null 2>&1; [ $? -eq 2 ] || { echo "a bad --social-cost should exit 2"; exit 1; }
+msg=$("$bin/afmd" --model "$model" --scan-queue 2.5 2>&1); rc=$?
+[ $rc -eq 2 ] && echo "$msg" | grep -q "scan-queue needs a whole number in \[1, 10000\], got '2.5'" || { echo "a fractional count should exit 2 naming it: $rc $msg"; exit 1; }
+msg=$("$bin/afmd" --model "$model" --surface-margin 9 2>&1); rc=$?
+[ $rc -eq 2 ] && echo "$msg" | grep -q "surface-margin needs a whole number in \[0, 8\]" || { echo "a bad --surface-margin should exit 2 naming it: $rc $msg"; exit 1; }
 printf 'model = %s\nbogus = 1\n' "$model" > "$tmp/bad.conf"
 msg=$("$bin/afmd" --config "$tmp/bad.conf" 2>&1); rc=$?
 set -e
