@@ -282,7 +282,7 @@ void collect_dense(const OcTree &tree, const point3d &o, const std::vector<OcTre
         keys_of(free_keys, w, crossed & ~in_margin);
         keys_of(margin_keys, w, crossed & in_margin);
     }
-    octomap::KeySet extra;
+    octomap::KeySet extra; // off the box, so farther than the margin from every hit
     for (const auto &v : outside)
         for (const OcTreeKey &k : v)
             if (extra.insert(k).second)
