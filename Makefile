@@ -84,6 +84,8 @@ include lcmtypes/lcmtypes.mk
 # --- afmd, the daemon (needs the LCM types above) ---
 include daemon/daemon.mk
 include daemon/bench.mk
+# --- the fuzz harnesses as seed-replay programs (needs the daemon above) ---
+include tests/fuzz/fuzz.mk
 
 .PHONY: all lib tools tests test bench demo deps install uninstall fuzz clean model experiments
 # Keep every object: pattern-rule intermediates are otherwise deleted.

@@ -76,6 +76,8 @@ template <class M> struct CBinding;
         static int size(const C *m) { return afm_##T##_encoded_size(m); }                                              \
         static int encode(void *b, int n, const C *m) { return afm_##T##_encode(b, 0, n, m); }                         \
         static void cleanup(C *m) { afm_##T##_decode_cleanup(m); }                                                     \
+        static C *copy(const C *m) { return afm_##T##_copy(m); }                                                       \
+        static void destroy(C *m) { afm_##T##_destroy(m); }                                                            \
     };
 AFMD_FUZZ_C_BINDING(scan_t)
 AFMD_FUZZ_C_BINDING(affordance_grid_t)
@@ -93,8 +95,11 @@ AFMD_FUZZ_C_BINDING(obstacle_grid_t)
 // C++ decoder. False when the check refuses it (afmd counts it rejected).
 // A buffer the check passes must decode (decode() >= 0), take every byte,
 // and be exactly one encoding: re-encoding what the C++ and the C decoders
-// made gives back the same bytes (the C decoder's allocations are freed, so
-// LeakSanitizer sees a C decoder that leaks on a passed buffer).
+// made gives back the same bytes, and so does the C binding's copy of it
+// (the C decoder's allocations are freed, so LeakSanitizer sees a C decoder
+// that leaks on a passed buffer). Empty arrays reach LCM's array primitives
+// here in every binding: lcmtypes/lcm_coretypes_safe.h is why they are no
+// undefined behaviour.
 template <class M> bool receive(const char *type, const uint8_t *data, size_t size, M &out) {
     char why[200];
     if (afm_lcm_check(type, data, size, why, sizeof why) != 0) {
@@ -120,6 +125,10 @@ template <class M> bool receive(const char *type, const uint8_t *data, size_t si
     if (static_cast<int>(again.size()) != n || B::encode(again.data(), n, &c) != n ||
         std::memcmp(again.data(), data, size) != 0)
         die("a checked buffer does not re-encode to itself (C)", type);
+    typename B::C *dup = B::copy(&c);
+    if (!dup || B::size(dup) != n || B::encode(again.data(), n, dup) != n || std::memcmp(again.data(), data, size) != 0)
+        die("the C binding's copy of a checked buffer does not encode to it", type);
+    B::destroy(dup);
     B::cleanup(&c);
     return true;
 }

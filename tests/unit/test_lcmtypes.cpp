@@ -34,6 +34,8 @@ namespace {
         static int encode(void *b, int n, const msg *m) { return afm_##T##_encode(b, 0, n, m); }                  \
         static int size(const msg *m) { return afm_##T##_encoded_size(m); }                                       \
         static void cleanup(msg *m) { afm_##T##_decode_cleanup(m); }                                              \
+        static msg *copy(const msg *m) { return afm_##T##_copy(m); }                                              \
+        static void destroy(msg *m) { afm_##T##_destroy(m); }                                                     \
     }
 AFM_C_BINDING(scan_t);
 AFM_C_BINDING(affordance_grid_t);
@@ -157,6 +159,56 @@ TEST(LcmTypes, CAndCppAgree) {
     expect_cpp_round_trip<afm::human_detection_t>(s.at("afm.human_detection_t"), "human_detection_t");
     expect_cpp_round_trip<afm::status_t>(s.at("afm.status_t"), "status_t");
     expect_cpp_round_trip<afm::obstacle_grid_t>(s.at("afm.obstacle_grid_t"), "obstacle_grid_t");
+}
+
+namespace {
+
+// A message with every array empty (C++'s default: counts 0, strings ""),
+// encoded by C++, decoded, copied and encoded again by C. lcm-gen's C code
+// hands LCM's array primitives a NULL pointer for an empty array; under
+// SAN=1 UBSan fails this unless lcmtypes/lcm_coretypes_safe.h keeps NULL
+// from memcpy (issue #21).
+template <class C, class T> void expect_empty_arrays_through_c(const T &cpp, const std::string &type) {
+    std::vector<uint8_t> wire;
+    ASSERT_TRUE(afm_samples::encode(cpp, wire)) << type;
+    typename C::msg m;
+    std::memset(&m, 0, sizeof m);
+    ASSERT_EQ(C::decode(wire.data(), int(wire.size()), &m), int(wire.size())) << type;
+    typename C::msg *dup = C::copy(&m);
+    ASSERT_NE(dup, nullptr) << type;
+    for (const typename C::msg *x : {static_cast<const typename C::msg *>(&m), static_cast<const typename C::msg *>(dup)}) {
+        std::vector<uint8_t> again(wire.size());
+        ASSERT_EQ(C::size(x), int(wire.size())) << type;
+        EXPECT_EQ(C::encode(again.data(), int(again.size()), x), int(again.size())) << type;
+        EXPECT_EQ(again, wire) << type;
+    }
+    C::destroy(dup);
+    C::cleanup(&m);
+}
+
+} // namespace
+
+TEST(LcmTypes, EmptyArraysThroughTheCBinding) {
+    expect_empty_arrays_through_c<C_scan_t>(afm::scan_t(), "scan_t");
+    expect_empty_arrays_through_c<C_affordance_grid_t>(afm::affordance_grid_t(), "affordance_grid_t");
+    expect_empty_arrays_through_c<C_skeleton_map_t>(afm::skeleton_map_t(), "skeleton_map_t");
+    expect_empty_arrays_through_c<C_plan_request_t>(afm::plan_request_t(), "plan_request_t");
+    expect_empty_arrays_through_c<C_plan_reply_t>(afm::plan_reply_t(), "plan_reply_t");
+    expect_empty_arrays_through_c<C_search_request_t>(afm::search_request_t(), "search_request_t");
+    expect_empty_arrays_through_c<C_search_reply_t>(afm::search_reply_t(), "search_reply_t");
+    expect_empty_arrays_through_c<C_human_detection_t>(afm::human_detection_t(), "human_detection_t");
+    expect_empty_arrays_through_c<C_status_t>(afm::status_t(), "status_t");
+    expect_empty_arrays_through_c<C_obstacle_grid_t>(afm::obstacle_grid_t(), "obstacle_grid_t");
+    // Rows that are empty: int8_t cells[ny][nx] with ny 3, nx 0.
+    afm::obstacle_grid_t rows = afm::obstacle_grid_t();
+    rows.ny = 3;
+    rows.cells.assign(3, {});
+    expect_empty_arrays_through_c<C_obstacle_grid_t>(rows, "obstacle_grid_t with empty rows");
+    afm::affordance_grid_t grid_rows = afm::affordance_grid_t();
+    grid_rows.ny = 2;
+    grid_rows.likelihood.assign(2, {});
+    grid_rows.theta.assign(2, {});
+    expect_empty_arrays_through_c<C_affordance_grid_t>(grid_rows, "affordance_grid_t with empty rows");
 }
 
 // The grid's [ny][nx] layout reaches C as rows of constant y.
