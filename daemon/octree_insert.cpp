@@ -189,6 +189,14 @@ void update_keys(OcTree &tree, const std::vector<OcTreeKey> &keys, float delta, 
     }
 }
 
+// A KeyRay for this thread, kept: OctoMap's constructor zero-fills room for
+// 100 000 keys (600 kB) each time, which a small scan does not need to pay
+// for on every insertion. computeRayKeys resets it before each ray.
+octomap::KeyRay &thread_ray() {
+    static thread_local octomap::KeyRay ray;
+    return ray;
+}
+
 // The free and occupied voxels of one scan, as OctoMap's
 // computeDiscreteUpdate finds them, with hash sets: for scans whose box
 // is too large for a bitmap.
@@ -196,7 +204,7 @@ void collect_sparse(const OcTree &tree, const point3d &o, const std::vector<OcTr
                     int margin, std::vector<OcTreeKey> &free_keys, std::vector<OcTreeKey> &margin_keys,
                     std::vector<OcTreeKey> &occ_keys, size_t &n_ends) {
     octomap::KeySet seen, free_set, occ_set;
-    octomap::KeyRay ray;
+    octomap::KeyRay &ray = thread_ray();
     for (const OcTreeKey &k : ends) {
         if (!seen.insert(k).second)
             continue;
@@ -243,7 +251,7 @@ void collect_dense(const OcTree &tree, const point3d &o, const std::vector<OcTre
     afm::parallel_for(uniq.size(), threads, [&](size_t b, size_t e, int worker) {
         const size_t t = static_cast<size_t>(worker);
         Bits bits(box.cells());
-        octomap::KeyRay ray;
+        octomap::KeyRay &ray = thread_ray();
         for (size_t i = b; i < e; ++i) {
             point3d end;
             hit[i] = ray_end(tree, o, uniq[i], max_range, end);

@@ -15,10 +15,16 @@
 #include <lcmtypes/afm.hpp>
 #include <lcmtypes/afm_check.h>
 
+#include "afm/cloud.h"
+#include "afm/model.h"
+#include "afm/synth.h"
+
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -144,6 +150,34 @@ template <class M> void check_outgoing(const char *type, const M &m) {
         die("afmd would publish a message that does not decode", type);
 }
 
+// The model at path (relative to the repository root, where tests/fuzz/run
+// runs the harnesses) on a coarser pose grid: theta_steps headings and one
+// torso height, the same affordances, weights and features. Exits with a
+// message naming who when it cannot.
+inline afm_model_t *coarse_model(const char *path, int theta_steps, const char *who) {
+    afm_model_t *m = nullptr;
+    if (afm_model_load(path, &m) != AFM_OK) {
+        std::fprintf(stderr, "%s: %s (run from the repository root)\n", who, afm_error_detail());
+        std::exit(1);
+    }
+    afm_model_t *coarse = afm_model_create();
+    for (size_t i = 0; coarse && i < afm_model_count(m); ++i) {
+        afm_model_affordance_t a;
+        if (afm_model_get(m, i, &a) != AFM_OK)
+            break;
+        a.theta_steps = theta_steps;
+        a.z_levels = 0;
+        if (afm_model_add(coarse, &a) != AFM_OK)
+            break;
+    }
+    if (!coarse || afm_model_count(coarse) != afm_model_count(m)) {
+        std::fprintf(stderr, "%s: the coarse model: %s\n", who, afm_error_detail());
+        std::exit(1);
+    }
+    afm_model_destroy(m);
+    return coarse;
+}
+
 // Writes bytes to dir/name (seed generation).
 inline void write_seed(const std::string &dir, const std::string &name, const std::vector<uint8_t> &bytes) {
     const std::string path = dir + "/" + name;
@@ -154,6 +188,108 @@ inline void write_seed(const std::string &dir, const std::string &name, const st
     }
     std::printf("fuzz_afmd: wrote %s (%zu bytes)\n", path.c_str(), bytes.size());
 }
+
+// The seeds of the scan harnesses (fuzz_afmd_scan, fuzz_afmd_world): what a
+// sensor 0.35 m above each of the first seats, desks and tables of a
+// synthetic office sees within `range` (at most max_points points each),
+// encoded with the generated C++ type — one scan, two, one seen again with
+// something moved, and a few points some of which are not finite.
+inline void write_scan_seeds(const char *dir, size_t max_points, double range, const char *who) {
+    afm_synth_params_t p;
+    afm_synth_params_default(&p);
+    p.kind = AFM_ROOM_OFFICE;
+    p.seed = 3;
+    p.room_min = p.room_max = 3.0;
+    p.voxel = 0.05;
+    afm_synth_room_t *room = afm_synth_room_create(&p);
+    if (!room) {
+        std::fprintf(stderr, "%s: synth: %s\n", who, afm_error_detail());
+        std::exit(1);
+    }
+    // A sensor 0.35 m above each of the first seats, desks and tables (items
+    // with a surface), seeing the room's points within range of it:
+    // a robot close to furniture, so that a seed reaches the scene, the
+    // map and the view with something to find in them.
+    const afm_cloud_t *c = afm_synth_room_cloud(room);
+    const size_t n = afm_cloud_size(c);
+    const float *xyz = afm_cloud_points(c);
+    afm_synth_info_t info;
+    afm_synth_room_info(room, &info);
+    std::vector<std::vector<uint8_t>> scans;
+    afm::scan_t first{};
+    for (size_t i = 0; i < info.n_items && scans.size() < 3; ++i) {
+        afm_synth_item_t item;
+        if (afm_synth_room_item(room, i, &item) != AFM_OK || !(item.surface_z > 0))
+            continue;
+        const double o[3] = {item.cx, item.cy, item.surface_z + 0.35};
+        afm::scan_t m{};
+        m.utime = static_cast<int64_t>(scans.size() + 1) * 1000000;
+        m.frame = "map";
+        for (int k = 0; k < 3; ++k)
+            m.sensor_position[k] = o[k];
+        m.sensor_orientation[0] = 1;
+        m.max_range = static_cast<float>(range);
+        // The points within range of the sensor (the rest would only
+        // cast rays), thinned to at most max_points.
+        std::vector<size_t> near;
+        for (size_t k = 0; k < n; ++k) {
+            const double dx = xyz[3 * k] - o[0], dy = xyz[3 * k + 1] - o[1], dz = xyz[3 * k + 2] - o[2];
+            if (dx * dx + dy * dy + dz * dz < range * range)
+                near.push_back(k);
+        }
+        const size_t step = std::max<size_t>((near.size() + max_points - 1) / max_points, 1);
+        for (size_t j = 0; j < near.size(); j += step) {
+            const size_t k = near[j];
+            m.x.push_back(xyz[3 * k]);
+            m.y.push_back(xyz[3 * k + 1]);
+            m.z.push_back(xyz[3 * k + 2]);
+        }
+        if (m.x.size() < max_points / 4) // nothing near this one
+            continue;
+        m.npoints = static_cast<int32_t>(m.x.size());
+        if (scans.size() == 1) { // one with normals
+            m.nnormals = m.npoints;
+            m.normal_x.assign(m.x.size(), 0.0f);
+            m.normal_y.assign(m.x.size(), 0.0f);
+            m.normal_z.assign(m.x.size(), 1.0f);
+        }
+        if (scans.empty())
+            first = m;
+        scans.push_back(encode(m));
+    }
+    afm_synth_room_destroy(room);
+    if (scans.size() < 3) {
+        std::fprintf(stderr, "%s: the synthetic office gave %zu seed scans, not 3\n", who, scans.size());
+        std::exit(1);
+    }
+    write_seed(dir, "office_stop", scans[0]);
+    std::vector<uint8_t> two;
+    append(two, scans[1]);
+    append(two, scans[2]);
+    write_seed(dir, "office_two_stops", two);
+    // The first stop again, something moved: the map is updated in place.
+    std::vector<uint8_t> again;
+    append(again, scans[0]);
+    afm::scan_t moved = first;
+    moved.utime += 1;
+    for (size_t k = 0; k < moved.x.size(); k += 7)
+        moved.z[k] += 0.1f;
+    append(again, encode(moved));
+    write_seed(dir, "office_stop_moved", again);
+    // A few points, some not finite, the rest near the sensor.
+    afm::scan_t m{};
+    m.utime = 1;
+    m.frame = "map";
+    m.sensor_position[2] = 1.0;
+    m.sensor_orientation[0] = 1;
+    m.max_range = -1;
+    m.x = {0.5f, NAN, 1.0f, -0.5f, 1e6f, 0.2f};
+    m.y = {0.0f, 0.0f, INFINITY, 0.5f, 0.0f, 0.3f};
+    m.z = {0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 1.5f};
+    m.npoints = 6;
+    write_seed(dir, "few_points", encode(m));
+}
+
 
 } // namespace afmd_fuzz
 

@@ -58,19 +58,28 @@ struct Office {
 
 const Office *g_office = nullptr;
 
+// AFM_FUZZ_VERBOSE=1: the office's size, and each record's replies on
+// stderr (to see what a seed or a crash input reaches).
+bool g_verbose = false;
+
 Office *make_office() {
-    afm_model_t *model = nullptr;
-    if (afm_model_load(kModel, &model) != AFM_OK) {
-        std::fprintf(stderr, "fuzz_afmd_requests: %s (run from the repository root)\n", afm_error_detail());
-        std::exit(1);
-    }
+    // The default model on 8 headings and one torso height: the map's
+    // likelihoods are the handlers' input, not what they test, and the
+    // full pose grid took 6 s of a 20 s run to infer under the sanitizers.
+    afm_model_t *model = afmd_fuzz::coarse_model(kModel, 8, "fuzz_afmd_requests");
     afm_synth_params_t sp;
     afm_synth_params_default(&sp);
     sp.kind = AFM_ROOM_OFFICE;
     sp.seed = 3;
     sp.room_min = sp.room_max = 3.0;
     afm_synth_room_t *room = afm_synth_room_create(&sp);
-    afm_scene_t *scene = room ? afm_scene_create(afm_synth_room_cloud(room), nullptr) : nullptr;
+    // A margin of 0.4 m round the room, not the library's 1 m: the planner's
+    // work grows with the grid's cells, and the fuzzer's speed with it
+    // (36 x 36 cells instead of 53 x 53).
+    afm_scene_params_t scp;
+    afm_scene_params_default(&scp);
+    scp.margin = 0.4;
+    afm_scene_t *scene = room ? afm_scene_create(afm_synth_room_cloud(room), &scp) : nullptr;
     afm_map_params_t mp;
     afm_map_params_default(&mp);
     mp.nthreads = 1;
@@ -114,6 +123,9 @@ Office *make_office() {
         std::fprintf(stderr, "fuzz_afmd_requests: the synthetic office has no free path (%dx%d cells)\n", nx, ny);
         std::exit(1);
     }
+    if (g_verbose)
+        std::fprintf(stderr, "office: %d x %d cells of %g m, a free region of %zu cells\n", nx, ny, g.resolution,
+                     best_size);
     o->a[0] = g.origin_x + (best_start % nx + 0.5) * g.resolution;
     o->a[1] = g.origin_y + (best_start / nx + 0.5) * g.resolution;
     o->b[0] = g.origin_x + (best_far % nx + 0.5) * g.resolution;
@@ -357,9 +369,6 @@ void write_seeds(const char *dir) {
 }
 
 
-// AFM_FUZZ_VERBOSE=1: each record's replies on stderr (to see what a seed
-// or a crash input reaches).
-bool g_verbose = false;
 
 template <class Reply> void say(size_t i, const char *what, const Reply &none, const Reply &prox, const Reply &aff) {
     if (g_verbose)
