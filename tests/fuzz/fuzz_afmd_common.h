@@ -15,6 +15,8 @@
 #include <lcmtypes/afm.hpp>
 #include <lcmtypes/afm_check.h>
 
+#include "convert.h"
+
 #include "afm/cloud.h"
 #include "afm/model.h"
 #include "afm/synth.h"
@@ -148,6 +150,41 @@ template <class M> void check_outgoing(const char *type, const M &m) {
     M back;
     if (back.decode(b.data(), 0, static_cast<int>(b.size())) != static_cast<int>(b.size()))
         die("afmd would publish a message that does not decode", type);
+}
+
+// afmd's receive path for a buffer on AFM_SCAN (Daemon::on_scan): the
+// check and decoders (receive), then afmd::scan_from_message with lim.
+// True and *scan filled when afmd would integrate it. An accepted scan must
+// hold only finite points within its range, which is in (0, lim.max_range],
+// and its points and bad points must add up to npoints.
+inline bool receive_scan(const Record &rec, const afmd::ScanLimits &lim, afmd::Scan &scan, bool verbose) {
+    afm::scan_t m;
+    const bool received = receive("afm.scan_t", rec.data, rec.size, m);
+    if (verbose)
+        std::fprintf(stderr, "record of %zu bytes: %s\n", rec.size, received ? "a scan_t" : "refused by afm_lcm_check");
+    if (!received)
+        return false;
+    int64_t bad = -1;
+    const std::string why = afmd::scan_from_message(m, lim, scan, &bad);
+    if (!why.empty()) {
+        if (verbose)
+            std::fprintf(stderr, "  rejected: %s\n", why.c_str());
+        return false; // afmd: "rejected a scan", counted
+    }
+    if (bad < 0 || scan.xyz.empty() || scan.xyz.size() % 3 != 0 ||
+        scan.xyz.size() / 3 + static_cast<size_t>(bad) != static_cast<size_t>(m.npoints))
+        die("an accepted scan's points and bad points do not add up to npoints");
+    if (!(scan.max_range > 0) || scan.max_range > lim.max_range)
+        die("an accepted scan's range is not in (0, the limit]", std::to_string(scan.max_range));
+    for (size_t i = 0; i < scan.xyz.size(); i += 3) {
+        if (!std::isfinite(scan.xyz[i]) || !std::isfinite(scan.xyz[i + 1]) || !std::isfinite(scan.xyz[i + 2]))
+            die("an accepted scan holds a point that is not finite");
+        const double dx = scan.xyz[i] - scan.origin[0], dy = scan.xyz[i + 1] - scan.origin[1],
+                     dz = scan.xyz[i + 2] - scan.origin[2];
+        if (std::sqrt(dx * dx + dy * dy + dz * dz) > scan.max_range * (1 + 1e-6))
+            die("an accepted scan holds a point beyond its range");
+    }
+    return true;
 }
 
 // The model at path (relative to the repository root, where tests/fuzz/run

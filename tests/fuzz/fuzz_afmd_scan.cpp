@@ -144,33 +144,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     lim.max_points = kMaxPoints;
     lim.max_range = kMaxRange;
     for (const afmd_fuzz::Record &rec : afmd_fuzz::split(data, size, kScans)) {
-        afm::scan_t m;
-        const bool received = afmd_fuzz::receive("afm.scan_t", rec.data, rec.size, m);
-        if (g_verbose)
-            std::fprintf(stderr, "record of %zu bytes: %s\n", rec.size, received ? "a scan_t" : "refused by afm_lcm_check");
-        if (!received)
-            continue;
         afmd::Scan scan;
-        int64_t bad = -1;
-        const std::string why = afmd::scan_from_message(m, lim, scan, &bad);
-        if (!why.empty()) {
-            if (g_verbose)
-                std::fprintf(stderr, "  rejected: %s\n", why.c_str());
-            continue; // afmd: "rejected a scan", counted
-        }
-        if (bad < 0 || scan.xyz.empty() || scan.xyz.size() % 3 != 0 ||
-            scan.xyz.size() / 3 + static_cast<size_t>(bad) != static_cast<size_t>(m.npoints))
-            die("an accepted scan's points and bad points do not add up to npoints");
-        if (!(scan.max_range > 0) || scan.max_range > kMaxRange)
-            die("an accepted scan's range is not in (0, the limit]", std::to_string(scan.max_range));
-        for (size_t i = 0; i < scan.xyz.size(); i += 3) {
-            const double dx = scan.xyz[i] - scan.origin[0], dy = scan.xyz[i + 1] - scan.origin[1],
-                         dz = scan.xyz[i + 2] - scan.origin[2];
-            if (!std::isfinite(scan.xyz[i]) || !std::isfinite(scan.xyz[i + 1]) || !std::isfinite(scan.xyz[i + 2]))
-                die("an accepted scan holds a point that is not finite");
-            if (std::sqrt(dx * dx + dy * dy + dz * dz) > scan.max_range * (1 + 1e-6))
-                die("an accepted scan holds a point beyond its range");
-        }
+        if (!afmd_fuzz::receive_scan(rec, lim, scan, g_verbose))
+            continue;
         insert(tree, scan, hit, occupied);
     }
     return 0;

@@ -13,8 +13,8 @@
 // takes the update-in-place path (afm_scene_changed_columns, afm_map_update_columns) and every
 // input reproduces alone. To keep a scan to about 10 ms (under the
 // sanitizers) the world is tiny, not afmd's: scans over kMaxPoints points are refused as afmd
-// refuses those over --max-scan-points, rays end at kMaxRange (a scan's
-// max_range above it, or none, is cut to it), bounds grown to
+// refuses those over --max-scan-points, points farther than kMaxRange
+// from the sensor are bad points (afmd's --max-range), bounds grown to
 // kBoundsQuantum (afmd: 1 m), one thread, a scene of
 // at most kMaxVoxels voxels (a bigger one is refused as afmd refuses one
 // over max_voxels), and the model is data/models/default.afm (read
@@ -171,29 +171,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     afmd::ScanLimits lim;
     lim.frame = kFrame;
     lim.max_points = kMaxPoints;
+    lim.max_range = kMaxRange;
     for (const afmd_fuzz::Record &rec : afmd_fuzz::split(data, size, kScans)) {
-        afm::scan_t m;
-        const bool received = afmd_fuzz::receive("afm.scan_t", rec.data, rec.size, m);
-        if (g_verbose)
-            std::fprintf(stderr, "record of %zu bytes: %s\n", rec.size, received ? "a scan_t" : "refused by afm_lcm_check");
-        if (!received)
-            continue;
         afmd::Scan scan;
-        int64_t bad = -1;
-        const std::string why = afmd::scan_from_message(m, lim, scan, &bad);
-        if (!why.empty()) {
-            if (g_verbose)
-                std::fprintf(stderr, "  rejected: %s\n", why.c_str());
-            continue; // afmd: "rejected a scan", counted
-        }
-        if (bad < 0 || scan.xyz.empty() || scan.xyz.size() % 3 != 0 ||
-            scan.xyz.size() / 3 + static_cast<size_t>(bad) != static_cast<size_t>(m.npoints))
-            die("an accepted scan's points and bad points do not add up to npoints");
-        for (float v : scan.xyz)
-            if (!std::isfinite(v))
-                die("an accepted scan holds a point that is not finite");
-        if (!(scan.max_range > 0) || scan.max_range > kMaxRange)
-            scan.max_range = kMaxRange; // the harness's bound, not afmd's
+        if (!afmd_fuzz::receive_scan(rec, lim, scan, g_verbose))
+            continue;
         if (!world)
             world = std::make_unique<afmd::World>(g_model, world_params());
         integrate(*world, scan, keys);
