@@ -36,6 +36,7 @@ PREFIX ?= /usr/local
 CXX ?= g++
 CC ?= gcc
 FUZZ_SECONDS ?= 20
+FUZZ_RUNS ?= -1
 NPROC := $(shell nproc 2>/dev/null || echo 2)
 
 PKGS := eigen3 octomap liblzf
@@ -147,7 +148,7 @@ bench: deps
 	@BUILD=$(BUILD) bench/run $(BENCH_BINS)
 
 fuzz: deps
-	@BUILD=$(BUILD) FUZZ_SECONDS=$(FUZZ_SECONDS) tests/fuzz/run
+	@BUILD=$(BUILD) FUZZ_SECONDS=$(FUZZ_SECONDS) FUZZ_RUNS=$(FUZZ_RUNS) tests/fuzz/run
 
 demo: deps
 	@$(MAKE) --no-print-directory -j$(NPROC) all

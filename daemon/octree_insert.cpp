@@ -6,6 +6,7 @@
 #include "common/parallel.h"
 
 #include <algorithm>
+#include <cmath>
 #include <chrono>
 #include <cstdint>
 #include <stdexcept>
@@ -108,6 +109,23 @@ bool ray_end(const OcTree &tree, const point3d &o, const OcTreeKey &k, double ma
     return false;
 }
 
+// The free voxels of the ray from o to end into ray, as OctoMap's
+// computeRayKeys finds them; false if either end is off the tree. A ray
+// shorter than a micrometre (its end cut by a max_range that small) frees
+// nothing, as when both ends share a voxel: OctoMap divides by the ray's
+// length in float, whose square underflows to 0 below ~1e-19 m, and then
+// steps without end past the KeyRay's capacity (an assert, or with NDEBUG
+// writes past its buffer). fuzz_afmd_scan found it (issue #21).
+bool cast_ray(const OcTree &tree, const point3d &o, const point3d &end, octomap::KeyRay &ray) {
+    const double d[3] = {double(end.x()) - o.x(), double(end.y()) - o.y(), double(end.z()) - o.z()};
+    if (std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) < 1e-6) {
+        ray.reset();
+        OcTreeKey a, b;
+        return tree.coordToKeyChecked(o, a) && tree.coordToKeyChecked(end, b);
+    }
+    return tree.computeRayKeys(o, end, ray);
+}
+
 // A voxel to update once the tree has grown to hold it: absent (unknown) or
 // inside a pruned leaf (known, with that leaf's log-odds).
 struct Deferred {
@@ -191,7 +209,7 @@ void update_keys(OcTree &tree, const std::vector<OcTreeKey> &keys, float delta, 
 
 // A KeyRay for this thread, kept: OctoMap's constructor zero-fills room for
 // 100 000 keys (600 kB) each time, which a small scan does not need to pay
-// for on every insertion. computeRayKeys resets it before each ray.
+// for on every insertion. cast_ray resets it before each ray.
 octomap::KeyRay &thread_ray() {
     static thread_local octomap::KeyRay ray;
     return ray;
@@ -210,7 +228,7 @@ void collect_sparse(const OcTree &tree, const point3d &o, const std::vector<OcTr
             continue;
         point3d end;
         const bool hit = ray_end(tree, o, k, max_range, end);
-        if (tree.computeRayKeys(o, end, ray))
+        if (cast_ray(tree, o, end, ray))
             free_set.insert(ray.begin(), ray.end());
         if (hit)
             occ_set.insert(k);
@@ -255,7 +273,7 @@ void collect_dense(const OcTree &tree, const point3d &o, const std::vector<OcTre
         for (size_t i = b; i < e; ++i) {
             point3d end;
             hit[i] = ray_end(tree, o, uniq[i], max_range, end);
-            if (!tree.computeRayKeys(o, end, ray))
+            if (!cast_ray(tree, o, end, ray))
                 continue;
             for (const OcTreeKey &k : ray) {
                 if (box.contains(k))

@@ -267,6 +267,30 @@ TEST(OctreeInsert, HysteresisStopsAVoxelAtTheThresholdFromFlickering) {
     }
 }
 
+// fuzz_afmd_scan's finding: a max_range of 1.9e-37 m cuts a ray to a length
+// whose square underflows in float, and OctoMap's ray stepping then ran past
+// its KeyRay. Such a ray frees nothing and its end is not hit.
+TEST(OctreeInsert, ARayCutShorterThanAMicrometreFreesNothing) {
+    for (int threads : {1, 2}) {
+        octomap::OcTree tree(0.05);
+        const double o[3] = {-8.5e-43, 0, 0};
+        const std::vector<float> pts = {0.01f, 0.01f, 0.01f, -0.02f, 0.01f, 0.0f};
+        afmd::InsertParams p;
+        p.max_range = 1.88e-37;
+        p.threads = threads;
+        afmd::InsertStats st;
+        afmd::insert_scan(tree, pts, o, p, &st);
+        EXPECT_EQ(tree.size(), 0u);
+        EXPECT_EQ(st.free + st.occupied, 0u);
+        // Just above the cut-off the ray is OctoMap's again.
+        p.max_range = 1e-5;
+        afmd::InsertStats again;
+        afmd::insert_scan(tree, pts, o, p, &again);
+        EXPECT_GT(again.free, 0u);
+        EXPECT_EQ(again.occupied, 0u);
+    }
+}
+
 TEST(OctreeInsert, RefusesAnOriginOutsideTheOctoMapAndLeavesTheTreeAlone) {
     octomap::OcTree tree(0.05);
     const double far[3] = {1e5, 0, 0};

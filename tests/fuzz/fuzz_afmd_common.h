@@ -227,7 +227,7 @@ inline void write_seed(const std::string &dir, const std::string &name, const st
 }
 
 // The seeds of the scan harnesses (fuzz_afmd_scan, fuzz_afmd_world): what a
-// sensor 0.35 m above each of the first seats, desks and tables of a
+// sensor 0.35 m (at most 0.7 range) above each of the first seats, desks and tables of a
 // synthetic office sees within `range` (at most max_points points each),
 // encoded with the generated C++ type — one scan, two, one seen again with
 // something moved, and a few points some of which are not finite.
@@ -243,8 +243,9 @@ inline void write_scan_seeds(const char *dir, size_t max_points, double range, c
         std::fprintf(stderr, "%s: synth: %s\n", who, afm_error_detail());
         std::exit(1);
     }
-    // A sensor 0.35 m above each of the first seats, desks and tables (items
-    // with a surface), seeing the room's points within range of it:
+    // A sensor 0.35 m (or 0.7 range, if less) above each of the first seats,
+    // desks and tables (items with a surface), seeing the room's points
+    // within range of it:
     // a robot close to furniture, so that a seed reaches the scene, the
     // map and the view with something to find in them.
     const afm_cloud_t *c = afm_synth_room_cloud(room);
@@ -258,7 +259,7 @@ inline void write_scan_seeds(const char *dir, size_t max_points, double range, c
         afm_synth_item_t item;
         if (afm_synth_room_item(room, i, &item) != AFM_OK || !(item.surface_z > 0))
             continue;
-        const double o[3] = {item.cx, item.cy, item.surface_z + 0.35};
+        const double o[3] = {item.cx, item.cy, item.surface_z + std::min(0.35, 0.7 * range)};
         afm::scan_t m{};
         m.utime = static_cast<int64_t>(scans.size() + 1) * 1000000;
         m.frame = "map";
@@ -313,17 +314,18 @@ inline void write_scan_seeds(const char *dir, size_t max_points, double range, c
         moved.z[k] += 0.1f;
     append(again, encode(moved));
     write_seed(dir, "office_stop_moved", again);
-    // A few points, some not finite, the rest near the sensor.
+    // A few points, some not finite, some beyond any harness's range, one
+    // within 0.2 m of the sensor.
     afm::scan_t m{};
     m.utime = 1;
     m.frame = "map";
     m.sensor_position[2] = 1.0;
     m.sensor_orientation[0] = 1;
     m.max_range = -1;
-    m.x = {0.5f, NAN, 1.0f, -0.5f, 1e6f, 0.2f};
-    m.y = {0.0f, 0.0f, INFINITY, 0.5f, 0.0f, 0.3f};
-    m.z = {0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 1.5f};
-    m.npoints = 6;
+    m.x = {0.5f, NAN, 1.0f, -0.5f, 1e6f, 0.2f, 0.1f};
+    m.y = {0.0f, 0.0f, INFINITY, 0.5f, 0.0f, 0.3f, 0.1f};
+    m.z = {0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 1.5f, 1.1f};
+    m.npoints = 7;
     write_seed(dir, "few_points", encode(m));
 }
 

@@ -10,11 +10,11 @@
 // its first byte says on which channel it arrived (& 3: 0 plan, 1 search, 2
 // human detection, 3 any afm type: the buffer is checked and decoded as each
 // of the nine types, the check's own invariants only), the rest is the LCM
-// buffer. The records of one input go to fresh Requests (one without a map,
-// and one for each of afmd's social costs, proxemic and eq. 7.1, with the
-// office), so a detection can replan a task an earlier record planned
-// (Alg. 3) and the task table's eviction is reachable, and every input
-// reproduces alone.
+// buffer. The records of one input go to two fresh Requests, one without a
+// map and one with the office, planning with afmd's proxemic social cost or,
+// when bit 2 (kEq71) of the input's first byte is set, with eq. 7.1's; so a
+// detection can replan a task an earlier record planned (Alg. 3) and the
+// task table's eviction is reachable, and every input reproduces alone.
 //
 // Invariants, beyond no crash, leak or UB: a buffer afm_lcm_check passes
 // decodes (C++ and C) and re-encodes to itself; every request gets a reply
@@ -73,12 +73,12 @@ Office *make_office() {
     sp.seed = 3;
     sp.room_min = sp.room_max = 3.0;
     afm_synth_room_t *room = afm_synth_room_create(&sp);
-    // A margin of 0.4 m round the room, not the library's 1 m: the planner's
-    // work grows with the grid's cells, and the fuzzer's speed with it
-    // (36 x 36 cells instead of 53 x 53).
+    // A margin of 0.2 m round the room (the smallest afm_synth allows is
+    // 3 m), not the library's 1 m: the planner's work grows with the grid's
+    // cells, and the fuzzer's speed with it (37 x 37 cells instead of 53 x 53).
     afm_scene_params_t scp;
     afm_scene_params_default(&scp);
-    scp.margin = 0.4;
+    scp.margin = 0.2;
     afm_scene_t *scene = room ? afm_scene_create(afm_synth_room_cloud(room), &scp) : nullptr;
     afm_map_params_t mp;
     afm_map_params_default(&mp);
@@ -261,6 +261,7 @@ void every_type(const uint8_t *d, size_t n) {
 // ---- seeds -------------------------------------------------------------------
 
 enum : uint8_t { kPlan = 0, kSearch = 1, kHumans = 2, kAny = 3 };
+constexpr uint8_t kEq71 = 4; // in an input's first byte: the office plans with eq. 7.1's cost
 
 template <class M> std::vector<uint8_t> record(uint8_t kind, const M &m) {
     std::vector<uint8_t> r{kind};
@@ -313,10 +314,17 @@ afm::human_detection_t humans(int64_t id, int64_t task, const double robot[2], c
     return d;
 }
 
+// A seed, and its twin with kEq71 set: the same records planned with
+// eq. 7.1's social cost.
+void write_seed(const char *dir, const std::string &name, std::vector<uint8_t> input) {
+    afmd_fuzz::write_seed(dir, name, input);
+    input[0] |= kEq71;
+    afmd_fuzz::write_seed(dir, name + "_eq71", input);
+}
+
 void write_seeds(const char *dir) {
     const Office &o = *g_office;
     using afmd_fuzz::append;
-    using afmd_fuzz::write_seed;
     std::vector<uint8_t> in;
     write_seed(dir, "plan_auto", record(kPlan, plan(1, o.a, o.b)));
     afm::plan_request_t p = plan(2, o.b, o.a);
@@ -370,11 +378,11 @@ void write_seeds(const char *dir) {
 
 
 
-template <class Reply> void say(size_t i, const char *what, const Reply &none, const Reply &prox, const Reply &aff) {
+template <class Reply> void say(size_t i, const char *what, bool eq71, const Reply &none, const Reply &office) {
     if (g_verbose)
-        std::fprintf(stderr, "record %zu: %s %lld: no map %d, office %d (%s), office by eq. 7.1 %d (%s)\n", i, what,
-                     static_cast<long long>(prox.request_id), none.status, prox.status, prox.message.c_str(),
-                     aff.status, aff.message.c_str());
+        std::fprintf(stderr, "record %zu: %s %lld: no map %d, office (%s cost) %d (%s)\n", i, what,
+                     static_cast<long long>(office.request_id), none.status, eq71 ? "eq. 7.1" : "proxemic",
+                     office.status, office.message.c_str());
 }
 
 } // namespace
@@ -393,8 +401,11 @@ extern "C" int LLVMFuzzerInitialize(int *, char ***) {
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     const afmd::View *view = g_office->view.get();
     // afmd's two social costs (--social-cost): proxemic, the default, and
-    // affordance (eq. 7.1); without a map they answer alike.
-    afmd::Requests none(kFrame, true), prox(kFrame, true), aff(kFrame, false);
+    // affordance (eq. 7.1), chosen per input by bit kEq71 of its first byte
+    // (one office handler per input, not both: half the planning work);
+    // without a map they answer alike.
+    const bool eq71 = size > 0 && (data[0] & kEq71);
+    afmd::Requests none(kFrame, true), office(kFrame, !eq71);
     const std::vector<afmd_fuzz::Record> records = afmd_fuzz::split(data, size);
     for (size_t i = 0; i < records.size(); ++i) {
         if (records[i].size == 0)
@@ -406,33 +417,28 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
         if (kind == kPlan) {
             afm::plan_request_t q;
             if ((received = afmd_fuzz::receive("afm.plan_request_t", d, n, q))) {
-                const afm::plan_reply_t r0 = none.plan(nullptr, q), r1 = prox.plan(view, q), r2 = aff.plan(view, q);
+                const afm::plan_reply_t r0 = none.plan(nullptr, q), r1 = office.plan(view, q);
                 check_plan_reply(nullptr, q.request_id, r0);
                 check_plan_reply(view, q.request_id, r1);
-                check_plan_reply(view, q.request_id, r2);
-                say(i, "plan", r0, r1, r2);
+                say(i, "plan", eq71, r0, r1);
             }
         } else if (kind == kSearch) {
             afm::search_request_t q;
             if ((received = afmd_fuzz::receive("afm.search_request_t", d, n, q))) {
-                const afm::search_reply_t r0 = none.search(nullptr, q), r1 = prox.search(view, q),
-                                          r2 = aff.search(view, q);
+                const afm::search_reply_t r0 = none.search(nullptr, q), r1 = office.search(view, q);
                 check_search_reply(nullptr, q, r0);
                 check_search_reply(view, q, r1);
-                check_search_reply(view, q, r2);
-                say(i, "search", r0, r1, r2);
+                say(i, "search", eq71, r0, r1);
             }
         } else if (kind == kHumans) {
             afm::human_detection_t q;
             if ((received = afmd_fuzz::receive("afm.human_detection_t", d, n, q))) {
                 // afmd drops the reply of a detection without request_id,
                 // but the handler makes one all the same.
-                const afm::plan_reply_t r0 = none.humans(nullptr, q), r1 = prox.humans(view, q),
-                                        r2 = aff.humans(view, q);
+                const afm::plan_reply_t r0 = none.humans(nullptr, q), r1 = office.humans(view, q);
                 check_plan_reply(nullptr, q.request_id, r0);
                 check_plan_reply(view, q.request_id, r1);
-                check_plan_reply(view, q.request_id, r2);
-                say(i, "humans", r0, r1, r2);
+                say(i, "humans", eq71, r0, r1);
             }
         } else {
             every_type(d, n);

@@ -45,9 +45,9 @@ using afmd_fuzz::die;
 
 const char *const kFrame = "map";
 constexpr size_t kScans = 4;
-constexpr int64_t kMaxPoints = 64;    // per scan: insertion costs a ray a point
-constexpr double kMaxRange = 0.5;     // metres: a ray crosses at most 10 voxels
-constexpr size_t kSeedPoints = 48;
+constexpr int64_t kMaxPoints = 32;    // per scan: insertion costs a ray a point
+constexpr double kMaxRange = 0.3;     // metres: a ray crosses at most 6 voxels
+constexpr size_t kSeedPoints = 24;
 constexpr double kResolution = 0.05;   // afmd's OctoMap voxel
 
 bool g_verbose = false;
@@ -134,10 +134,16 @@ extern "C" int LLVMFuzzerInitialize(int *, char ***) {
 }
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
-    // One tree, emptied for every input: OcTree's constructor zero-fills
-    // 1.2 MB of ray buffers, which was half of this harness's time.
+    // One tree, emptied after every input: OcTree's constructor zero-fills
+    // 1.2 MB of ray buffers, which was half of this harness's time. Emptied
+    // before the input returns, so that what it allocated is freed within it:
+    // libFuzzer runs an input whose mallocs outnumber its frees once more
+    // under LeakSanitizer, which took 13 % of the time.
     static octomap::OcTree tree(kResolution);
-    tree.clear();
+    struct Empty {
+        octomap::OcTree &t;
+        ~Empty() { t.clear(); }
+    } empty{tree};
     std::vector<Key> hit, occupied;
     afmd::ScanLimits lim;
     lim.frame = kFrame;
