@@ -864,6 +864,36 @@ TEST(Ply, LabelsOfEveryIntegerTypeFollowTheirPoints) {
     }
 }
 
+// ScanNet-style clouds hold a class and an object instance per point:
+// label_property picks which is read as the labels.
+TEST(CloudIo, LabelPropertyNamesTheLabelsRead) {
+    const std::string ply = "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
+                            "property float z\nproperty int label\nproperty int instance\nend_header\n"
+                            "1 2 3 5 17\n4 5 6 7 0\n";
+    const std::string pcd = "VERSION 0.7\nFIELDS x y z label instance\nSIZE 4 4 4 4 4\nTYPE F F F I I\n"
+                            "COUNT 1 1 1 1 1\nWIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n1 2 3 5 17\n4 5 6 7 0\n";
+    afm_load_params_t p;
+    afm_load_params_default(&p);
+    EXPECT_STREQ(p.label_property, "label");
+    for (const auto &[bytes, name] : {std::make_pair(ply, "two.ply"), std::make_pair(pcd, "two.pcd")}) {
+        Cloud c;
+        ASSERT_EQ(load(bytes, name, c, AFM_FORMAT_AUTO, &p), 0) << afm_error_detail();
+        EXPECT_EQ(labels(c.get()), (std::vector<uint32_t>{5, 7})) << name;
+        std::strcpy(p.label_property, "instance");
+        ASSERT_EQ(load(bytes, name, c, AFM_FORMAT_AUTO, &p), 0) << afm_error_detail();
+        EXPECT_EQ(labels(c.get()), (std::vector<uint32_t>{17, 0})) << name;
+        std::strcpy(p.label_property, "segment"); // absent: no labels
+        ASSERT_EQ(load(bytes, name, c, AFM_FORMAT_AUTO, &p), 0) << afm_error_detail();
+        EXPECT_EQ(afm_cloud_labels(c.get()), nullptr) << name;
+        p.label_property[0] = '\0';
+        EXPECT_EQ(load(bytes, name, c, AFM_FORMAT_AUTO, &p), AFM_EINVAL) << name;
+        std::memset(p.label_property, 'x', sizeof p.label_property); // no NUL
+        EXPECT_EQ(load(bytes, name, c, AFM_FORMAT_AUTO, &p), AFM_EINVAL) << name;
+        EXPECT_NE(std::string(afm_error_detail()).find("label_property"), std::string::npos);
+        afm_load_params_default(&p);
+    }
+}
+
 TEST(Ply, BadLabelsAreRefusedNamingTheVertex) {
     const std::string head = "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
                              "property float z\nproperty ";

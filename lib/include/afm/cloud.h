@@ -49,6 +49,10 @@ typedef struct {
     uint64_t max_points;
     /* Seed of the mesh sampler. Default 1. */
     uint64_t seed;
+    /* The PLY vertex property or PCD field read as the per-point labels
+     * (afm_cloud_labels), NUL-terminated. Default "label"; e.g. "instance"
+     * reads ScanNet-style object instance ids instead of classes. */
+    char label_property[32];
 } afm_load_params_t;
 
 /* Fills p with the documented defaults. */
@@ -94,7 +98,7 @@ AFM_API const float *afm_cloud_normals(const afm_cloud_t *cloud);
 
 /* The per-point labels, one each, owned by the cloud; NULL if the cloud has
  * none. Loading fills them from a PLY vertex property "label" or a PCD field
- * "label" (COUNT 1): any integer type, or a floating-point type holding an
+ * "label" (COUNT 1; afm_load_params_t.label_property names another): any integer type, or a floating-point type holding an
  * integer; a negative or non-integer label refuses the file. A mesh's
  * samples take their face's label: the most common label among its
  * vertices, ties going to the label met first in the face's vertex order.

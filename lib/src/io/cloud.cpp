@@ -69,6 +69,9 @@ void check_params(const afm_load_params_t &p, const std::string &name) {
         fail(AFM_EINVAL, "%s: mesh_sample_spacing %g is not in (0, 1] m", name.c_str(), p.mesh_sample_spacing);
     if (p.max_points == 0)
         fail(AFM_EINVAL, "%s: max_points is 0", name.c_str());
+    const size_t n = strnlen(p.label_property, sizeof p.label_property);
+    if (n == 0 || n == sizeof p.label_property)
+        fail(AFM_EINVAL, "%s: label_property is empty or not NUL-terminated", name.c_str());
 }
 
 // Parses src into a new cloud; the caller's *out is set only on success.
@@ -107,6 +110,8 @@ void afm_load_params_default(afm_load_params_t *p) {
     p->mesh_sample_spacing = 0.02;
     p->max_points = 50000000;
     p->seed = 1;
+    std::memset(p->label_property, 0, sizeof p->label_property);
+    std::strcpy(p->label_property, "label");
 }
 
 afm_cloud_t *afm_cloud_create(const float *xyz, const float *normals, size_t n) {

@@ -219,7 +219,7 @@ struct Roles {
     bool labels() const { return label >= 0; }
 };
 
-Roles roles(const PcdHeader &h, const Source &src) {
+Roles roles(const PcdHeader &h, const Source &src, const afm_load_params_t &p) {
     static const char *const xyz_names[3] = {"x", "y", "z"};
     static const char *const n_names[3] = {"normal_x", "normal_y", "normal_z"};
     Roles r;
@@ -242,10 +242,10 @@ Roles roles(const PcdHeader &h, const Source &src) {
         ok = ok && r.nrm[k] >= 0 && h.fields[r.nrm[k]].type == 'F' && h.fields[r.nrm[k]].count == 1;
     if (!ok)
         r.nrm[0] = r.nrm[1] = r.nrm[2] = -1;
-    // A counted "label" is not one label per point: skipped like any other
+    // A counted label field is not one label per point: skipped like any other
     // field, as normals of the wrong shape are.
     for (size_t i = 0; i < h.fields.size() && r.label < 0; ++i)
-        if (h.fields[i].name == "label" && h.fields[i].count == 1)
+        if (h.fields[i].name == p.label_property && h.fields[i].count == 1)
             r.label = static_cast<int>(i);
     return r;
 }
@@ -379,7 +379,7 @@ void read_compressed(const Source &src, const PcdHeader &h, const Roles &r, Poin
 
 void read_pcd(const Source &src, const afm_load_params_t &p, afm_cloud &out) {
     PcdHeader h = parse_header(src, p);
-    Roles r = roles(h, src);
+    Roles r = roles(h, src, p);
     PointBuilder pts(src.name, p, r.normals(), r.labels());
     switch (h.data) {
     case PcdData::ascii: read_ascii(src, h, r, pts); break;

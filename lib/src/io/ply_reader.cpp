@@ -160,10 +160,10 @@ Plan make_plan(const PlyHeader &h, const Source &src, const afm_load_params_t &p
                   ply_type_is_float(v.props[plan.nrm[k]].type);
     if (!normals)
         plan.nrm[0] = plan.nrm[1] = plan.nrm[2] = -1;
-    // A list named "label" is not a per-point label: skipped like any
+    // A list named as the label is not a per-point label: skipped like any
     // unknown property.
     for (size_t i = 0; i < v.props.size() && plan.label < 0; ++i)
-        if (v.props[i].name == "label" && !v.props[i].is_list)
+        if (v.props[i].name == p.label_property && !v.props[i].is_list)
             plan.label = static_cast<int>(i);
 
     if (plan.face >= 0) {
