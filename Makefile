@@ -6,6 +6,7 @@
 #   make demo       run the main job on bundled data
 #   make deps       install missing Debian packages (or print the command)
 #   make model      train the default model on the benchmark rooms
+#   make labels-real  label the real ScanNet scans (../shared/data/scannet-rooms)
 #   make install PREFIX=/usr/local
 #   make fuzz FUZZ_SECONDS=30    run the libFuzzer harnesses (clang)
 #   SAN=1           build with AddressSanitizer + UndefinedBehaviorSanitizer
@@ -88,7 +89,7 @@ include daemon/bench.mk
 # --- the fuzz harnesses as seed-replay programs (needs the daemon above) ---
 include tests/fuzz/fuzz.mk
 
-.PHONY: all lib tools tests test bench demo deps install uninstall fuzz clean model experiments
+.PHONY: all lib tools tests test bench demo deps install uninstall fuzz clean model experiments labels-real
 # Keep every object: pattern-rule intermediates are otherwise deleted.
 .SECONDARY:
 .DEFAULT_GOAL := all
@@ -158,6 +159,11 @@ demo: deps
 model: deps
 	@$(MAKE) --no-print-directory -j$(NPROC) lib tools
 	@BUILD=$(BUILD) scripts/train-default-model.sh
+
+# make labels-real: region labels of the real ScanNet scans (../shared/data).
+labels-real: deps
+	@$(MAKE) --no-print-directory -j$(NPROC) $(BUILD)/bin/afm-scan2cad $(BUILD)/bin/afm-label
+	@BUILD=$(BUILD) scripts/label-real-rooms.sh
 
 install: lib tools
 	install -d $(DESTDIR)$(PREFIX)/include/afm $(DESTDIR)$(PREFIX)/lib/pkgconfig $(DESTDIR)$(PREFIX)/bin

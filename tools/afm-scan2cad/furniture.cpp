@@ -3,6 +3,7 @@
 // sample its face's majority label). The annotation only says which chair
 // is where; everything afm's labels rest on is measured on the mesh itself.
 #include "scan2cad.h"
+#include "surfaces.h"
 
 #include <algorithm>
 #include <cmath>
@@ -11,110 +12,6 @@
 
 namespace scan2cad {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-
-struct Sample {
-    double x, y, z;
-    bool horizontal; // the face's normal within ~25 degrees of vertical
-};
-
-struct CloudDeleter {
-    void operator()(afm_cloud_t *c) const { afm_cloud_destroy(c); }
-};
-
-double wrap(double a) {
-    while (a > kPi)
-        a -= 2 * kPi;
-    while (a <= -kPi)
-        a += 2 * kPi;
-    return a;
-}
-
-// The q-quantile of v (v is reordered).
-double quantile(std::vector<double> &v, double q) {
-    const size_t k = std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size() - 1) + 0.5));
-    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-    return v[k];
-}
-
-// The dominant horizontal surface among pts between zlo and zhi: the peak of
-// a 1 cm histogram of the horizontal samples' heights (smoothed 1-2-1),
-// refined to the median height within 3 cm of it. Returns false when there
-// is no horizontal sample in the band.
-bool dominant_surface(const std::vector<Sample> &pts, double zlo, double zhi, double &z) {
-    const double bin = 0.01;
-    const int nb = static_cast<int>(std::ceil((zhi - zlo) / bin));
-    std::vector<double> h(static_cast<size_t>(nb) + 2, 0.0);
-    for (const Sample &s : pts)
-        if (s.horizontal && s.z >= zlo && s.z < zhi)
-            h[static_cast<size_t>((s.z - zlo) / bin) + 1] += 1;
-    int best = -1;
-    double best_v = 0;
-    for (int i = 1; i <= nb; ++i) {
-        const double v = h[i - 1] + 2 * h[i] + h[i + 1];
-        if (v > best_v)
-            best_v = v, best = i;
-    }
-    if (best < 0)
-        return false;
-    const double peak = zlo + (best - 0.5) * bin;
-    std::vector<double> near;
-    for (const Sample &s : pts)
-        if (s.horizontal && std::fabs(s.z - peak) <= 0.03)
-            near.push_back(s.z);
-    z = quantile(near, 0.5);
-    return true;
-}
-
-// The horizontal samples within 3 cm of height z.
-std::vector<Sample> surface_at(const std::vector<Sample> &pts, double z) {
-    std::vector<Sample> out;
-    for (const Sample &s : pts)
-        if (s.horizontal && std::fabs(s.z - z) <= 0.03)
-            out.push_back(s);
-    return out;
-}
-
-// The rectangle along yaw holding the 2nd to 98th percentiles of pts (the
-// mesh has stray faces; a percentile ignores them).
-Rect extent_along(const std::vector<Sample> &pts, double yaw) {
-    const double c = std::cos(yaw), s = std::sin(yaw);
-    std::vector<double> u, v;
-    for (const Sample &p : pts) {
-        u.push_back(c * p.x + s * p.y);
-        v.push_back(-s * p.x + c * p.y);
-    }
-    const double u0 = quantile(u, 0.02), u1 = quantile(u, 0.98);
-    const double v0 = quantile(v, 0.02), v1 = quantile(v, 0.98);
-    const double um = (u0 + u1) / 2, vm = (v0 + v1) / 2;
-    Rect r;
-    r.cx = c * um - s * vm;
-    r.cy = s * um + c * vm;
-    r.length = u1 - u0;
-    r.width = v1 - v0;
-    r.yaw = yaw;
-    return r;
-}
-
-// The smallest such rectangle over headings in 1 degree steps, turned so
-// that `length` is the longer side (yaw in (-90, 90] degrees).
-Rect min_area_rect(const std::vector<Sample> &pts) {
-    Rect best;
-    double best_area = INFINITY;
-    for (int d = 0; d < 90; ++d) {
-        const Rect r = extent_along(pts, d * kPi / 180);
-        if (r.length * r.width < best_area - 1e-9)
-            best_area = r.length * r.width, best = r;
-    }
-    if (best.width > best.length) {
-        std::swap(best.length, best.width);
-        best.yaw = wrap(best.yaw + kPi / 2);
-    }
-    if (best.yaw > kPi / 2)
-        best.yaw -= kPi;
-    return best;
-}
 
 // Distance from (x, y) to the nearest of pts that lies within half_angle
 // of heading as seen from there (the part of the table a person sitting at

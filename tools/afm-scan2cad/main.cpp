@@ -1,9 +1,13 @@
-// afm-scan2cad: region labels (thesis §3.3.2) for a ScanNet scene from its
-// labelled mesh and its Scan2CAD annotation. The annotation says where each
-// chair is; the mesh says where its seat is, which way it faces (away from
-// its backrest) and whether a table is within reach in front of it. Chairs
-// at the table get a sitting-working label: hips on the seat, feet on the
-// floor in front of it, a hand on the table top.
+// afm-scan2cad: region labels (thesis §3.3.2) for ScanNet scans, from
+// either of two annotations. A labelled mesh with its Scan2CAD annotation:
+// the annotation says where each chair is; the mesh says where its seat is,
+// which way it faces (away from its backrest) and whether a table is within
+// reach in front of it; chairs at the table get a sitting-working label.
+// A cloud with per-point classes and object instances (--cloud): every
+// chair, sofa, table, desk and counter is measured on its own points and
+// the rule of docs/labels.md ("Labels from object annotations") labels all
+// three affordances.
+#include "objects.h"
 #include "scan2cad.h"
 
 #include <getopt.h>
@@ -14,6 +18,7 @@
 #include <cstring>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -36,20 +41,31 @@ const char kUsage[] =
     "The Scan2CAD heading of each chair is reported beside the measured one, with\n"
     "the CAD axis that best matches the mesh over all chairs.\n"
     "\n"
+    "With --cloud FILE instead, FILE is a cloud whose points carry an NYU40 class\n"
+    "(`label`) and an object instance (`instance`), as ScanNet's detection data:\n"
+    "each chair and sofa gets a seat (its densest layer 0.25-0.90 m above the local\n"
+    "floor; sofas up to 0.60 m) and a heading (away from its backrest), each table,\n"
+    "desk and counter a top (its highest wide layer 0.35-1.25 m up). A seat within\n"
+    "0.60 m of a top 0.55-1.10 m high is sitting-working, facing the top however the\n"
+    "chair is turned; under a top, or between two tops, it is a don't-care place;\n"
+    "any other seat is sitting-relaxing. Tops 0.85-1.10 m high are standing-working\n"
+    "along each edge. docs/labels.md has the whole rule.\n"
+    "\n"
     "options:\n"
+    "  -c, --cloud FILE       a cloud with per-point classes and instances (see above)\n"
     "  -m, --mesh FILE        labelled mesh (default ../shared/data/scannet-scene0470_00/\n"
     "                         scene0470_00_vh_clean_2.labels.ply)\n"
     "  -a, --annotation FILE  Scan2CAD annotation (default example_annotation.json\n"
     "                         beside the mesh)\n"
     "  -o, --out FILE         write the region labels here (JSON, docs/labels.md)\n"
-    "      --scene NAME       scene name recorded in the labels (default: the mesh's\n"
-    "                         folder and file name, with .labels.ply -> .ply)\n"
-    "  -r, --report           print a table of the table and every chair on stdout\n"
+    "      --scene NAME       scene name recorded in the labels (default: the mesh's or\n"
+    "                         cloud's folder and file name, with .labels.ply -> .ply)\n"
+    "  -r, --report           print what was measured and decided, on stdout\n"
     "  -h, --help             show this help\n"
     "\n"
     "exit status: 0 on success, 1 when an input cannot be used, 2 on bad usage.\n";
 
-constexpr double kPi = 3.14159265358979323846;
+using scan2cad::kPi;
 
 // Offsets of the label regions, metres (see kUsage). The hips band reaches
 // 5 cm below the seat top: the pose grid puts the torso at voxel-centre
@@ -150,13 +166,74 @@ void print_report(const scan2cad::Room &room) {
         std::printf("%zu chair samples lie near no annotated chair and were left out\n", room.stray_chair_points);
 }
 
+void print_objects(const scan2cad::ObjectRoom &room, const std::vector<scan2cad::Decision> &decisions) {
+    std::printf("floor: z = %.3f m (%zu points)\n", room.floor_z, room.floor_points);
+    std::printf("%-12s %6s %8s %8s %16s %11s %11s\n", "seat", "points", "floor", "seat h", "seat centre", "seat LxW",
+                "heading");
+    for (const scan2cad::Seat &s : room.seats) {
+        const std::string name = (s.cls == scan2cad::kSofa ? "sofa " : "chair ") + std::to_string(s.instance);
+        if (!s.has_seat) {
+            std::printf("%-12s %6zu %8.3f  no seat layer\n", name.c_str(), s.points, s.floor_z);
+            continue;
+        }
+        char heading[16] = "none";
+        if (s.has_back || s.cls == scan2cad::kSofa)
+            std::snprintf(heading, sizeof heading, "%.0f deg", deg(s.heading));
+        std::printf("%-12s %6zu %8.3f %8.3f %7.3f, %7.3f %5.2fx%-5.2f %11s\n", name.c_str(), s.points, s.floor_z,
+                    s.seat_z - s.floor_z, s.seat.cx, s.seat.cy, s.seat.length, s.seat.width, heading);
+    }
+    std::printf("%-12s %6s %8s %8s %16s %11s %11s\n", "surface", "points", "floor", "top h", "top centre", "top LxW",
+                "yaw");
+    for (const scan2cad::Surface &s : room.surfaces) {
+        const char *k = s.cls == scan2cad::kTable ? "table " : s.cls == scan2cad::kDesk ? "desk " : "counter ";
+        const std::string name = k + std::to_string(s.instance);
+        if (!s.has_top) {
+            std::printf("%-12s %6zu %8.3f  no top layer\n", name.c_str(), s.points, s.floor_z);
+            continue;
+        }
+        std::printf("%-12s %6zu %8.3f %8.3f %7.3f, %7.3f %5.2fx%-5.2f %7.0f deg\n", name.c_str(), s.points, s.floor_z,
+                    s.top_z - s.floor_z, s.top.cx, s.top.cy, s.top.length, s.top.width, deg(s.top.yaw));
+    }
+    std::printf("decisions:\n");
+    for (const scan2cad::Decision &d : decisions)
+        std::printf("  %-12s %-18s %s\n", d.object.c_str(),
+                    d.dont_care ? "don't care" : d.affordance.empty() ? "-" : d.affordance.c_str(), d.why.c_str());
+}
+
+// Labels from a labelled mesh and its Scan2CAD annotation.
+void label_scan2cad(const std::string &mesh, const std::string &annotation, bool report, afm_labels_t *labels) {
+    const std::vector<scan2cad::CadObject> cad = scan2cad::read_annotation(annotation);
+    const scan2cad::Room room = scan2cad::measure(mesh, cad, scan2cad::Params());
+    if (report)
+        print_report(room);
+    for (size_t i = 0; i < room.chairs.size(); ++i)
+        if (room.chairs[i].faces_table) {
+            const afm_region_label_t l = chair_label(room, room.chairs[i], static_cast<int>(i));
+            if (afm_labels_add_region(labels, &l) != AFM_OK)
+                throw std::runtime_error(std::string("chair ") + std::to_string(i) + ": " + afm_error_detail());
+        }
+}
+
+// Labels from a cloud's object instances (--cloud).
+void label_objects(const std::string &cloud, bool report, afm_labels_t *labels) {
+    const scan2cad::ObjectRoom room = scan2cad::measure_objects(cloud, scan2cad::ObjectParams());
+    std::vector<scan2cad::Decision> decisions;
+    const std::vector<afm_region_label_t> regions = scan2cad::object_labels(room, scan2cad::RuleParams(), decisions);
+    if (report)
+        print_objects(room, decisions);
+    for (const afm_region_label_t &l : regions)
+        if (afm_labels_add_region(labels, &l) != AFM_OK)
+            throw std::runtime_error(std::string(l.source) + ": " + afm_error_detail());
+}
+
 } // namespace
 
 int main(int argc, char **argv) {
     std::string mesh = "../shared/data/scannet-scene0470_00/scene0470_00_vh_clean_2.labels.ply";
-    std::string annotation, out, scene;
-    bool report = false;
-    static const option opts[] = {{"mesh", required_argument, nullptr, 'm'},
+    std::string annotation, out, scene, cloud;
+    bool report = false, mesh_given = false;
+    static const option opts[] = {{"cloud", required_argument, nullptr, 'c'},
+                                  {"mesh", required_argument, nullptr, 'm'},
                                   {"annotation", required_argument, nullptr, 'a'},
                                   {"out", required_argument, nullptr, 'o'},
                                   {"scene", required_argument, nullptr, 's'},
@@ -164,9 +241,10 @@ int main(int argc, char **argv) {
                                   {"help", no_argument, nullptr, 'h'},
                                   {nullptr, 0, nullptr, 0}};
     int c;
-    while ((c = getopt_long(argc, argv, "m:a:o:rh", opts, nullptr)) != -1) {
+    while ((c = getopt_long(argc, argv, "c:m:a:o:rh", opts, nullptr)) != -1) {
         switch (c) {
-        case 'm': mesh = optarg; break;
+        case 'c': cloud = optarg; break;
+        case 'm': mesh = optarg, mesh_given = true; break;
         case 'a': annotation = optarg; break;
         case 'o': out = optarg; break;
         case 's': scene = optarg; break;
@@ -179,26 +257,22 @@ int main(int argc, char **argv) {
         usage_error(std::string("unexpected argument '") + argv[optind] + "'");
     if (out.empty() && !report)
         usage_error("nothing to do: give --out FILE, --report or both");
+    if (!cloud.empty() && (mesh_given || !annotation.empty()))
+        usage_error("--cloud takes the place of --mesh and --annotation");
     if (annotation.empty())
         annotation = dir_of(mesh) + "/example_annotation.json";
     if (scene.empty())
-        scene = default_scene(mesh);
+        scene = default_scene(cloud.empty() ? mesh : cloud);
 
     afm_labels_t *labels = nullptr;
     try {
-        const std::vector<scan2cad::CadObject> cad = scan2cad::read_annotation(annotation);
-        const scan2cad::Room room = scan2cad::measure(mesh, cad, scan2cad::Params());
-        if (report)
-            print_report(room);
         labels = afm_labels_create();
         if (!labels)
             throw std::runtime_error("out of memory");
-        for (size_t i = 0; i < room.chairs.size(); ++i)
-            if (room.chairs[i].faces_table) {
-                const afm_region_label_t l = chair_label(room, room.chairs[i], static_cast<int>(i));
-                if (afm_labels_add_region(labels, &l) != AFM_OK)
-                    throw std::runtime_error(std::string("chair ") + std::to_string(i) + ": " + afm_error_detail());
-            }
+        if (!cloud.empty())
+            label_objects(cloud, report, labels);
+        else
+            label_scan2cad(mesh, annotation, report, labels);
         if (!out.empty() && afm_labels_save(labels, scene.c_str(), out.c_str()) != AFM_OK)
             throw std::runtime_error(afm_error_detail());
         if (!out.empty())

@@ -5,6 +5,7 @@
 #define AFM_TOOLS_SCAN2CAD_H
 
 #include "afm/afm.h"
+#include "surfaces.h"
 
 #include <Eigen/Geometry>
 
@@ -12,6 +13,10 @@
 #include <vector>
 
 namespace scan2cad {
+
+struct CloudDeleter {
+    void operator()(afm_cloud_t *c) const { afm_cloud_destroy(c); }
+};
 
 // ShapeNet synset ids Scan2CAD uses for the categories afm labels.
 constexpr const char *kChairCat = "03001627";
@@ -37,11 +42,6 @@ std::vector<CadObject> read_annotation(const std::string &path);
 // NYU40 class ids of ScanNet's labels.
 constexpr uint32_t kWall = 1, kFloor = 2, kChair = 5, kTable = 7;
 
-// A horizontal oriented rectangle in the map frame (afm_region_t without
-// the height band).
-struct Rect {
-    double cx = 0, cy = 0, length = 0, width = 0, yaw = 0;
-};
 
 struct Table {
     int cad = -1;        // annotation index, -1 when none was annotated
