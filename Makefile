@@ -7,6 +7,7 @@
 #   make deps       install missing Debian packages (or print the command)
 #   make model      train the default model on the benchmark rooms
 #   make labels-real  label the real ScanNet scans (../shared/data/scannet-rooms)
+#   make eval-real  leave-one-room-out F1 on them (trains; about an hour)
 #   make install PREFIX=/usr/local
 #   make fuzz FUZZ_SECONDS=30    run the libFuzzer harnesses (clang)
 #   SAN=1           build with AddressSanitizer + UndefinedBehaviorSanitizer
@@ -89,7 +90,7 @@ include daemon/bench.mk
 # --- the fuzz harnesses as seed-replay programs (needs the daemon above) ---
 include tests/fuzz/fuzz.mk
 
-.PHONY: all lib tools tests test bench demo deps install uninstall fuzz clean model experiments labels-real
+.PHONY: all lib tools tests test bench demo deps install uninstall fuzz clean model experiments labels-real eval-real
 # Keep every object: pattern-rule intermediates are otherwise deleted.
 .SECONDARY:
 .DEFAULT_GOAL := all
@@ -164,6 +165,11 @@ model: deps
 labels-real: deps
 	@$(MAKE) --no-print-directory -j$(NPROC) $(BUILD)/bin/afm-scan2cad $(BUILD)/bin/afm-label
 	@BUILD=$(BUILD) scripts/label-real-rooms.sh
+
+# make eval-real: the real-room benchmark (leave-one-room-out), not in make test.
+eval-real: deps
+	@$(MAKE) --no-print-directory -j$(NPROC) tools
+	@BUILD=$(BUILD) scripts/eval-real.sh
 
 install: lib tools
 	install -d $(DESTDIR)$(PREFIX)/include/afm $(DESTDIR)$(PREFIX)/lib/pkgconfig $(DESTDIR)$(PREFIX)/bin

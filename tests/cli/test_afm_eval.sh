@@ -21,6 +21,23 @@ grep -q "^standing-working *nb-gauss" "$tmp/out"
 # Every fold found some of the ground truth: the learner is doing something.
 awk -F, 'NR > 1 && $8 == 0 { bad = 1 } END { exit bad }' "$tmp/r.csv" || { echo "a fold found nothing"; cat "$tmp/r.csv"; exit 1; }
 
+# --group-by-parent: two scans of one room (g1) share a fold; 2 folds of
+# groups, not 3 of rooms. --train-also: a room that only trains.
+mkdir -p "$tmp/g1" "$tmp/g2"
+ln -s "$tmp/k1" "$tmp/g1/a"; ln -s "$tmp/k2" "$tmp/g1/b"; ln -s "$tmp/k3" "$tmp/g2/c"
+"$B/afm-eval" -q -k 2 --group-by-parent -a standing-working -l nb-gauss --valid-every 2 --csv "$tmp/g.csv" \
+  "$tmp/g1/a" "$tmp/g1/b" "$tmp/g2/c" > /dev/null
+awk -F, '$2 == "nb-gauss" { t[$3] = $4 } END { exit !(t[0] == 2 && t[1] == 1) }' "$tmp/g.csv" ||
+  { echo "--group-by-parent: fold 0 should test g1's 2 rooms and fold 1 g2's one"; cat "$tmp/g.csv"; exit 1; }
+set +e
+"$B/afm-eval" -q -k 3 --group-by-parent "$tmp/g1/a" "$tmp/g1/b" "$tmp/g2/c" >/dev/null 2>&1
+[ $? -eq 2 ] || { echo "3 folds of 2 groups should exit 2"; exit 1; }
+set -e
+"$B/afm-eval" -q -k 2 --train-also "$tmp/k1" -a standing-working -l nb-gauss --valid-every 2 --csv "$tmp/t.csv" \
+  "$tmp/k2" "$tmp/k3" > /dev/null
+awk -F, '$2 == "nb-gauss" { n++; if ($4 != 1) bad = 1 } END { exit bad || n != 2 }' "$tmp/t.csv" ||
+  { echo "--train-also: 2 folds of one test room each"; cat "$tmp/t.csv"; exit 1; }
+
 # PNG width and height from the IHDR chunk (bytes 16..23, big-endian).
 png_size() {
   [ "$(head -c 8 "$1" | od -An -tx1 | tr -d ' \n')" = "89504e470d0a1a0a" ] || { echo "not a PNG: $1"; return 1; }

@@ -6,10 +6,12 @@
 // the class-imbalance sweep of the baselines (Figs. 4.1–4.5, --sweep) and the
 // S-SVM's training curve (Fig. 5.1, --curve), both as CSV and as PNG plots.
 //
-// Folds: the rooms are dealt round-robin into k folds (sorted by path, so
-// kinds spread over the folds). For each fold, the other rooms train; one of
-// them in every `valid_every` is held out of training for validation (model
-// and threshold selection), and the fold's rooms test.
+// Folds: the rooms are dealt round-robin into k folds in the order given
+// (so kinds spread over the folds), or, with --group-by-parent, the groups of
+// rooms sharing a parent directory (several scans of one real room stay in
+// one fold). For each fold, the other rooms train; one group in every
+// `valid_every` is held out of training for validation (model and threshold
+// selection), and the fold's rooms test. --train-also rooms only ever train.
 //
 // Uses the library's internal C++ learning interface, like afm-train.
 #include "afm/afm.h"
@@ -31,6 +33,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <map>
+#include <set>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -77,7 +80,12 @@ const char kUsage[] =
     "      --ssvm-plain         ssvm: no line search even with --ssvm-init (the line\n"
     "                           search runs only from a warm start: from w = 0 it\n"
     "                           stalls, docs/results.md)\n"
-    "      --valid-every K      hold out every K-th training room for validation (default 4)\n"
+    "      --valid-every K      hold out every K-th training room (group) for\n"
+    "                           validation (default 4)\n"
+    "      --group-by-parent    rooms in one parent directory are one group and share\n"
+    "                           a fold (the scans of one real room): K folds of groups\n"
+    "      --train-also DIR     a room that trains in every fold and never validates or\n"
+    "                           tests (repeatable; e.g. synthetic rooms beside real ones)\n"
     "      --csv FILE           the per-fold results as CSV (with --sweep: the\n"
     "                           sweep's rows)\n"
     "      --sweep K            the class-imbalance sweep (thesis Figs. 4.1-4.5)\n"
@@ -148,7 +156,39 @@ struct Room {
     std::string dir;
     afm_scene_t *scene = nullptr;
     afm_labels_t *labels = nullptr;
+    int group = 0;           // rooms of one group share a fold
+    bool train_only = false; // --train-also: never validates or tests
 };
+
+std::string parent_of(const std::string &dir) {
+    std::string d = dir;
+    while (d.size() > 1 && d.back() == '/')
+        d.pop_back();
+    const size_t k = d.find_last_of('/');
+    return k == std::string::npos ? "." : d.substr(0, k);
+}
+
+// Groups: each room its own, in order; with by_parent, one per distinct
+// parent directory, numbered in order of first appearance. Returns their
+// number.
+int assign_groups(std::vector<Room> &rooms, bool by_parent) {
+    std::vector<std::string> parents;
+    int n = 0;
+    for (Room &r : rooms) {
+        if (r.train_only)
+            continue;
+        if (!by_parent) {
+            r.group = n++;
+            continue;
+        }
+        const std::string p = parent_of(r.dir);
+        const auto it = std::find(parents.begin(), parents.end(), p);
+        r.group = static_cast<int>(it - parents.begin());
+        if (it == parents.end())
+            parents.push_back(p), ++n;
+    }
+    return n;
+}
 
 Room load_room(const std::string &dir) {
     Room r;
@@ -376,12 +416,18 @@ struct Split {
 
 void fill_split(Split &s, const std::vector<Room> &rooms, int folds, int f, int valid_every) {
     int seen = 0;
+    std::map<int, bool> validates; // training group -> held out for validation
     try {
-        for (size_t i = 0; i < rooms.size(); ++i) {
-            if (static_cast<int>(i % folds) == f)
-                s.te.add(rooms[i].scene, rooms[i].labels, rooms[i].dir);
-            else
-                (++seen % valid_every == 0 ? s.va : s.tr).add(rooms[i].scene, rooms[i].labels, rooms[i].dir);
+        for (const Room &r : rooms) {
+            if (r.train_only) {
+                s.tr.add(r.scene, r.labels, r.dir);
+            } else if (r.group % folds == f) {
+                s.te.add(r.scene, r.labels, r.dir);
+            } else {
+                const auto it = validates.find(r.group);
+                const bool va = it != validates.end() ? it->second : (validates[r.group] = ++seen % valid_every == 0);
+                (va ? s.va : s.tr).add(r.scene, r.labels, r.dir);
+            }
         }
     } catch (const std::exception &e) {
         die(e.what());
@@ -399,7 +445,8 @@ int main(int argc, char **argv) {
     std::vector<int> only_folds;
     std::vector<std::string> affordances, learners;
     std::string csv_path, curve_csv_path, plots_dir;
-    bool learners_given = false;
+    bool learners_given = false, group_by_parent = false;
+    std::vector<std::string> train_also;
     Options o;
     enum {
         kIterations = 256,
@@ -414,7 +461,9 @@ int main(int argc, char **argv) {
         kPlots,
         kSsvmInit,
         kSsvmThreshold,
-        kSsvmPlain
+        kSsvmPlain,
+        kGroupByParent,
+        kTrainAlso
     };
     static const option opts[] = {{"folds", required_argument, nullptr, 'k'},
                                   {"fold", required_argument, nullptr, kFold},
@@ -434,6 +483,8 @@ int main(int argc, char **argv) {
                                   {"curve-csv", required_argument, nullptr, kCurveCsv},
                                   {"plots", required_argument, nullptr, kPlots},
                                   {"threads", required_argument, nullptr, kThreads},
+                                  {"group-by-parent", no_argument, nullptr, kGroupByParent},
+                                  {"train-also", required_argument, nullptr, kTrainAlso},
                                   {"quiet", no_argument, nullptr, 'q'},
                                   {"help", no_argument, nullptr, 'h'},
                                   {nullptr, 0, nullptr, 0}};
@@ -477,14 +528,21 @@ int main(int argc, char **argv) {
             break;
         case kPlots: plots_dir = optarg; break;
         case kThreads: o.threads = parse_int(optarg, "--threads"); break;
+        case kGroupByParent: group_by_parent = true; break;
+        case kTrainAlso: train_also.push_back(optarg); break;
         case 'q': o.quiet = true; break;
         case 'h': std::fputs(kUsage, stdout); return 0;
         default: std::fputs("Try 'afm-eval --help'.\n", stderr); return 2;
         }
     }
     const int n_rooms = argc - optind;
-    if (folds < 2 || folds > n_rooms)
-        usage_error("need at least 2 folds and one room per fold");
+    std::set<std::string> parents;
+    for (int i = optind; i < argc; ++i)
+        parents.insert(parent_of(argv[i]));
+    const int n_groups = group_by_parent ? static_cast<int>(parents.size()) : n_rooms;
+    if (folds < 2 || folds > n_groups)
+        usage_error(group_by_parent ? "need at least 2 folds and one parent directory of rooms per fold"
+                                    : "need at least 2 folds and one room per fold");
     if (valid_every < 2 || o.iterations < 1)
         usage_error("--valid-every must be at least 2 and --iterations at least 1");
     if (sweep > 30 || (sweep < 0 && sweep != -1))
@@ -544,6 +602,12 @@ int main(int argc, char **argv) {
         say(o, afm::format("loading %s (%d of %d)", argv[i], i - optind + 1, n_rooms));
         rooms.push_back(load_room(argv[i]));
     }
+    for (const std::string &dir : train_also) {
+        say(o, afm::format("loading %s (trains in every fold)", dir.c_str()));
+        rooms.push_back(load_room(dir));
+        rooms.back().train_only = true;
+    }
+    assign_groups(rooms, group_by_parent);
     FILE *csv = nullptr, *curve_csv = nullptr;
     if (!csv_path.empty())
         csv = open_csv(csv_path, sweep >= 0 ? "affordance,learner,fold,log2_ratio,full,negatives_per_positive,rows,"
