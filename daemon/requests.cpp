@@ -184,7 +184,7 @@ afm::plan_reply_t Requests::plan(const View *view, const afm::plan_request_t &q)
             tasks_.erase(it);
             break;
         }
-    if (tasks_.size() >= kMaxTasks) {
+    if (tasks_.size() >= max_tasks_) {
         afm_navigator_destroy(tasks_.front().nav);
         tasks_.pop_front();
     }

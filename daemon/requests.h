@@ -30,7 +30,10 @@ class Requests {
     // of the named affordances (afm_plan_proxemic_cost), which served better
     // than eq. 7.1's likelihood in afm-sim (docs/planning.md); otherwise
     // eq. 7.1 on their likelihood grids.
-    Requests(std::string frame, bool proxemic) : frame_(std::move(frame)), proxemic_(proxemic) {}
+    // max_tasks: how many tasks are remembered for replanning (the most
+    // recent ones; at least 1).
+    Requests(std::string frame, bool proxemic, size_t max_tasks = kMaxTasks)
+        : frame_(std::move(frame)), proxemic_(proxemic), max_tasks_(max_tasks > 0 ? max_tasks : 1) {}
     ~Requests();
 
     // view may be null (no map yet: STATUS_NO_MAP).
@@ -40,7 +43,7 @@ class Requests {
     // request answered earlier with STRATEGY_AUTO) around the people seen.
     afm::plan_reply_t humans(const View *view, const afm::human_detection_t &d);
 
-    // Tasks remembered for replanning (the most recent ones).
+    // Tasks remembered for replanning by default.
     static constexpr size_t kMaxTasks = 16;
 
   private:
@@ -53,6 +56,7 @@ class Requests {
     };
     std::string frame_;
     bool proxemic_;
+    size_t max_tasks_;
     std::deque<Task> tasks_;
 };
 

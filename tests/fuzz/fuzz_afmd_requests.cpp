@@ -14,7 +14,8 @@
 // map and one with the office, planning with afmd's proxemic social cost or,
 // when bit 2 (kEq71) of the input's first byte is set, with eq. 7.1's; so a
 // detection can replan a task an earlier record planned (Alg. 3) and the
-// task table's eviction is reachable, and every input reproduces alone.
+// task table's eviction is reachable (kMaxTasks), and every input
+// reproduces alone.
 //
 // Invariants, beyond no crash, leak or UB: a buffer afm_lcm_check passes
 // decodes (C++ and C) and re-encodes to itself; every request gets a reply
@@ -48,6 +49,12 @@ using afmd_fuzz::die;
 const char *const kModel = "data/models/default.afm";
 const char *const kFrame = "map";
 constexpr double kRobotRadius = 0.3; // afmd's --robot-radius default
+// At most kMaxRecords messages per input, into Requests that remember
+// kMaxTasks tasks (afmd: 16), so that eviction takes a few plans, not 17:
+// an input's cost is its plans, and long inputs had cut a long run's rate
+// to a quarter of a fresh corpus's (issue #21).
+constexpr size_t kMaxRecords = 8;
+constexpr size_t kMaxTasks = 3;
 
 // The synthetic office, built once: its View, and two points joined by a
 // free path, for the seeds.
@@ -405,8 +412,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     // (one office handler per input, not both: half the planning work);
     // without a map they answer alike.
     const bool eq71 = size > 0 && (data[0] & kEq71);
-    afmd::Requests none(kFrame, true), office(kFrame, !eq71);
-    const std::vector<afmd_fuzz::Record> records = afmd_fuzz::split(data, size);
+    afmd::Requests none(kFrame, true, kMaxTasks), office(kFrame, !eq71, kMaxTasks);
+    const std::vector<afmd_fuzz::Record> records = afmd_fuzz::split(data, size, kMaxRecords);
     for (size_t i = 0; i < records.size(); ++i) {
         if (records[i].size == 0)
             continue;
