@@ -46,7 +46,10 @@ expect "chair 2 .*sitting-working .*0.40 m from table 1 (top 0.75 m), facing it 
 expect "chair 3 .*sitting-relaxing .*seat 0.45 m high, no work surface"
 expect "chair 4 .*don't care .*under the top of table 1"
 expect "counter 5 .*standing-working .*top 0.95 m above the floor: 4 edges"
-[ "$(grep -c '{"affordance":' "$tmp/regions.json")" -eq 6 ] || { echo "expected 6 regions"; cat "$tmp/regions.json"; exit 1; }
+# 1 + 1 seats, 4 counter edges, and chair 4's two don't-care labels.
+[ "$(grep -c '{"affordance":' "$tmp/regions.json")" -eq 8 ] || { echo "expected 8 regions"; cat "$tmp/regions.json"; exit 1; }
+[ "$(grep -c '"dont_care": true' "$tmp/regions.json")" -eq 2 ] || { echo "expected 2 don't-care regions"; exit 1; }
+grep -B4 '"dont_care": true' "$tmp/regions.json" | grep -q '"source": "chair 4"' || { echo "chair 4 is not the don't-care one"; exit 1; }
 # Chair 2's label faces the table (+x, yaw 0), not its backrest's way (+y);
 # chair 3's faces away from its backrest (-x).
 grep -A2 '"source": "chair 2"' "$tmp/regions.json" | grep '"feet"' | grep -q '"feet": {"center": \[1\.[0-9]*, 0\.[34][0-9]*\], "size": \[[0-9.]*, [0-9.]*\], "yaw": 0,' ||

@@ -211,6 +211,73 @@ TEST(LabelsFile, RoundTripIsExact) {
     EXPECT_EQ(std::memcmp(p1, p2, n1 * sizeof *p1), 0);
 }
 
+// A don't-care label: the poses it accepts are ignored, not positive, unless
+// a positive label accepts them too; they survive a save and a load.
+TEST(LabelsDontCare, ItsPosesAreIgnoredAndPositiveOnesWin) {
+    auto cloud = make_cloud(seat_scene(true));
+    auto s = make_scene(cloud.get());
+    afm_skeleton_t sk = seated();
+    afm_region_label_t dc = seat_label("sitting-test");
+    dc.dont_care = 1;
+    Labels labels(afm_labels_create());
+    ASSERT_EQ(afm_labels_add_region(labels.get(), &dc), AFM_OK);
+    ASSERT_EQ(afm_labels_expand(labels.get(), s.get(), &sk, 1, nullptr), AFM_OK);
+    const afm_pose_t *p, *q;
+    size_t np, nq;
+    ASSERT_EQ(afm_labels_poses(labels.get(), "sitting-test", &p, &np), AFM_OK);
+    ASSERT_EQ(afm_labels_ignored(labels.get(), "sitting-test", &q, &nq), AFM_OK);
+    EXPECT_EQ(np, 0u);
+    ASSERT_GT(nq, 0u);
+    // The same poses as a positive label gives (brute force over the grid).
+    afm_region_label_t pos = seat_label("sitting-test");
+    size_t accepted = 0;
+    for (size_t i = 0; i < nq; ++i)
+        accepted += afm_label_accepts(&pos, s.get(), &sk, &q[i]) == 1;
+    EXPECT_EQ(accepted, nq);
+    const size_t ignored_alone = nq;
+
+    // With a positive label over part of the same seat, its poses are
+    // positive and no longer ignored.
+    pos.hips = rect(0.8, 0.8, 1.0, 1.2, 0.40, 0.62);
+    ASSERT_EQ(afm_labels_add_region(labels.get(), &pos), AFM_OK);
+    ASSERT_EQ(afm_labels_expand(labels.get(), s.get(), &sk, 1, nullptr), AFM_OK);
+    ASSERT_EQ(afm_labels_poses(labels.get(), "sitting-test", &p, &np), AFM_OK);
+    ASSERT_EQ(afm_labels_ignored(labels.get(), "sitting-test", &q, &nq), AFM_OK);
+    ASSERT_GT(np, 0u);
+    EXPECT_EQ(np + nq, ignored_alone);
+    const auto kp = keys(p, np), kq = keys(q, nq);
+    for (const auto &k : kp)
+        EXPECT_EQ(kq.count(k), 0u);
+
+    std::string path = std::string(testing::TempDir()) + "afm-labels-dc-" + std::to_string(getpid()) + ".json";
+    ASSERT_EQ(afm_labels_save(labels.get(), "seat.ply", path.c_str()), AFM_OK) << afm_error_detail();
+    afm_labels_t *raw = nullptr;
+    ASSERT_EQ(afm_labels_load(path.c_str(), &raw), AFM_OK) << afm_error_detail();
+    Labels back(raw);
+    std::remove(path.c_str());
+    afm_region_label_t r;
+    ASSERT_EQ(afm_labels_region(back.get(), 0, &r), AFM_OK);
+    EXPECT_EQ(r.dont_care, 1);
+    ASSERT_EQ(afm_labels_region(back.get(), 1, &r), AFM_OK);
+    EXPECT_EQ(r.dont_care, 0);
+    const afm_pose_t *q2;
+    size_t nq2;
+    ASSERT_EQ(afm_labels_ignored(back.get(), "sitting-test", &q2, &nq2), AFM_OK);
+    ASSERT_EQ(nq2, nq);
+    EXPECT_EQ(std::memcmp(q, q2, nq * sizeof *q), 0);
+
+    // Bad values are refused naming the place.
+    const std::string bad = R"({"format": "afm-labels", "version": 1, "regions": [
+      {"affordance": "a", "hips": {"center": [0, 0], "size": [1, 1], "yaw": 0, "z": [0, 1]},
+       "feet": {"center": [0, 0], "size": [1, 1], "yaw": 0, "z": [0, 1]}, "dont_care": 1}]})";
+    afm_labels_t *out = nullptr;
+    EXPECT_EQ(afm_labels_parse(bad.data(), bad.size(), "dc.json", &out), AFM_EFORMAT);
+    EXPECT_NE(std::string(afm_error_detail()).find("dc.json: $.regions[0].dont_care"), std::string::npos)
+        << afm_error_detail();
+    dc.dont_care = 2;
+    EXPECT_EQ(afm_labels_add_region(labels.get(), &dc), AFM_EINVAL);
+}
+
 TEST(LabelsFile, MalformedFilesNameTheFault) {
     const char *hips = "\"hips\": {\"center\": [1, 1], \"size\": [0.4, 0.4], \"yaw\": 0, \"z\": [0.4, 0.6]}";
     const char *feet = "\"feet\": {\"center\": [1.5, 1], \"size\": [0.6, 0.6], \"yaw\": 0, \"z\": [0, 0.2]}";

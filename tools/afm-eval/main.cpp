@@ -232,7 +232,7 @@ Counts test(const Classifier &c, const Dataset &d, int threads) {
         c.score_scene(d, s, scores.data(), threads);
         int dims[4];
         afm_pose_iter_dims(d.scene(s).it.get(), dims, nullptr);
-        total += evaluate(dims, scores.data(), d.scene(s).positive.data(), c.threshold, M_PI / 6);
+        total += evaluate(dims, scores.data(), d.scene(s).positive.data(), c.threshold, M_PI / 6, d.scene(s).ignore());
     }
     return total;
 }

@@ -21,7 +21,8 @@ const char kUsage[] =
     "poses of every affordance on SCAN's pose grid: a pose is positive when its\n"
     "hips are in a label's hips region, its feet in the feet region, a hand on the\n"
     "work surface (if the label has one), and no other joint collides with the\n"
-    "scene. Prints, per affordance, the positive and negative pose counts.\n"
+    "scene; poses only don't-care labels accept are ignored (neither). Prints, per\n"
+    "affordance, the positive, negative and ignored pose counts.\n"
     "\n"
     "options:\n"
     "  -l, --labels FILE      region labels to expand (required)\n"
@@ -119,7 +120,8 @@ int main(int argc, char **argv) {
         die("expanding labels");
 
     // Table 4.1 of the thesis: positive and negative poses per affordance.
-    std::printf("%-18s %8s %10s %12s %10s\n", "affordance", "regions", "positive", "negative", "neg:pos");
+    std::printf("%-18s %8s %10s %12s %10s %8s\n", "affordance", "regions", "positive", "negative", "neg:pos",
+                "ignored");
     for (int i = 0; i < n_templates; ++i) {
         size_t regions = 0;
         for (size_t r = 0; r < afm_labels_region_count(labels); ++r) {
@@ -128,17 +130,18 @@ int main(int argc, char **argv) {
             regions += std::string(l.affordance) == templates[i].name;
         }
         const afm_pose_t *p;
-        size_t pos = 0;
+        size_t pos = 0, ignored = 0;
         afm_labels_poses(labels, templates[i].name, &p, &pos);
+        afm_labels_ignored(labels, templates[i].name, &p, &ignored);
         afm_pose_iter_t *it = afm_pose_iter_create(scene, &templates[i], nullptr, &grid);
         const unsigned long long all = it ? afm_pose_iter_count(it) : 0;
         afm_pose_iter_destroy(it);
-        const unsigned long long neg = all - pos;
+        const unsigned long long neg = all - pos - ignored;
         if (pos)
-            std::printf("%-18s %8zu %10zu %12llu %10.0f\n", templates[i].name, regions, pos, neg,
-                        static_cast<double>(neg) / static_cast<double>(pos));
+            std::printf("%-18s %8zu %10zu %12llu %10.0f %8zu\n", templates[i].name, regions, pos, neg,
+                        static_cast<double>(neg) / static_cast<double>(pos), ignored);
         else
-            std::printf("%-18s %8zu %10zu %12llu %10s\n", templates[i].name, regions, pos, neg, "-");
+            std::printf("%-18s %8zu %10zu %12llu %10s %8zu\n", templates[i].name, regions, pos, neg, "-", ignored);
     }
 
     int status = 0;

@@ -5,6 +5,7 @@
 #include "objects.h"
 #include "scan2cad.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -128,6 +129,23 @@ void add_standing(const Surface &su, const RuleParams &p, std::vector<afm_region
     decisions.push_back({name, "standing-working", false, why});
 }
 
+// The don't-care labels of an ambiguous seat near work surface su: seated
+// work facing it, and sitting-relaxing along the seat's own heading.
+void add_dont_care(const Seat &st0, const Surface &su, double heading, const std::string &name,
+                   std::vector<afm_region_label_t> &out) {
+    Seat st = st0;
+    st.heading = heading;
+    st.seat = extent_along(st0.top, heading);
+    afm_region_label_t w = seat_label(st, "sitting-working", name, false);
+    w.has_work_surface = 1;
+    w.work_surface = region(su.top, su.top_z - kWorkBelow, su.top_z + kWorkAbove);
+    w.dont_care = 1;
+    out.push_back(w);
+    afm_region_label_t r = seat_label(st0, "sitting-relaxing", name, !st0.has_back);
+    r.dont_care = 1;
+    out.push_back(r);
+}
+
 } // namespace
 
 std::vector<afm_region_label_t> object_labels(const ObjectRoom &room, const RuleParams &p,
@@ -157,6 +175,7 @@ std::vector<afm_region_label_t> object_labels(const ObjectRoom &room, const Rule
             if (two_ways)
                 w += " and another work surface";
             decisions.push_back({name, "sitting-working", true, w});
+            add_dont_care(st0, room.surfaces[nearest->surface], nearest->heading, name, out);
             continue;
         }
         if (nearest) {
@@ -182,10 +201,13 @@ std::vector<afm_region_label_t> object_labels(const ObjectRoom &room, const Rule
         if (st0.cls == kChair && !beside.empty()) {
             // A chair pulled back from a table: one sits there to work or
             // to rest, and the scan cannot say which.
-            const Surface &su = room.surfaces[beside.front().surface];
-            std::snprintf(why, sizeof why, "%.2f m from %s: beside it, out of reach", beside.front().distance,
+            const Near &b = *std::min_element(beside.begin(), beside.end(),
+                                              [](const Near &x, const Near &y) { return x.distance < y.distance; });
+            const Surface &su = room.surfaces[b.surface];
+            std::snprintf(why, sizeof why, "%.2f m from %s: beside it, out of reach", b.distance,
                           name_of(su.cls, su.instance).c_str());
             decisions.push_back({name, "sitting-working", true, why});
+            add_dont_care(st0, su, b.heading, name, out);
             continue;
         }
         out.push_back(seat_label(st0, "sitting-relaxing", name, !st0.has_back));

@@ -76,7 +76,7 @@ struct RuleParams {
 struct Decision {
     std::string object;        // "chair 12", "table 5"
     std::string affordance;    // the label's affordance, or "" when none
-    bool dont_care = false;    // an ambiguous place: neither positive nor negative
+    bool dont_care = false;    // an ambiguous place: don't-care labels, neither positive nor negative
     std::string why;
 };
 

@@ -95,7 +95,7 @@ void test_room(const afm_model_affordance_t &a, const Room &r, int threads, Row 
     d.score(0, a.weights, a.bias, scores.data(), threads);
     int dims[4];
     afm_pose_iter_dims(sd.it.get(), dims, nullptr);
-    row.counts = afm::learn::evaluate(dims, scores.data(), sd.positive.data(), a.threshold, M_PI / 6);
+    row.counts = afm::learn::evaluate(dims, scores.data(), sd.positive.data(), a.threshold, M_PI / 6, sd.ignore());
     if (sd.positives.empty())
         return;
     float best = -INFINITY;

@@ -54,6 +54,12 @@ typedef struct {
     afm_region_t feet;
     int has_work_surface;                /* 1: a hand must be in work_surface */
     afm_region_t work_surface;
+    /* 1: an ambiguous place (a chair pushed under a table): the poses this
+     * label accepts are neither positive nor negative. afm_labels_expand
+     * puts them in the affordance's ignored poses (unless a positive label
+     * accepts them too), and evaluation does not count a prediction there
+     * as a false positive. 0: an ordinary label. */
+    int dont_care;
 } afm_region_label_t;
 
 typedef struct afm_labels afm_labels_t;
@@ -90,7 +96,7 @@ AFM_API int afm_label_accepts(const afm_region_label_t *label, const afm_scene_t
 /* Expands the region labels into positive poses: for every skeleton in
  * sk[0..n_sk) and every pose of the pose grid g (NULL for the defaults) over
  * scene, the pose is positive if some label whose affordance equals the
- * skeleton's name accepts it. Replaces any poses expanded before for those
+ * skeleton's name accepts it, and ignored if only don't-care labels do. Replaces any poses expanded before for those
  * affordances, remembering the grid they were taken on. Only poses within
  * reach of a label's hips region are tested, so this is fast.
  * Returns 0, AFM_EINVAL or AFM_ENOMEM. */
@@ -103,6 +109,15 @@ AFM_API int afm_labels_expand(afm_labels_t *labels, const afm_scene_t *scene, co
  * n = 0. Returns 0 or AFM_EINVAL. */
 AFM_API int afm_labels_poses(const afm_labels_t *labels, const char *affordance, const afm_pose_t **poses,
                              size_t *n);
+
+/* The expanded ignored poses of an affordance (accepted by its don't-care
+ * labels and by no positive one), as afm_labels_poses. */
+AFM_API int afm_labels_ignored(const afm_labels_t *labels, const char *affordance, const afm_pose_t **poses,
+                               size_t *n);
+
+/* Sets the ignored poses of an affordance directly, copying them. Returns 0
+ * or AFM_EINVAL. */
+AFM_API int afm_labels_set_ignored(afm_labels_t *labels, const char *affordance, const afm_pose_t *poses, size_t n);
 
 /* Sets the expanded positive poses of an affordance directly (e.g. read from
  * another tool), copying them. Returns 0 or AFM_EINVAL. */

@@ -65,6 +65,23 @@ std::vector<uint64_t> positives_of(const afm_scene &s, const afm_pose_iter_t *it
     return hits;
 }
 
+// afm_labels_set_poses and _set_ignored: checks, then copies into the set's
+// member `which`.
+int set_pose_list(afm_labels_t *labels, const char *affordance, const afm_pose_t *poses, size_t n, const char *fn,
+                  std::vector<afm_pose_t> afm_labels::PoseSet::*which) {
+    return afm::guard([&] {
+        if (!labels || !affordance || !affordance[0] || (!poses && n > 0))
+            fail(AFM_EINVAL, "%s: NULL argument or empty affordance", fn);
+        if (std::strlen(affordance) >= AFM_LABEL_NAME_MAX)
+            fail(AFM_EINVAL, "%s: affordance name longer than %d bytes", fn, AFM_LABEL_NAME_MAX - 1);
+        for (size_t i = 0; i < n; ++i)
+            if (!std::isfinite(poses[i].x) || !std::isfinite(poses[i].y) || !std::isfinite(poses[i].z) ||
+                !std::isfinite(poses[i].theta))
+                fail(AFM_EINVAL, "%s: pose %zu is not finite", fn, i);
+        (labels->get(affordance).*which).assign(poses, poses + n);
+    });
+}
+
 } // namespace
 
 extern "C" {
@@ -78,25 +95,36 @@ int afm_labels_expand(afm_labels_t *labels, const afm_scene_t *scene, const afm_
         std::vector<afm_labels::PoseSet> out;
         for (int i = 0; i < n_sk; ++i) {
             const std::string name(sk[i].name, strnlen(sk[i].name, sizeof sk[i].name));
-            std::vector<const afm_region_label_t *> mine;
+            std::vector<const afm_region_label_t *> mine, dont_care;
             for (const afm_region_label_t &l : labels->regions)
                 if (name == l.affordance)
-                    mine.push_back(&l);
+                    (l.dont_care ? dont_care : mine).push_back(&l);
             std::unique_ptr<afm_pose_iter_t, IterDeleter> it(afm_pose_iter_create(scene, &sk[i], nullptr, g));
             if (!it)
                 fail(AFM_EINVAL, "afm_labels_expand: %s", afm_error_detail());
-            afm_labels::PoseSet set{name, {}};
-            for (uint64_t idx : positives_of(*scene, it.get(), sk[i], mine)) {
+            afm_labels::PoseSet set{name, {}, {}};
+            const std::vector<uint64_t> pos = positives_of(*scene, it.get(), sk[i], mine);
+            for (uint64_t idx : pos) {
                 afm_pose_t p;
                 afm_pose_iter_get(it.get(), idx, &p, nullptr);
                 set.poses.push_back(p);
             }
-            afm::log(AFM_LOG_INFO, "labels: %s: %zu region labels, %zu positive poses", name.c_str(), mine.size(),
-                     set.poses.size());
+            // Poses a positive label accepts stay positive.
+            for (uint64_t idx : positives_of(*scene, it.get(), sk[i], dont_care))
+                if (!std::binary_search(pos.begin(), pos.end(), idx)) {
+                    afm_pose_t p;
+                    afm_pose_iter_get(it.get(), idx, &p, nullptr);
+                    set.ignored.push_back(p);
+                }
+            afm::log(AFM_LOG_INFO, "labels: %s: %zu region labels, %zu positive poses, %zu ignored", name.c_str(),
+                     mine.size() + dont_care.size(), set.poses.size(), set.ignored.size());
             out.push_back(std::move(set));
         }
-        for (afm_labels::PoseSet &set : out)
-            labels->get(set.affordance).poses = std::move(set.poses);
+        for (afm_labels::PoseSet &set : out) {
+            afm_labels::PoseSet &to = labels->get(set.affordance);
+            to.poses = std::move(set.poses);
+            to.ignored = std::move(set.ignored);
+        }
     });
 }
 
@@ -109,18 +137,21 @@ int afm_labels_poses(const afm_labels_t *labels, const char *affordance, const a
     return AFM_OK;
 }
 
+int afm_labels_ignored(const afm_labels_t *labels, const char *affordance, const afm_pose_t **poses, size_t *n) {
+    if (!labels || !affordance || !poses || !n)
+        return AFM_EINVAL;
+    const afm_labels::PoseSet *s = labels->find(affordance);
+    *poses = s && !s->ignored.empty() ? s->ignored.data() : nullptr;
+    *n = s ? s->ignored.size() : 0;
+    return AFM_OK;
+}
+
 int afm_labels_set_poses(afm_labels_t *labels, const char *affordance, const afm_pose_t *poses, size_t n) {
-    return afm::guard([&] {
-        if (!labels || !affordance || !affordance[0] || (!poses && n > 0))
-            fail(AFM_EINVAL, "afm_labels_set_poses: NULL argument or empty affordance");
-        if (std::strlen(affordance) >= AFM_LABEL_NAME_MAX)
-            fail(AFM_EINVAL, "afm_labels_set_poses: affordance name longer than %d bytes", AFM_LABEL_NAME_MAX - 1);
-        for (size_t i = 0; i < n; ++i)
-            if (!std::isfinite(poses[i].x) || !std::isfinite(poses[i].y) || !std::isfinite(poses[i].z) ||
-                !std::isfinite(poses[i].theta))
-                fail(AFM_EINVAL, "afm_labels_set_poses: pose %zu is not finite", i);
-        labels->get(affordance).poses.assign(poses, poses + n);
-    });
+    return set_pose_list(labels, affordance, poses, n, "afm_labels_set_poses", &afm_labels::PoseSet::poses);
+}
+
+int afm_labels_set_ignored(afm_labels_t *labels, const char *affordance, const afm_pose_t *poses, size_t n) {
+    return set_pose_list(labels, affordance, poses, n, "afm_labels_set_ignored", &afm_labels::PoseSet::ignored);
 }
 
 size_t afm_labels_affordance_count(const afm_labels_t *labels) { return labels ? labels->pose_sets.size() : 0; }

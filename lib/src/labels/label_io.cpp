@@ -101,6 +101,25 @@ struct Reader {
     }
 };
 
+// {"affordance": [[x, y, z, theta], ...], ...} of the sets' list `which`.
+std::string pose_lists(const afm_labels_t *labels, std::vector<afm_pose_t> afm_labels::PoseSet::*which) {
+    std::string s = "{";
+    for (size_t k = 0; k < labels->pose_sets.size(); ++k) {
+        const afm_labels::PoseSet &set = labels->pose_sets[k];
+        const std::vector<afm_pose_t> &list = set.*which;
+        s += k ? ",\n" : "\n";
+        s += "    " + quoted(set.affordance.c_str()) + ": [";
+        for (size_t i = 0; i < list.size(); ++i) {
+            const afm_pose_t &p = list[i];
+            s += i ? ",\n      " : "\n      ";
+            s += "[" + num(p.x) + ", " + num(p.y) + ", " + num(p.z) + ", " + num(p.theta) + "]";
+        }
+        s += list.empty() ? "]" : "\n    ]";
+    }
+    s += labels->pose_sets.empty() ? "}" : "\n  }";
+    return s;
+}
+
 afm_labels_t *parse(const char *text, size_t len, const std::string &file) {
     Reader rd{file};
     json doc;
@@ -138,6 +157,11 @@ afm_labels_t *parse(const char *text, size_t len, const std::string &file) {
                 l.has_work_surface = 1;
                 l.work_surface = rd.region(r["work_surface"], path + ".work_surface");
             }
+            if (r.contains("dont_care")) {
+                if (!r["dont_care"].is_boolean())
+                    rd.bad(path + ".dont_care", "expected true or false");
+                l.dont_care = r["dont_care"].get<bool>() ? 1 : 0;
+            }
             try {
                 afm::labels::check_region_label(l, path);
             } catch (const afm::Error &e) {
@@ -146,25 +170,30 @@ afm_labels_t *parse(const char *text, size_t len, const std::string &file) {
             labels->regions.push_back(l);
         }
     }
-    if (doc.contains("poses")) {
-        const json &poses = doc["poses"];
+    // "poses" (positive) and "ignore" (don't-care), alike.
+    for (const char *key : {"poses", "ignore"}) {
+        if (!doc.contains(key))
+            continue;
+        const json &poses = doc[key];
+        const std::string top = std::string("$.") + key;
         if (!poses.is_object())
-            rd.bad("$.poses", "expected an object of affordance: [[x, y, z, theta], ...]");
+            rd.bad(top, "expected an object of affordance: [[x, y, z, theta], ...]");
         for (auto it = poses.begin(); it != poses.end(); ++it) {
-            const std::string path = "$.poses." + it.key();
+            const std::string path = top + "." + it.key();
             if (it.key().empty() || it.key().size() >= AFM_LABEL_NAME_MAX)
                 rd.bad(path, "affordance name empty or too long");
             if (!it.value().is_array())
                 rd.bad(path, "expected an array");
             afm_labels::PoseSet &set = labels->get(it.key());
-            set.poses.clear();
+            std::vector<afm_pose_t> &list = std::strcmp(key, "poses") == 0 ? set.poses : set.ignored;
+            list.clear();
             for (size_t i = 0; i < it.value().size(); ++i) {
                 const json &p = it.value()[i];
                 const std::string pp = afm::format("%s[%zu]", path.c_str(), i);
                 if (!p.is_array() || p.size() != 4)
                     rd.bad(pp, "expected [x, y, z, theta]");
-                set.poses.push_back(afm_pose_t{rd.number(p[0], pp), rd.number(p[1], pp), rd.number(p[2], pp),
-                                               rd.number(p[3], pp)});
+                list.push_back(afm_pose_t{rd.number(p[0], pp), rd.number(p[1], pp), rd.number(p[2], pp),
+                                          rd.number(p[3], pp)});
             }
         }
     }
@@ -207,22 +236,20 @@ int afm_labels_save(const afm_labels_t *labels, const char *scene_name, const ch
                  ",\n     \"hips\": " + region_json(l.hips) + ",\n     \"feet\": " + region_json(l.feet);
             if (l.has_work_surface)
                 s += ",\n     \"work_surface\": " + region_json(l.work_surface);
+            if (l.dont_care)
+                s += ",\n     \"dont_care\": true";
             s += "}";
         }
         s += labels->regions.empty() ? "],\n" : "\n  ],\n";
-        s += "  \"poses\": {";
-        for (size_t k = 0; k < labels->pose_sets.size(); ++k) {
-            const afm_labels::PoseSet &set = labels->pose_sets[k];
-            s += k ? ",\n" : "\n";
-            s += "    " + quoted(set.affordance.c_str()) + ": [";
-            for (size_t i = 0; i < set.poses.size(); ++i) {
-                const afm_pose_t &p = set.poses[i];
-                s += i ? ",\n      " : "\n      ";
-                s += "[" + num(p.x) + ", " + num(p.y) + ", " + num(p.z) + ", " + num(p.theta) + "]";
-            }
-            s += set.poses.empty() ? "]" : "\n    ]";
-        }
-        s += labels->pose_sets.empty() ? "}\n}\n" : "\n  }\n}\n";
+        // "ignore" only when some affordance has ignored poses: files
+        // without don't-care labels stay as they were.
+        bool any_ignored = false;
+        for (const afm_labels::PoseSet &set : labels->pose_sets)
+            any_ignored = any_ignored || !set.ignored.empty();
+        s += "  \"poses\": " + pose_lists(labels, &afm_labels::PoseSet::poses);
+        if (any_ignored)
+            s += ",\n  \"ignore\": " + pose_lists(labels, &afm_labels::PoseSet::ignored);
+        s += "\n}\n";
         afm::io::write_file_atomic(path, s);
     });
 }

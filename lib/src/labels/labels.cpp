@@ -38,6 +38,8 @@ void check_region_label(const afm_region_label_t &l, const std::string &where) {
     check_region(l.feet, where + ".feet");
     if (l.has_work_surface != 0 && l.has_work_surface != 1)
         fail(AFM_EINVAL, "%s: has_work_surface must be 0 or 1", where.c_str());
+    if (l.dont_care != 0 && l.dont_care != 1)
+        fail(AFM_EINVAL, "%s: dont_care must be 0 or 1", where.c_str());
     if (l.has_work_surface)
         check_region(l.work_surface, where + ".work_surface");
 }

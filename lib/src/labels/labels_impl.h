@@ -10,7 +10,8 @@
 struct afm_labels {
     struct PoseSet {
         std::string affordance;
-        std::vector<afm_pose_t> poses; // pose-iterator order
+        std::vector<afm_pose_t> poses;   // pose-iterator order
+        std::vector<afm_pose_t> ignored; // accepted by don't-care labels only, pose-iterator order
     };
     std::vector<afm_region_label_t> regions;
     std::vector<PoseSet> pose_sets;
@@ -27,7 +28,7 @@ struct afm_labels {
     PoseSet &get(const std::string &affordance) {
         if (PoseSet *s = find(affordance))
             return *s;
-        pose_sets.push_back(PoseSet{affordance, {}});
+        pose_sets.push_back(PoseSet{affordance, {}, {}});
         return pose_sets.back();
     }
 };

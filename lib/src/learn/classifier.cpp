@@ -106,7 +106,7 @@ float tune_threshold(const Classifier &c, const Dataset &d, double tolerance, do
         for (size_t s = 0; s < d.size(); ++s) {
             int dims[4];
             afm_pose_iter_dims(d.scene(s).it.get(), dims, nullptr);
-            total += evaluate(dims, scores[s].data(), d.scene(s).positive.data(), t, tolerance);
+            total += evaluate(dims, scores[s].data(), d.scene(s).positive.data(), t, tolerance, d.scene(s).ignore());
         }
         if (total.f1() > best) {
             best = total.f1();

@@ -40,6 +40,20 @@ void Dataset::add(const afm_scene_t *scene, const afm_labels_t *labels, const st
     for (uint64_t i = 0; i < l->positive.size(); ++i)
         if (l->positive[i])
             l->positives.push_back(static_cast<uint32_t>(i));
+    // Don't-care poses off this grid are skipped: they mark a place, and
+    // nothing is learned from them.
+    const afm_pose_t *q = nullptr;
+    size_t nq = 0;
+    if (labels)
+        afm_labels_ignored(labels, sk_.name, &q, &nq);
+    for (size_t i = 0; i < nq; ++i) {
+        uint64_t idx;
+        if (afm_pose_iter_index_of(it.get(), &q[i], &idx) != AFM_OK || l->positive[idx])
+            continue;
+        if (l->ignore.empty())
+            l->ignore.assign(l->positive.size(), 0);
+        l->ignore[idx] = 1;
+    }
     scenes_.push_back(std::make_shared<SceneData>(name, scene, it.release(), std::move(l)));
 }
 

@@ -26,6 +26,7 @@ struct IterDeleter {
 struct Positives {
     std::vector<uint8_t> positive;   // per pose index: 1 = positive
     std::vector<uint32_t> positives; // their indices, ascending
+    std::vector<uint8_t> ignore;     // per pose index: 1 = don't care; empty when none is
 };
 
 struct SceneData {
@@ -39,6 +40,10 @@ struct SceneData {
     const std::vector<uint8_t> &positive;             // = labels->positive
     const std::vector<uint32_t> &positives;           // = labels->positives
     uint64_t count() const { return positive.size(); }
+    // The don't-care mask for evaluate() (metrics.h), or NULL. Training
+    // treats don't-care poses as negatives: they are few, and every
+    // learner would need its own rule for them.
+    const uint8_t *ignore() const { return labels->ignore.empty() ? nullptr : labels->ignore.data(); }
 };
 
 class Dataset {

@@ -280,7 +280,7 @@ std::unique_ptr<Classifier> train_zsvm(const Dataset &train, const Dataset &vali
                     sz[i] = fs[s][i] + zm1 * gs[s][i];
                 int dims[4];
                 afm_pose_iter_dims(sd.it.get(), dims, nullptr);
-                k += evaluate(dims, sz.data(), sd.positive.data(), 0.0f, p.tolerance);
+                k += evaluate(dims, sz.data(), sd.positive.data(), 0.0f, p.tolerance, sd.ignore());
             }
             return k;
         };

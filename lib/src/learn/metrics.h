@@ -28,11 +28,13 @@ struct Counts {
     double accuracy() const { return cells ? static_cast<double>(tp + tn) / cells : 0.0; }
 };
 
-// dims = {NX, NY, NZ, NT} of the pose grid; scores and positive are per pose
-// index (pose-iterator order). A cell is predicted when its best z scores
-// above threshold. tolerance is in radians (the thesis: π/6).
+// dims = {NX, NY, NZ, NT} of the pose grid; scores, positive and ignore are
+// per pose index (pose-iterator order). A cell is predicted when its best z
+// scores above threshold. tolerance is in radians (the thesis: π/6).
+// ignore (may be NULL) marks don't-care poses (labels.h): a prediction with
+// no ground truth but a don't-care pose within the tolerance is not counted.
 Counts evaluate(const int dims[4], const float *scores, const uint8_t *positive, float threshold,
-                double tolerance);
+                double tolerance, const uint8_t *ignore = nullptr);
 
 } // namespace learn
 } // namespace afm

@@ -21,7 +21,7 @@ Counts evaluate_linear(const Dataset &d, const LinearModel &m, float threshold, 
         d.score(s, m.w.data(), m.b, scores.data(), nthreads);
         int dims[4];
         afm_pose_iter_dims(sd.it.get(), dims, nullptr);
-        total += evaluate(dims, scores.data(), sd.positive.data(), threshold, tolerance);
+        total += evaluate(dims, scores.data(), sd.positive.data(), threshold, tolerance, sd.ignore());
     }
     return total;
 }
@@ -108,7 +108,7 @@ Counts evaluate_scores(const Dataset &d, const std::vector<std::vector<float>> &
     for (size_t s = 0; s < d.size(); ++s) {
         int dims[4];
         afm_pose_iter_dims(d.scene(s).it.get(), dims, nullptr);
-        total += evaluate(dims, scores[s].data(), d.scene(s).positive.data(), 0.0f, tolerance);
+        total += evaluate(dims, scores[s].data(), d.scene(s).positive.data(), 0.0f, tolerance, d.scene(s).ignore());
     }
     return total;
 }
