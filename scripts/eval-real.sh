@@ -12,6 +12,11 @@
 # Writes $OUT/{synthetic,real,both}.txt and .csv (default build/eval-real);
 # docs/results.md quotes them. Not part of make test: (b) and (c) train.
 #   LEARNERS=ssvm,logreg-f1 (default)  ITERATIONS=20  PARTS="a b c"
+#   VALID_EVERY=2: every 2nd training room validates (3 of the 6), so that
+#       each affordance's validation rooms hold positives (with afm-eval's
+#       default of every 4th, one room validates, and sitting-working, on a
+#       few seats per room, often has none there to choose C or the
+#       threshold by).
 set -euo pipefail
 BUILD=${BUILD:-build}
 DATA=${AFM_SHARED_DATA:-../shared/data}/scannet-rooms
@@ -19,13 +24,15 @@ LABELS=data/labels/scannet-rooms
 OUT=${OUT:-$BUILD/eval-real}
 LEARNERS=${LEARNERS:-ssvm,logreg-f1}
 ITERATIONS=${ITERATIONS:-20}
+VALID_EVERY=${VALID_EVERY:-2}
 PARTS=${PARTS:-a b c}
 if ! ls "$DATA"/scene*.ply >/dev/null 2>&1; then
   echo "eval-real: no scans under $DATA (see ../shared/data/README.md)" >&2
   exit 1
 fi
 # afm-eval and afm-test read room directories (room.ply + labels.json):
-# one per scan, under one directory per room.
+# one per scan, under one directory per room. room.ply is the scan
+# levelled (afm-scene --level), the frame the committed labels are in.
 rooms=$OUT/rooms
 rm -rf "$rooms"
 dirs=()
@@ -33,13 +40,14 @@ for scan in "$DATA"/scene*.ply; do
   name=$(basename "$scan" .ply)
   dir=$rooms/${name%_*}/$name
   mkdir -p "$dir"
-  ln -s "$(cd "$(dirname "$scan")" && pwd)/$name.ply" "$dir/room.ply"
+  "$BUILD/bin/afm-scene" --level --save-cloud "$dir/room.ply" "$scan" > /dev/null 2> "$dir/level.txt" ||
+    { cat "$dir/level.txt" >&2; exit 1; }
   [ -f "$LABELS/$name.labels.json" ] || { echo "eval-real: $LABELS/$name.labels.json missing (make labels-real)" >&2; exit 1; }
   ln -s "$(pwd)/$LABELS/$name.labels.json" "$dir/labels.json"
   dirs+=("$dir")
 done
 nrooms=$(ls "$rooms" | wc -l)
-args=(-k "$nrooms" --group-by-parent --learner "$LEARNERS" --iterations "$ITERATIONS" --ssvm-init logreg-f1)
+args=(-k "$nrooms" --group-by-parent --learner "$LEARNERS" --iterations "$ITERATIONS" --ssvm-init logreg-f1 --valid-every "$VALID_EVERY")
 for part in $PARTS; do
   case $part in
   a)
@@ -56,7 +64,7 @@ for part in $PARTS; do
     fi
     also=()
     for d in "$synth"/*/; do also+=(--train-also "${d%/}"); done
-    echo "== (c) both: afm-eval ${args[*]} with ${#also[@]} synthetic rooms training in every fold"
+    echo "== (c) both: afm-eval ${args[*]} with $((${#also[@]} / 2)) synthetic rooms training in every fold"
     "$BUILD/bin/afm-eval" "${args[@]}" "${also[@]}" --csv "$OUT/both.csv" "${dirs[@]}" | tee "$OUT/both.txt" ;;
   *) echo "eval-real: unknown part '$part' (a, b or c)" >&2; exit 2 ;;
   esac

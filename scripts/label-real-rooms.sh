@@ -2,7 +2,10 @@
 # make labels-real: region labels for every scan of ../shared/data/scannet-rooms/
 # (ScanNet scenes 0001-0007, per-point NYU40 classes and object instances),
 # derived by afm-scan2cad --cloud (the rule in docs/labels.md, "Labels from
-# object annotations") and expanded by afm-label on afm's default pose grid.
+# object annotations") and expanded by afm-label on afm's default pose grid,
+# both on the scan levelled (--level, afm/level.h: three of the scans are
+# 3-16 degrees off level), so the labels are in the levelled frame that
+# `afm-scene --level` gives (make eval-real builds its rooms so).
 # Writes, per scan:
 #   data/labels/scannet-rooms/SCAN.labels.json   regions and positive poses
 #   data/labels/scannet-rooms/SCAN.report.txt    what was measured and decided
@@ -22,9 +25,9 @@ mkdir -p "$OUT" "$IMG"
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 for scan in "$DATA"/scene*.ply; do
   name=$(basename "$scan" .ply)
-  "$BUILD/bin/afm-scan2cad" --cloud "$scan" --scene "scannet-rooms/$name.ply" --report \
+  "$BUILD/bin/afm-scan2cad" --cloud "$scan" --level --scene "scannet-rooms/$name.ply" --report \
     --out "$tmp/$name.regions.json" > "$OUT/$name.report.txt" 2>/dev/null
-  "$BUILD/bin/afm-label" --labels "$tmp/$name.regions.json" --out "$OUT/$name.labels.json" \
+  "$BUILD/bin/afm-label" --level --labels "$tmp/$name.regions.json" --out "$OUT/$name.labels.json" \
     --plan "$IMG/$name.png" "$scan" > "$tmp/$name.counts" 2>/dev/null
   # The expanded scene path depends on where the data is: record it as the
   # scan's name under the shared data instead.

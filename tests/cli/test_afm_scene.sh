@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # afm-scene: --help, bad usage, a bad file, a generated scan round trip
-# (PLY written by the library), and the real ScanNet scan when present.
+# (PLY written by the library), a tilted floor levelled (--level,
+# --save-cloud) and warned about without it, and the real ScanNet scan when
+# present.
 set -eu
 bin=${AFM_BUILD:-build}/bin/afm-scene
 data=${AFM_SHARED_DATA:-$(cd "$(dirname "$0")/../../.." && pwd)/shared/data}
@@ -27,6 +29,26 @@ echo "$msg" | grep -q "bad.ply" || { echo "error should name the file: $msg"; ex
 grep -q '"points": 3000' "$tmp/floor.json"
 grep -Eq '"floor_z": 0\.0[12]' "$tmp/floor.json" || { echo "floor not at 0.02: $(cat "$tmp/floor.json")"; exit 1; }
 for f in height distance normals; do [ -s "$tmp/out/$f.png" ] || { echo "missing $f.png"; exit 1; }; done
+
+# The same floor tilted 5 degrees about y: a warning without --level; with
+# it the floor is levelled, the saved cloud is level, and the warning gone.
+awk 'BEGIN { t = 5 * atan2(1, 1) / 45; print "ply\nformat ascii 1.0\nelement vertex 3000\nproperty float x\nproperty float y\nproperty float z\nend_header"
+  for (i = 0; i < 60; i++) for (j = 0; j < 50; j++) { x = 0.01 + i * 0.05; printf "%.5f %.5f %.5f\n", x * cos(t), 0.01 + j * 0.05, x * sin(t) + 0.02 } }' > "$tmp/tilted.ply"
+"$bin" "$tmp/tilted.ply" > /dev/null 2> "$tmp/tilted.err"
+grep -q "warning: the floor of .*tilted.ply is 5.0 degrees off level" "$tmp/tilted.err" || { echo "no tilt warning: $(cat "$tmp/tilted.err")"; exit 1; }
+"$bin" --level --save-cloud "$tmp/levelled.ply" "$tmp/tilted.ply" > /dev/null 2> "$tmp/level.err"
+grep -q "levelled .*tilted.ply: its floor was 5.00 degrees off level (3000 floor points)" "$tmp/level.err" || { echo "not levelled: $(cat "$tmp/level.err")"; exit 1; }
+grep -q "levelling transform" "$tmp/level.err"
+"$bin" --json "$tmp/levelled.ply" > "$tmp/levelled.json" 2> "$tmp/levelled.err"
+[ ! -s "$tmp/levelled.err" ] || { echo "the levelled cloud still warns: $(cat "$tmp/levelled.err")"; exit 1; }
+grep -q '"points": 3000' "$tmp/levelled.json"
+# Nothing to level on: a clear error, exit 1.
+printf 'ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\nend_header\n0 0 0\n1 0 0\n' > "$tmp/two.ply"
+set +e
+msg=$("$bin" --level "$tmp/two.ply" 2>&1); rc=$?
+set -e
+[ $rc -eq 1 ] || { echo "--level on two points should exit 1, got $rc"; exit 1; }
+echo "$msg" | grep -q "cannot level: levelling: the cloud has 2 points" || { echo "unclear error: $msg"; exit 1; }
 
 scan=$data/scannet-scene0470_00/scene0470_00_vh_clean_2.ply
 if [ -f "$scan" ]; then

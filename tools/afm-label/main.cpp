@@ -3,6 +3,8 @@
 // be, where feet may be, where hands work — and gets exact ground truth.
 #include "afm/afm.h"
 
+#include "../common/level_option.h"
+
 #include <getopt.h>
 
 #include <algorithm>
@@ -31,6 +33,8 @@ const char kUsage[] =
     "  -t, --templates FILE   skeleton templates (docs/skeletons.md; default: built-in)\n"
     "  -r, --resolution M     voxel edge in metres (default 0.10)\n"
     "      --floor Z          floor height in metres, instead of estimating it\n"
+    "      --level            first rotate the scan so that its floor is level (the\n"
+    "                         labels must be in the levelled frame: afm-scan2cad --level)\n"
     "      --theta-steps N    headings per position (default 63)\n"
     "      --z-levels N       torso levels above and below the nominal one (default 1)\n"
     "  -h, --help             show this help\n"
@@ -63,7 +67,8 @@ int main(int argc, char **argv) {
     afm_scene_params_default(&sp);
     afm_pose_grid_t grid;
     afm_pose_grid_default(&grid);
-    enum { kFloor = 256, kTheta, kZ };
+    bool level = false;
+    enum { kFloor = 256, kTheta, kZ, kLevel };
     static const option opts[] = {{"labels", required_argument, nullptr, 'l'},
                                   {"out", required_argument, nullptr, 'o'},
                                   {"plan", required_argument, nullptr, 'p'},
@@ -72,6 +77,7 @@ int main(int argc, char **argv) {
                                   {"floor", required_argument, nullptr, kFloor},
                                   {"theta-steps", required_argument, nullptr, kTheta},
                                   {"z-levels", required_argument, nullptr, kZ},
+                                  {"level", no_argument, nullptr, kLevel},
                                   {"help", no_argument, nullptr, 'h'},
                                   {nullptr, 0, nullptr, 0}};
     int c;
@@ -85,6 +91,7 @@ int main(int argc, char **argv) {
         case kFloor: sp.floor_z = number(optarg, "--floor"); break;
         case kTheta: grid.theta_steps = static_cast<int>(number(optarg, "--theta-steps")); break;
         case kZ: grid.z_levels = static_cast<int>(number(optarg, "--z-levels")); break;
+        case kLevel: level = true; break;
         case 'h': std::fputs(kUsage, stdout); return 0;
         default: std::fputs("Try 'afm-label --help'.\n", stderr); return 2;
         }
@@ -112,6 +119,8 @@ int main(int argc, char **argv) {
     afm_cloud_t *cloud = nullptr;
     if (afm_cloud_load(scan, AFM_FORMAT_AUTO, nullptr, &cloud) != AFM_OK)
         die("scan");
+    if (!afm_tools::level_or_check(cloud, level, "afm-label", scan, false))
+        return 1;
     afm_scene_t *scene = afm_scene_create(cloud, &sp);
     if (!scene)
         die(scan);

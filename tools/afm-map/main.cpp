@@ -5,6 +5,8 @@
 #include "afm/map.h"
 #include "afm/render.h"
 
+#include "../common/level_option.h"
+
 #include <getopt.h>
 
 #include <chrono>
@@ -44,6 +46,9 @@ const char kUsage[] =
     "      --ppv N            picture pixels per voxel (default 6)\n"
     "  -r, --resolution M     voxel edge in metres (default 0.10)\n"
     "      --floor Z          floor height in metres, instead of estimating it\n"
+    "      --level            first rotate the scan so that its floor is level (for\n"
+    "                         reconstructions made without gravity; the map is then\n"
+    "                         in the levelled frame, and the transform is printed)\n"
     "      --bounds-quantum M grow the scan's box to multiples of M metres, as afmd\n"
     "                         does (default 0; afmd's default is 1)\n"
     "  -q, --quiet            print nothing but errors\n"
@@ -83,7 +88,7 @@ struct Clock {
 
 int main(int argc, char **argv) {
     const char *model_path = nullptr, *out_dir = nullptr;
-    bool quiet = false, pictures = true, region = false;
+    bool quiet = false, pictures = true, region = false, level = false;
     double region_min[2] = {0, 0}, region_max[2] = {0, 0};
     afm_scene_params_t sp;
     afm_scene_params_default(&sp);
@@ -91,7 +96,7 @@ int main(int argc, char **argv) {
     afm_map_params_default(&mp);
     afm_render_params_t rp;
     afm_render_params_default(&rp);
-    enum { kRegion = 256, kNms, kCheck, kDrop, kNoPictures, kPpv, kFloor, kQuantum };
+    enum { kRegion = 256, kNms, kCheck, kDrop, kNoPictures, kPpv, kFloor, kQuantum, kLevel };
     static const option opts[] = {{"model", required_argument, nullptr, 'm'},
                                   {"out", required_argument, nullptr, 'o'},
                                   {"region", required_argument, nullptr, kRegion},
@@ -104,6 +109,7 @@ int main(int argc, char **argv) {
                                   {"resolution", required_argument, nullptr, 'r'},
                                   {"floor", required_argument, nullptr, kFloor},
                                   {"bounds-quantum", required_argument, nullptr, kQuantum},
+                                  {"level", no_argument, nullptr, kLevel},
                                   {"quiet", no_argument, nullptr, 'q'},
                                   {"help", no_argument, nullptr, 'h'},
                                   {nullptr, 0, nullptr, 0}};
@@ -130,6 +136,7 @@ int main(int argc, char **argv) {
         case 'r': sp.resolution = number(optarg, "--resolution"); break;
         case kFloor: sp.floor_z = number(optarg, "--floor"); break;
         case kQuantum: sp.bounds_quantum = number(optarg, "--bounds-quantum"); break;
+        case kLevel: level = true; break;
         case 'q': quiet = true; break;
         case 'h': std::fputs(kUsage, stdout); return 0;
         default: usage_error("unknown option");
@@ -158,6 +165,8 @@ int main(int argc, char **argv) {
         die(scan_path);
     say("loaded %s (%zu points) and %s (%zu affordances) in %.0f ms\n", scan_path, afm_cloud_size(cloud), model_path,
         afm_model_count(model), clock.ms());
+    if (!afm_tools::level_or_check(cloud, level, "afm-map", scan_path, quiet))
+        return 1;
     afm_scene_t *scene = afm_scene_create(cloud, &sp);
     if (!scene)
         die(scan_path);

@@ -62,6 +62,9 @@ const char kUsage[] =
     "      --scene NAME       scene name recorded in the labels (default: the mesh's or\n"
     "                         cloud's folder and file name, with .labels.ply -> .ply)\n"
     "  -r, --report           print what was measured and decided, on stdout\n"
+    "  -l, --level            with --cloud: first rotate the cloud so that its floor is\n"
+    "                         level (afm-label --level and afm-scene --level do the same;\n"
+    "                         the labels are in the levelled frame)\n"
     "  -h, --help             show this help\n"
     "\n"
     "exit status: 0 on success, 1 when an input cannot be used, 2 on bad usage.\n";
@@ -168,6 +171,13 @@ void print_report(const scan2cad::Room &room) {
 }
 
 void print_objects(const scan2cad::ObjectRoom &room, const std::vector<scan2cad::Decision> &decisions) {
+    if (room.levelled) {
+        const afm_level_t &l = room.level;
+        std::printf("levelled: the floor was %.2f degrees off level; levelled = T * scan, T =\n", l.tilt);
+        for (int i = 0; i < 3; ++i)
+            std::printf("  %10.7f %10.7f %10.7f %10.5f\n", l.transform[4 * i], l.transform[4 * i + 1],
+                        l.transform[4 * i + 2], l.transform[4 * i + 3]);
+    }
     std::printf("floor: z = %.3f m (%zu points)\n", room.floor_z, room.floor_points);
     std::printf("%-12s %6s %8s %8s %16s %11s %11s\n", "seat", "points", "floor", "seat h", "seat centre", "seat LxW",
                 "heading");
@@ -216,8 +226,10 @@ void label_scan2cad(const std::string &mesh, const std::string &annotation, bool
 }
 
 // Labels from a cloud's object instances (--cloud).
-void label_objects(const std::string &cloud, bool report, afm_labels_t *labels) {
-    const scan2cad::ObjectRoom room = scan2cad::measure_objects(cloud, scan2cad::ObjectParams());
+void label_objects(const std::string &cloud, bool level, bool report, afm_labels_t *labels) {
+    scan2cad::ObjectParams op;
+    op.level = level;
+    const scan2cad::ObjectRoom room = scan2cad::measure_objects(cloud, op);
     std::vector<scan2cad::Decision> decisions;
     const std::vector<afm_region_label_t> regions = scan2cad::object_labels(room, scan2cad::RuleParams(), decisions);
     if (report)
@@ -232,17 +244,18 @@ void label_objects(const std::string &cloud, bool report, afm_labels_t *labels) 
 int main(int argc, char **argv) {
     std::string mesh = "../shared/data/scannet-scene0470_00/scene0470_00_vh_clean_2.labels.ply";
     std::string annotation, out, scene, cloud;
-    bool report = false, mesh_given = false;
+    bool report = false, mesh_given = false, level = false;
     static const option opts[] = {{"cloud", required_argument, nullptr, 'c'},
                                   {"mesh", required_argument, nullptr, 'm'},
                                   {"annotation", required_argument, nullptr, 'a'},
                                   {"out", required_argument, nullptr, 'o'},
                                   {"scene", required_argument, nullptr, 's'},
                                   {"report", no_argument, nullptr, 'r'},
+                                  {"level", no_argument, nullptr, 'l'},
                                   {"help", no_argument, nullptr, 'h'},
                                   {nullptr, 0, nullptr, 0}};
     int c;
-    while ((c = getopt_long(argc, argv, "c:m:a:o:rh", opts, nullptr)) != -1) {
+    while ((c = getopt_long(argc, argv, "c:m:a:o:rlh", opts, nullptr)) != -1) {
         switch (c) {
         case 'c': cloud = optarg; break;
         case 'm': mesh = optarg, mesh_given = true; break;
@@ -250,6 +263,7 @@ int main(int argc, char **argv) {
         case 'o': out = optarg; break;
         case 's': scene = optarg; break;
         case 'r': report = true; break;
+        case 'l': level = true; break;
         case 'h': std::fputs(kUsage, stdout); return 0;
         default: std::fputs("Try 'afm-scan2cad --help'.\n", stderr); return 2;
         }
@@ -258,6 +272,8 @@ int main(int argc, char **argv) {
         usage_error(std::string("unexpected argument '") + argv[optind] + "'");
     if (out.empty() && !report)
         usage_error("nothing to do: give --out FILE, --report or both");
+    if (level && cloud.empty())
+        usage_error("--level goes with --cloud");
     if (!cloud.empty() && (mesh_given || !annotation.empty()))
         usage_error("--cloud takes the place of --mesh and --annotation");
     if (annotation.empty())
@@ -271,7 +287,7 @@ int main(int argc, char **argv) {
         if (!labels)
             throw std::runtime_error("out of memory");
         if (!cloud.empty())
-            label_objects(cloud, report, labels);
+            label_objects(cloud, level, report, labels);
         else
             label_scan2cad(mesh, annotation, report, labels);
         if (!out.empty() && afm_labels_save(labels, scene.c_str(), out.c_str()) != AFM_OK)

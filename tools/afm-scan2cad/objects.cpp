@@ -92,6 +92,13 @@ ObjectRoom measure_objects(const std::string &path, const ObjectParams &p) {
     const size_t n = afm_cloud_size(classes.get());
     if (afm_cloud_size(instances.get()) != n)
         throw std::runtime_error(path + ": the class and instance loads disagree on the points");
+    ObjectRoom room;
+    if (p.level) {
+        // Only the classes' cloud: its points are the ones measured.
+        if (afm_cloud_level(classes.get(), nullptr, &room.level) != AFM_OK)
+            throw std::runtime_error(path + ": cannot level: " + afm_error_detail());
+        room.levelled = true;
+    }
     const float *xyz = afm_cloud_points(classes.get());
     const uint32_t *cls = afm_cloud_labels(classes.get()), *inst = afm_cloud_labels(instances.get());
     std::vector<Sample> floor;
@@ -110,7 +117,6 @@ ObjectRoom measure_objects(const std::string &path, const ObjectParams &p) {
         throw std::runtime_error(path + ": no point is labelled floor (NYU40 id 2)");
     if (objects.empty())
         throw std::runtime_error(path + ": no point belongs to an object instance");
-    ObjectRoom room;
     std::vector<double> fz;
     for (const Sample &s : floor)
         fz.push_back(s.z);

@@ -28,6 +28,7 @@ struct ObjectParams {
     double top_lo = 0.35, top_hi = 1.25;      // work-surface search band
     double back_above_seat = 0.10;   // backrest: points this far above the seat top (low backs are 0.3 m)
     size_t back_min_points = 20;     // and at least this many (and 10 % of the object's)
+    bool level = false;              // rotate the cloud so that its floor is level first (afm/level.h)
 };
 
 struct Seat {
@@ -53,6 +54,8 @@ struct Surface {
 struct ObjectRoom {
     double floor_z = 0;
     size_t floor_points = 0;
+    bool levelled = false;           // ObjectParams::level: the cloud was levelled by `level`
+    afm_level_t level{};
     std::vector<Seat> seats;         // chairs and sofas
     std::vector<Surface> surfaces;   // tables, desks and counters
 };

@@ -5,8 +5,11 @@
 #include "afm/afm.h"
 #include "afm/render.h"
 
+#include "../common/level_option.h"
+
 #include <cerrno>
 #include <getopt.h>
+#include <strings.h>
 #include <sys/stat.h>
 
 #include <chrono>
@@ -31,6 +34,11 @@ const char kUsage[] =
     "      --min-points N   points a voxel needs to be occupied (default 1)\n"
     "      --floor Z        floor height in metres, instead of estimating it\n"
     "      --sensor X,Y,Z   sensor position: orient normals towards it\n"
+    "      --level          first rotate the scan so that its floor is level (for\n"
+    "                       reconstructions made without gravity; prints the transform)\n"
+    "      --save-cloud FILE  write the cloud as the scene was built from it (levelled\n"
+    "                       with --level): binary PCD if FILE ends in .pcd, else\n"
+    "                       binary PLY\n"
     "      --spacing M      spacing of points sampled on mesh faces (default 0.02)\n"
     "  -o, --out DIR        write plan views: height.png, distance.png, normals.png\n"
     "      --slice H        height above the floor of distance.png (default 0.6)\n"
@@ -68,10 +76,11 @@ int main(int argc, char **argv) {
     afm_render_params_t rp;
     afm_render_params_default(&rp);
     const char *out_dir = nullptr;
-    bool json = false, have_sensor = false;
+    bool json = false, have_sensor = false, level = false;
+    const char *save_cloud = nullptr;
     double sensor[3] = {0, 0, 0};
 
-    enum { kMargin = 256, kMinPoints, kFloor, kSensor, kSpacing, kSlice, kJson };
+    enum { kMargin = 256, kMinPoints, kFloor, kSensor, kSpacing, kSlice, kJson, kLevel, kSaveCloud };
     static const option opts[] = {{"resolution", required_argument, nullptr, 'r'},
                                   {"margin", required_argument, nullptr, kMargin},
                                   {"min-points", required_argument, nullptr, kMinPoints},
@@ -81,6 +90,8 @@ int main(int argc, char **argv) {
                                   {"out", required_argument, nullptr, 'o'},
                                   {"slice", required_argument, nullptr, kSlice},
                                   {"json", no_argument, nullptr, kJson},
+                                  {"level", no_argument, nullptr, kLevel},
+                                  {"save-cloud", required_argument, nullptr, kSaveCloud},
                                   {"help", no_argument, nullptr, 'h'},
                                   {nullptr, 0, nullptr, 0}};
     int c;
@@ -99,6 +110,8 @@ int main(int argc, char **argv) {
         case 'o': out_dir = optarg; break;
         case kSlice: rp.height = parse_double(optarg, "--slice"); break;
         case kJson: json = true; break;
+        case kLevel: level = true; break;
+        case kSaveCloud: save_cloud = optarg; break;
         case 'h': std::fputs(kUsage, stdout); return 0;
         default: std::fputs("Try 'afm-scene --help'.\n", stderr); return 2;
         }
@@ -118,6 +131,21 @@ int main(int argc, char **argv) {
     if (have_sensor && afm_cloud_set_sensor_origin(cloud, sensor) != AFM_OK) {
         std::fprintf(stderr, "afm-scene: bad --sensor\n");
         return 2;
+    }
+    if (!afm_tools::level_or_check(cloud, level, "afm-scene", path, false)) {
+        afm_cloud_destroy(cloud);
+        return 1;
+    }
+    const auto ends_with = [](const char *s, const char *suffix) {
+        const size_t n = std::strlen(s), m = std::strlen(suffix);
+        return n >= m && strcasecmp(s + n - m, suffix) == 0;
+    };
+    const afm_format_t save_format =
+        save_cloud && ends_with(save_cloud, ".pcd") ? AFM_FORMAT_PCD_BINARY : AFM_FORMAT_PLY_BINARY_LE;
+    if (save_cloud && afm_cloud_save(cloud, save_cloud, save_format) != AFM_OK) {
+        std::fprintf(stderr, "afm-scene: %s\n", afm_error_detail());
+        afm_cloud_destroy(cloud);
+        return 1;
     }
     t0 = std::chrono::steady_clock::now();
     afm_scene_t *scene = afm_scene_create(cloud, &sp);

@@ -24,5 +24,6 @@
 #include "afm/synth.h"
 #include "afm/plan.h"
 #include "afm/search.h"
+#include "afm/level.h"
 
 #endif /* AFM_AFM_H */
