@@ -12,11 +12,11 @@
 # Writes $OUT/{synthetic,real,both}.txt and .csv (default build/eval-real);
 # docs/results.md quotes them. Not part of make test: (b) and (c) train.
 #   LEARNERS=ssvm,logreg-f1 (default)  ITERATIONS=20  PARTS="a b c"
-#   VALID_EVERY=2: every 2nd training room validates (3 of the 6), so that
-#       each affordance's validation rooms hold positives (with afm-eval's
-#       default of every 4th, one room validates, and sitting-working, on a
-#       few seats per room, often has none there to choose C or the
-#       threshold by).
+#   VALID_EVERY=2: every 2nd training room validates, counted apart among
+#       the rooms with positives of the affordance and those without
+#       (afm-eval --valid-stratified): only 2-5 of the 7 rooms have any
+#       positive of an affordance, and a validation set without one chooses
+#       C, the iteration and the threshold blind.
 set -euo pipefail
 BUILD=${BUILD:-build}
 DATA=${AFM_SHARED_DATA:-../shared/data}/scannet-rooms
@@ -47,7 +47,7 @@ for scan in "$DATA"/scene*.ply; do
   dirs+=("$dir")
 done
 nrooms=$(ls "$rooms" | wc -l)
-args=(-k "$nrooms" --group-by-parent --learner "$LEARNERS" --iterations "$ITERATIONS" --ssvm-init logreg-f1 --valid-every "$VALID_EVERY")
+args=(-k "$nrooms" --group-by-parent --learner "$LEARNERS" --iterations "$ITERATIONS" --ssvm-init logreg-f1 --valid-every "$VALID_EVERY" --valid-stratified)
 for part in $PARTS; do
   case $part in
   a)

@@ -29,6 +29,18 @@ ln -s "$tmp/k1" "$tmp/g1/a"; ln -s "$tmp/k2" "$tmp/g1/b"; ln -s "$tmp/k3" "$tmp/
   "$tmp/g1/a" "$tmp/g1/b" "$tmp/g2/c" > /dev/null
 awk -F, '$2 == "nb-gauss" { t[$3] = $4 } END { exit !(t[0] == 2 && t[1] == 1) }' "$tmp/g.csv" ||
   { echo "--group-by-parent: fold 0 should test g1's 2 rooms and fold 1 g2's one"; cat "$tmp/g.csv"; exit 1; }
+# --valid-stratified: of the training rooms k2, l2 (no standing-working)
+# and k3, every 2nd validates: l2 when counted together (no positive to
+# validate on), k3 when the rooms with positives are counted apart.
+"$B/afm-synth" -q --kind living --seed 2 --no-pcd --out "$tmp/l2"
+for strat in "" --valid-stratified; do
+  "$B/afm-eval" -k 4 --fold 0 -a standing-working -l nb-gauss --valid-every 2 $strat \
+    "$tmp/k1" "$tmp/k2" "$tmp/l2" "$tmp/k3" > /dev/null 2> "$tmp/split$strat.err"
+done
+grep -q "fold 0: trains on 2 rooms .*, validates on $tmp/l2 (0), tests on $tmp/k1" "$tmp/split.err" ||
+  { echo "without --valid-stratified l2 should validate:"; grep "fold 0:" "$tmp/split.err"; exit 1; }
+grep -q "fold 0: trains on 2 rooms .*, validates on $tmp/k3 ([1-9][0-9]*), tests on $tmp/k1" "$tmp/split--valid-stratified.err" ||
+  { echo "with --valid-stratified k3 should validate:"; grep "fold 0:" "$tmp/split--valid-stratified.err"; exit 1; }
 set +e
 "$B/afm-eval" -q -k 3 --group-by-parent "$tmp/g1/a" "$tmp/g1/b" "$tmp/g2/c" >/dev/null 2>&1
 [ $? -eq 2 ] || { echo "3 folds of 2 groups should exit 2"; exit 1; }

@@ -82,6 +82,10 @@ const char kUsage[] =
     "                           stalls, docs/results.md)\n"
     "      --valid-every K      hold out every K-th training room (group) for\n"
     "                           validation (default 4)\n"
+    "      --valid-stratified   count every K-th separately among the groups with\n"
+    "                           positives of the affordance and those without, and\n"
+    "                           validate on one with positives whenever two or more\n"
+    "                           training groups have some (few real rooms)\n"
     "      --group-by-parent    rooms in one parent directory are one group and share\n"
     "                           a fold (the scans of one real room): K folds of groups\n"
     "      --train-also DIR     a room that trains in every fold and never validates or\n"
@@ -414,24 +418,73 @@ struct Split {
     explicit Split(const afm_skeleton_t &sk) : tr(sk, nullptr, nullptr), va(sk, nullptr, nullptr), te(sk, nullptr, nullptr) {}
 };
 
-void fill_split(Split &s, const std::vector<Room> &rooms, int folds, int f, int valid_every) {
-    int seen = 0;
-    std::map<int, bool> validates; // training group -> held out for validation
+// Whether any room of each group has an expanded positive pose of `name`.
+std::map<int, bool> groups_with_positives(const std::vector<Room> &rooms, const std::string &name) {
+    std::map<int, bool> has;
+    for (const Room &r : rooms) {
+        if (r.train_only)
+            continue; // never validates; its group number means nothing
+        const afm_pose_t *poses = nullptr;
+        size_t n = 0;
+        const bool pos = afm_labels_poses(r.labels, name.c_str(), &poses, &n) == AFM_OK && n > 0;
+        has[r.group] = has[r.group] || pos;
+    }
+    return has;
+}
+
+// Every valid_every-th training group (in group order) validates. With
+// `stratified` the count runs separately over the groups that hold
+// positives of `name` and over those that do not, and when two or more
+// training groups hold positives but the count picked none of them, the
+// last of them validates: a few real rooms, of which only some have, say,
+// a sofa, would otherwise leave an affordance's validation rooms without a
+// positive to choose C, the iteration or the threshold by.
+void fill_split(Split &s, const std::vector<Room> &rooms, int folds, int f, int valid_every, bool stratified,
+                const std::string &name) {
+    std::map<int, bool> has; // group -> holds positives (stratified only)
+    if (stratified)
+        has = groups_with_positives(rooms, name);
+    std::set<int> training; // the fold's training groups, ascending
+    for (const Room &r : rooms)
+        if (!r.train_only && r.group % folds != f)
+            training.insert(r.group);
+    std::set<int> validates;
+    int seen[2] = {0, 0};
+    int last_positive = -1;
+    for (int g : training) {
+        const int k = stratified && has[g] ? 1 : 0;
+        if (++seen[k] % valid_every == 0)
+            validates.insert(g);
+        if (k == 1)
+            last_positive = g;
+    }
+    if (stratified && seen[1] >= 2 && seen[1] < valid_every)
+        validates.insert(last_positive);
     try {
         for (const Room &r : rooms) {
-            if (r.train_only) {
+            if (r.train_only)
                 s.tr.add(r.scene, r.labels, r.dir);
-            } else if (r.group % folds == f) {
+            else if (r.group % folds == f)
                 s.te.add(r.scene, r.labels, r.dir);
-            } else {
-                const auto it = validates.find(r.group);
-                const bool va = it != validates.end() ? it->second : (validates[r.group] = ++seen % valid_every == 0);
-                (va ? s.va : s.tr).add(r.scene, r.labels, r.dir);
-            }
+            else
+                (validates.count(r.group) ? s.va : s.tr).add(r.scene, r.labels, r.dir);
         }
     } catch (const std::exception &e) {
         die(e.what());
     }
+}
+
+// "trains on N rooms (P positives), validates on A, B (P), tests on C (P)".
+std::string describe(const Split &s) {
+    const auto names = [](const Dataset &d) {
+        std::string out;
+        for (size_t i = 0; i < d.size(); ++i)
+            out += (i ? ", " : "") + d.scene(i).name;
+        return out.empty() ? std::string("none") : out;
+    };
+    const auto pos = [](const Dataset &d) { return static_cast<unsigned long long>(d.positives()); };
+    return afm::format("trains on %zu rooms (%llu positives), validates on %s (%llu), tests on %s (%llu)", s.tr.size(),
+                       pos(s.tr), names(s.va).c_str(), pos(s.va), names(s.te).c_str(), pos(s.te));
 }
 
 double secs_since(std::chrono::steady_clock::time_point t0) {
@@ -442,6 +495,7 @@ double secs_since(std::chrono::steady_clock::time_point t0) {
 
 int main(int argc, char **argv) {
     int folds = 4, valid_every = 4, sweep = -1;
+    bool valid_stratified = false;
     std::vector<int> only_folds;
     std::vector<std::string> affordances, learners;
     std::string csv_path, curve_csv_path, plots_dir;
@@ -451,6 +505,7 @@ int main(int argc, char **argv) {
     enum {
         kIterations = 256,
         kValidEvery,
+        kValidStratified,
         kCsv,
         kThreads,
         kFold,
@@ -476,6 +531,7 @@ int main(int argc, char **argv) {
                                   {"ssvm-threshold", required_argument, nullptr, kSsvmThreshold},
                                   {"ssvm-plain", no_argument, nullptr, kSsvmPlain},
                                   {"valid-every", required_argument, nullptr, kValidEvery},
+                                  {"valid-stratified", no_argument, nullptr, kValidStratified},
                                   {"csv", required_argument, nullptr, kCsv},
                                   {"sweep", required_argument, nullptr, kSweep},
                                   {"sweep-cap", required_argument, nullptr, kSweepCap},
@@ -518,6 +574,7 @@ int main(int argc, char **argv) {
             break;
         case kSsvmPlain: o.ssvm_plain = true; break;
         case kValidEvery: valid_every = parse_int(optarg, "--valid-every"); break;
+        case kValidStratified: valid_stratified = true; break;
         case kCsv: csv_path = optarg; break;
         case kSweep: sweep = parse_int(optarg, "--sweep"); break;
         case kSweepCap: o.sweep_cap = static_cast<size_t>(std::max(1, parse_int(optarg, "--sweep-cap"))); break;
@@ -640,7 +697,7 @@ int main(int argc, char **argv) {
             std::map<std::pair<std::string, int>, SweepPoint> pooled;
             for (int f : only_folds) {
                 Split sp(sk);
-                fill_split(sp, rooms, folds, f, valid_every);
+                fill_split(sp, rooms, folds, f, valid_every, valid_stratified, name);
                 if (sp.tr.positives() == 0) {
                     say(o, afm::format("%s fold %d: no positive training pose; skipped", name.c_str(), f));
                     continue;
@@ -736,7 +793,8 @@ int main(int argc, char **argv) {
                 for (int f : only_folds) {
                     const auto t0 = std::chrono::steady_clock::now();
                     Split sp(sk);
-                    fill_split(sp, rooms, folds, f, valid_every);
+                    fill_split(sp, rooms, folds, f, valid_every, valid_stratified, name);
+                    say(o, afm::format("%s %s fold %d: %s", name.c_str(), learner.c_str(), f, describe(sp).c_str()));
                     if (sp.tr.positives() == 0) {
                         say(o, afm::format("%s fold %d: no positive training pose; skipped", name.c_str(), f));
                         continue;
