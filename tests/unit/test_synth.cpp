@@ -126,6 +126,60 @@ TEST(SynthRoom, SameSeedSameCloudOtherSeedOther) {
                 std::memcmp(afm_cloud_points(ca), afm_cloud_points(cc), 12 * afm_cloud_size(ca)) != 0);
 }
 
+// max_points: exactly that many of the full cloud's points, in its order,
+// the same ones every time, spread over the room (not its first rows), and
+// the labels untouched.
+TEST(SynthScan, MaxPointsKeepsARandomSubsetAndTheLabels) {
+    afm_synth_params_t p;
+    afm_synth_params_default(&p);
+    p.seed = 4;
+    p.room_min = p.room_max = 4.0;
+    Room full(afm_synth_room_create(&p));
+    ASSERT_NE(full, nullptr) << afm_error_detail();
+    const afm_cloud_t *cf = afm_synth_room_cloud(full.get());
+    const size_t n = afm_cloud_size(cf);
+    p.max_points = n / 4;
+    Room sparse(afm_synth_room_create(&p)), again(afm_synth_room_create(&p));
+    ASSERT_NE(sparse, nullptr) << afm_error_detail();
+    const afm_cloud_t *cs = afm_synth_room_cloud(sparse.get());
+    ASSERT_EQ(afm_cloud_size(cs), n / 4);
+    EXPECT_EQ(std::memcmp(afm_cloud_points(cs), afm_cloud_points(afm_synth_room_cloud(again.get())), 12 * (n / 4)), 0);
+    // A subsequence of the full cloud.
+    const float *f = afm_cloud_points(cf), *s = afm_cloud_points(cs);
+    size_t j = 0;
+    for (size_t i = 0; i < n && j < n / 4; ++i)
+        if (std::memcmp(f + 3 * i, s + 3 * j, 12) == 0)
+            ++j;
+    EXPECT_EQ(j, n / 4);
+    // Spread: each half of the full cloud's order gives 40-60 % of the kept.
+    size_t first_half = 0;
+    j = 0;
+    for (size_t i = 0; i < n && j < n / 4; ++i)
+        if (std::memcmp(f + 3 * i, s + 3 * j, 12) == 0) {
+            first_half += i < n / 2;
+            ++j;
+        }
+    EXPECT_GT(first_half, n / 4 * 4 / 10);
+    EXPECT_LT(first_half, n / 4 * 6 / 10);
+    Labels la(afm_labels_create()), lb(afm_labels_create());
+    ASSERT_EQ(afm_synth_room_labels(full.get(), la.get()), AFM_OK);
+    ASSERT_EQ(afm_synth_room_labels(sparse.get(), lb.get()), AFM_OK);
+    ASSERT_EQ(afm_labels_region_count(la.get()), afm_labels_region_count(lb.get()));
+    for (size_t i = 0; i < afm_labels_region_count(la.get()); ++i) {
+        afm_region_label_t a, b;
+        afm_labels_region(la.get(), i, &a);
+        afm_labels_region(lb.get(), i, &b);
+        EXPECT_EQ(std::memcmp(&a, &b, sizeof a), 0) << i;
+    }
+    // More points than the cloud has: every point; out of range: refused.
+    p.max_points = n + 1;
+    Room all(afm_synth_room_create(&p));
+    EXPECT_EQ(afm_cloud_size(afm_synth_room_cloud(all.get())), n);
+    p.max_points = 200000000;
+    EXPECT_EQ(afm_synth_room_create(&p), nullptr);
+    EXPECT_NE(std::string(afm_error_detail()).find("max_points"), std::string::npos);
+}
+
 TEST(SynthRoom, DimensionsInRanges) {
     for (afm_room_kind_t kind : kKinds)
         for (uint64_t seed = 0; seed < 6; ++seed) {

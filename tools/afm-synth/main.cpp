@@ -40,6 +40,8 @@ const char kUsage[] =
     "      --count N          rooms per kind in --benchmark (default 6: 24 rooms)\n"
     "      --no-ply, --no-pcd skip writing that file\n"
     "      --ppm N            plan view pixels per metre (default 80)\n"
+    "      --max-points N     keep a random N of the scan's points (as sparse as the\n"
+    "                         50 000-point real rooms; labels unchanged; default: all)\n"
     "  -q, --quiet            no progress on stderr\n"
     "  -h, --help             show this help\n"
     "\n"
@@ -83,6 +85,7 @@ struct Options {
     uint64_t seed = 1;
     bool ply = true, pcd = true, quiet = false;
     int ppm = 80;
+    uint64_t max_points = 0; // afm_synth_params_t.max_points
 };
 
 // Positives and all poses of the grid, per affordance, for one room.
@@ -102,6 +105,7 @@ bool one_room(const Options &o, afm_room_kind_t kind, uint64_t seed, const std::
     afm_synth_params_default(&p);
     p.kind = kind;
     p.seed = seed;
+    p.max_points = o.max_points;
     afm_synth_room_t *room = afm_synth_room_create(&p);
     if (!room)
         return fail_msg("cannot generate room", dir, AFM_EINVAL);
@@ -179,7 +183,7 @@ int main(int argc, char **argv) {
     Options o;
     const char *out_dir = nullptr, *bench_dir = nullptr;
     long count = 6;
-    enum { kBench = 256, kCount, kNoPly, kNoPcd, kPpm };
+    enum { kBench = 256, kCount, kNoPly, kNoPcd, kPpm, kMaxPoints };
     static const option opts[] = {{"kind", required_argument, nullptr, 'k'},
                                   {"seed", required_argument, nullptr, 's'},
                                   {"out", required_argument, nullptr, 'o'},
@@ -188,6 +192,7 @@ int main(int argc, char **argv) {
                                   {"no-ply", no_argument, nullptr, kNoPly},
                                   {"no-pcd", no_argument, nullptr, kNoPcd},
                                   {"ppm", required_argument, nullptr, kPpm},
+                                  {"max-points", required_argument, nullptr, kMaxPoints},
                                   {"quiet", no_argument, nullptr, 'q'},
                                   {"help", no_argument, nullptr, 'h'},
                                   {nullptr, 0, nullptr, 0}};
@@ -213,6 +218,7 @@ int main(int argc, char **argv) {
         case kNoPly: o.ply = false; break;
         case kNoPcd: o.pcd = false; break;
         case kPpm: o.ppm = static_cast<int>(parse_long(optarg, "--ppm", 10, 400)); break;
+        case kMaxPoints: o.max_points = static_cast<uint64_t>(parse_long(optarg, "--max-points", 1000, 100000000)); break;
         case 'q': o.quiet = true; break;
         case 'h': std::fputs(kUsage, stdout); return 0;
         default: usage_error("%s", "bad option"); // getopt printed which

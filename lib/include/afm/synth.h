@@ -106,6 +106,13 @@ typedef struct {
      * afm_synth_room_stop_scan — what a robot streams as it walks, e.g. to
      * afmd. Default 0 (they cost memory). */
     int keep_stop_scans;
+    /* When > 0 and the thinned cloud has more points, a uniformly random
+     * subset of this many is kept (drawn from the seed): the density of the
+     * sparse clouds many maps and detectors keep (the real rooms of
+     * ../shared/data/scannet-rooms/ have 50 000 points; a room here has
+     * about 225 000). Labels do not change. Default 0 (every point).
+     * Range [0, 100 000 000]. */
+    uint64_t max_points;
 } afm_synth_params_t;
 
 /* Fills p with the documented defaults. */

@@ -215,6 +215,22 @@ std::vector<float> thin(const std::vector<float> &pts, double voxel, int min_ret
     return out;
 }
 
+// A uniformly random `keep` of the points, in their order (selection
+// sampling, Knuth's Algorithm S: one pass, exactly `keep`, no index array).
+std::vector<float> subsample(const std::vector<float> &pts, size_t keep, uint64_t seed) {
+    Rng rng(seed, 7); // its own stream: the scan's draws stay as they were
+    const size_t n = pts.size() / 3;
+    std::vector<float> out;
+    out.reserve(3 * keep);
+    size_t chosen = 0;
+    for (size_t i = 0; i < n && chosen < keep; ++i)
+        if (static_cast<double>(n - i) * rng.uniform() < static_cast<double>(keep - chosen)) {
+            out.insert(out.end(), pts.begin() + static_cast<long>(3 * i), pts.begin() + static_cast<long>(3 * i + 3));
+            ++chosen;
+        }
+    return out;
+}
+
 } // namespace
 
 void scan_room(afm_synth_room &r) {
@@ -242,7 +258,9 @@ void scan_room(afm_synth_room &r) {
             r.stop_scans.push_back(thin(std::vector<float>(raw.begin() + static_cast<long>(stop_first), raw.end()),
                                         p.voxel, 1));
     }
-    const std::vector<float> pts = thin(raw, p.voxel, p.min_returns);
+    std::vector<float> pts = thin(raw, p.voxel, p.min_returns);
+    if (p.max_points > 0 && pts.size() / 3 > p.max_points)
+        pts = subsample(pts, static_cast<size_t>(p.max_points), p.seed);
     r.info.n_viewpoints = frame;
     r.info.n_rays = rays;
     r.info.n_returns = returns;
