@@ -539,6 +539,52 @@ TEST(SynthLabels, ChairTurnedAwayCannotSitAndWork) {
     EXPECT_GT(tested, 0);
 }
 
+// swivel: office chairs at desks turned 25-80 degrees on their base, their
+// sitting-working labels still facing the desk (the feet region's yaw), and
+// the poses those labels accept face the desk too.
+TEST(SynthLabels, SwivelledChairsStillSitAndWorkFacingTheDesk) {
+    int swivelled = 0, with_poses = 0;
+    for (uint64_t seed = 0; seed < 4; ++seed) {
+        afm_synth_params_t p;
+        afm_synth_params_default(&p);
+        p.seed = seed;
+        p.swivel = 1;
+        Room r(afm_synth_room_create(&p));
+        ASSERT_NE(r, nullptr) << afm_error_detail();
+        Scene scene(afm_scene_create(afm_synth_room_cloud(r.get()), nullptr));
+        Labels labels(afm_labels_create());
+        ASSERT_EQ(afm_synth_room_labels(r.get(), labels.get()), AFM_OK);
+        const auto items = items_of(r.get());
+        for (size_t i = 0; i < afm_labels_region_count(labels.get()); ++i) {
+            afm_region_label_t l;
+            afm_labels_region(labels.get(), i, &l);
+            const afm_synth_item_t *chair = nullptr;
+            for (const auto &it : items)
+                if (std::strcmp(it.name, l.source) == 0)
+                    chair = &it;
+            ASSERT_NE(chair, nullptr);
+            if (chair->kind != AFM_ITEM_OFFICE_CHAIR || chair->faces_item < 0)
+                continue;
+            const double turn = std::remainder(chair->yaw - l.feet.yaw, 2 * M_PI);
+            if (std::fabs(turn) < 0.3)
+                continue; // square to its desk
+            SCOPED_TRACE(l.source);
+            ++swivelled;
+            EXPECT_GE(std::fabs(turn), 0.45 - 1e-9);
+            EXPECT_LE(std::fabs(turn), 1.40 + 1e-9);
+            EXPECT_STREQ(l.affordance, "sitting-working");
+            EXPECT_EQ(l.has_work_surface, 1);
+            std::vector<afm_pose_t> poses;
+            if (expand_one(l, scene.get(), &poses) > 0)
+                ++with_poses;
+            for (const afm_pose_t &q : poses)
+                EXPECT_LT(std::fabs(std::remainder(q.theta - l.feet.yaw, 2 * M_PI)), 0.8) << q.theta;
+        }
+    }
+    EXPECT_GE(swivelled, 4);
+    EXPECT_GE(with_poses, swivelled / 2); // most can be sat at
+}
+
 TEST(SynthRender, PlanViewPng) {
     Room r = make_room(AFM_ROOM_LIVING, 1, true);
     Labels labels(afm_labels_create());

@@ -42,6 +42,9 @@ const char kUsage[] =
     "      --ppm N            plan view pixels per metre (default 80)\n"
     "      --max-points N     keep a random N of the scan's points (as sparse as the\n"
     "                         50 000-point real rooms; labels unchanged; default: all)\n"
+    "      --swivel P         office chairs at desks stand swivelled 25-80 degrees with\n"
+    "                         probability P, their labels still facing the desk\n"
+    "                         (default 0)\n"
     "  -q, --quiet            no progress on stderr\n"
     "  -h, --help             show this help\n"
     "\n"
@@ -86,6 +89,7 @@ struct Options {
     bool ply = true, pcd = true, quiet = false;
     int ppm = 80;
     uint64_t max_points = 0; // afm_synth_params_t.max_points
+    double swivel = 0;       // afm_synth_params_t.swivel
 };
 
 // Positives and all poses of the grid, per affordance, for one room.
@@ -106,6 +110,7 @@ bool one_room(const Options &o, afm_room_kind_t kind, uint64_t seed, const std::
     p.kind = kind;
     p.seed = seed;
     p.max_points = o.max_points;
+    p.swivel = o.swivel;
     afm_synth_room_t *room = afm_synth_room_create(&p);
     if (!room)
         return fail_msg("cannot generate room", dir, AFM_EINVAL);
@@ -183,7 +188,7 @@ int main(int argc, char **argv) {
     Options o;
     const char *out_dir = nullptr, *bench_dir = nullptr;
     long count = 6;
-    enum { kBench = 256, kCount, kNoPly, kNoPcd, kPpm, kMaxPoints };
+    enum { kBench = 256, kCount, kNoPly, kNoPcd, kPpm, kMaxPoints, kSwivel };
     static const option opts[] = {{"kind", required_argument, nullptr, 'k'},
                                   {"seed", required_argument, nullptr, 's'},
                                   {"out", required_argument, nullptr, 'o'},
@@ -193,6 +198,7 @@ int main(int argc, char **argv) {
                                   {"no-pcd", no_argument, nullptr, kNoPcd},
                                   {"ppm", required_argument, nullptr, kPpm},
                                   {"max-points", required_argument, nullptr, kMaxPoints},
+                                  {"swivel", required_argument, nullptr, kSwivel},
                                   {"quiet", no_argument, nullptr, 'q'},
                                   {"help", no_argument, nullptr, 'h'},
                                   {nullptr, 0, nullptr, 0}};
@@ -218,6 +224,13 @@ int main(int argc, char **argv) {
         case kNoPly: o.ply = false; break;
         case kNoPcd: o.pcd = false; break;
         case kPpm: o.ppm = static_cast<int>(parse_long(optarg, "--ppm", 10, 400)); break;
+        case kSwivel: {
+            char *end = nullptr;
+            o.swivel = std::strtod(optarg, &end);
+            if (end == optarg || *end || !(o.swivel >= 0 && o.swivel <= 1))
+                usage_error("--swivel needs a probability in [0, 1], not '%s'", optarg);
+            break;
+        }
         case kMaxPoints: o.max_points = static_cast<uint64_t>(parse_long(optarg, "--max-points", 1000, 100000000)); break;
         case 'q': o.quiet = true; break;
         case 'h': std::fputs(kUsage, stdout); return 0;

@@ -113,6 +113,12 @@ typedef struct {
      * about 225 000). Labels do not change. Default 0 (every point).
      * Range [0, 100 000 000]. */
     uint64_t max_points;
+    /* Probability that an office chair pushed to a desk or table stands
+     * swivelled 25-80 degrees on its five-star base, as office chairs are
+     * left; its sitting-working label still faces the desk (a person turns
+     * the chair to sit; the real rooms' labels follow the same rule).
+     * Default 0 (every chair square to its desk). Range [0, 1]. */
+    double swivel;
 } afm_synth_params_t;
 
 /* Fills p with the documented defaults. */

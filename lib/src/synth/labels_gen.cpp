@@ -41,8 +41,10 @@ afm_region_label_t seat_label(const Item &seat, const char *affordance) {
     const Pose2 p = pose_of(seat);
     const double inset = 0.02, h = seat.pub.surface_z, hw = seat.seat_w / 2;
     l.hips = region(p, seat.seat_x0 + inset, seat.seat_x1 - inset, -hw + inset, hw - inset, h - 0.02, h + 0.20);
-    // From under the seat's front edge to 0.7 m ahead, a bit wider than it.
-    l.feet = region(p, seat.seat_x1 - 0.10, seat.seat_x1 + 0.70, -hw - 0.10, hw + 0.10, -0.05, 0.25);
+    // From under the seat's front edge to 0.7 m ahead, a bit wider than it;
+    // ahead of a swivelled chair is toward its desk.
+    const Pose2 face = std::isfinite(seat.label_yaw) ? Pose2{p.x, p.y, seat.label_yaw} : p;
+    l.feet = region(face, seat.seat_x1 - 0.10, seat.seat_x1 + 0.70, -hw - 0.10, hw + 0.10, -0.05, 0.25);
     return l;
 }
 

@@ -142,18 +142,36 @@ int chair_at(Ctx &c, int table, const Pose2 &edge_frame, int group, bool office,
     const SeatDims d = office ? draw_office_chair(c.rng) : draw_plain_chair(c.rng);
     const bool away = c.rng.chance(p_away);
     Pose2 p;
+    double swivel = 0; // an office chair turned on its base, still at the desk
     if (!away) {
         // Seat front 0.10–0.18 m from the edge: close enough for the hands to
         // reach the top, far enough that knees and elbows clear it.
         const double gap = c.rng.uniform(0.10, 0.18);
         p = edge_frame.child(gap + d.depth / 2, c.rng.uniform(-0.08, 0.08), M_PI + c.rng.uniform(-0.08, 0.08));
+        // Drawn only when asked for, so that rooms made without it stay
+        // exactly as they were.
+        const double ps = c.room.params.swivel;
+        if (office && ps > 0 && c.rng.chance(ps))
+            swivel = c.rng.uniform(0.45, 1.40) * (c.rng.chance(0.5) ? 1 : -1);
     } else {
         const double turn = c.rng.uniform(1.4, M_PI) * (c.rng.chance(0.5) ? 1 : -1);
         p = edge_frame.child(c.rng.uniform(0.55, 0.80), c.rng.uniform(-0.2, 0.2), M_PI + turn);
     }
-    const Builder::Mark m = c.b.mark();
-    const int ch = office ? build_office_chair(c.b, c.rng, p, group, d) : build_plain_chair(c.b, p, group, d);
-    if (!c.b.commit_or_rollback(m))
+    const auto build = [&](const Pose2 &at) {
+        const Builder::Mark m = c.b.mark();
+        const int ch = office ? build_office_chair(c.b, c.rng, at, group, d) : build_plain_chair(c.b, at, group, d);
+        return c.b.commit_or_rollback(m) ? ch : -1;
+    };
+    int ch = -1;
+    if (swivel != 0) {
+        // Its base's corners may then touch the desk: square to it instead.
+        ch = build(Pose2{p.x, p.y, p.yaw + swivel});
+        if (ch >= 0)
+            c.b.at(ch).label_yaw = p.yaw;
+    }
+    if (ch < 0)
+        ch = build(p);
+    if (ch < 0)
         return -1;
     c.b.at(ch).pub.faces_item = away ? -1 : table;
     return ch;

@@ -6,6 +6,7 @@
 
 #include "afm/synth.h"
 
+#include <cmath>
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -28,6 +29,9 @@ struct Item {
     // Counters: the part of the front, local y in [stand_y0, stand_y1], kept
     // free for standing (bar stools may take the rest).
     double stand_y0 = 0, stand_y1 = 0;
+    // Chairs swivelled on their base (afm_synth_params_t.swivel): the yaw a
+    // sitter faces, toward the desk; NaN when that is the chair's own yaw.
+    double label_yaw = NAN;
 };
 
 // An axis-aligned-in-z box that furniture of other groups must stay out of
