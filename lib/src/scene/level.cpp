@@ -199,6 +199,9 @@ void estimate(const afm_cloud &c, const afm_level_params_t &p, afm_level_t &out)
              "levelling: no plane within %g degrees of horizontal holds %.0f%% of the points (the best held %zu of "
              "%zu sampled)",
              p.max_tilt, 100 * p.min_share, best.found ? best.inliers : 0, m);
+    // Each round fits the inliers of the last plane; a fit steeper than
+    // max_tilt (a floor of a few points beside a ramp) is not taken.
+    const double cos_max = std::cos(p.max_tilt * kPi / 180);
     Plane pl = best.plane;
     Eigen::Vector3d pivot = Eigen::Vector3d::Zero();
     size_t count = 0;
@@ -208,12 +211,16 @@ void estimate(const afm_cloud &c, const afm_level_params_t &p, afm_level_t &out)
         const Eigen::Vector3d mean = refine(c, p.inlier, next, cnt);
         if (cnt < 3)
             break;
-        pl = next;
-        pivot = mean;
+        pivot = mean; // the centroid of pl's inliers: on pl within `inlier`
         count = cnt;
+        if (!(next.n.z() >= cos_max))
+            break;
+        pl = next;
     }
     if (count < 3)
         fail(AFM_ENOTFOUND, "levelling: the floor plane kept fewer than 3 points");
+    if (!pl.n.allFinite() || !pivot.allFinite())
+        fail(AFM_ENOTFOUND, "levelling: the floor plane is not finite (coordinates too large to fit one)");
     const Eigen::Matrix3d R = onto_z(pl.n);
     const Eigen::Vector3d t = pivot - R * pivot;
     for (int i = 0; i < 3; ++i) {
@@ -247,12 +254,19 @@ void transform(afm_cloud &c, const double *T) {
     }
     if (!((R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() <= 1e-6) || !(R.determinant() > 0))
         fail(AFM_EINVAL, "afm_cloud_transform: the rotation part is not a rotation (orthonormal, determinant 1)");
+    // Into a copy first: a point the transform takes out of float range
+    // leaves the cloud as it was.
     const size_t n = c.xyz.size() / 3;
+    std::vector<float> moved(c.xyz.size());
     for (size_t i = 0; i < n; ++i) {
         const Eigen::Vector3d q = R * point(c, i) + t;
-        for (int a = 0; a < 3; ++a)
-            c.xyz[3 * i + a] = static_cast<float>(q(a));
+        for (int a = 0; a < 3; ++a) {
+            moved[3 * i + a] = static_cast<float>(q(a));
+            if (!std::isfinite(moved[3 * i + a]))
+                fail(AFM_EINVAL, "afm_cloud_transform: point %zu leaves the range of float", i);
+        }
     }
+    c.xyz.swap(moved);
     for (size_t i = 0; i + 2 < c.normals.size(); i += 3) {
         const Eigen::Vector3d q = R * Eigen::Vector3d(c.normals[i], c.normals[i + 1], c.normals[i + 2]);
         for (int a = 0; a < 3; ++a)
