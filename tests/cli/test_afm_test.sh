@@ -34,6 +34,24 @@ awk -F, '$2 == "sitting-working" { if ($5 > 0 && $6 == $5 && $9 > 0.5) ok = 1 } 
   { echo "the default model should find office-11's sitting-working poses:"; cat "$tmp/out.txt"; exit 1; }
 [ "$(wc -l < "$tmp/t.csv")" -eq 4 ] || { echo "one CSV row per affordance expected"; cat "$tmp/t.csv"; exit 1; }
 
+# --loo-threshold: office-11 gets the threshold best on office-12 and the
+# other way round; the model's own threshold is a candidate, so the F1
+# reported on the other room is at least that room's F1 at it.
+"$build/bin/afm-synth" -q --kind office --seed 12 --no-pcd --out "$tmp/g2/office-12"
+mkdir -p "$tmp/g1" && ln -s "$tmp/office-11" "$tmp/g1/office-11"
+"$bin" -m "$model" -a sitting-working --csv "$tmp/own.csv" "$tmp/g1/office-11" "$tmp/g2/office-12" > /dev/null 2>&1
+"$bin" -m "$model" -a sitting-working --loo-threshold "$tmp/g1/office-11" "$tmp/g2/office-12" > "$tmp/loo.txt" 2> "$tmp/loo.err"
+for pair in "office-11 office-12" "office-12 office-11"; do
+  set -- $pair
+  tuned=$(sed -n "s/.*sitting-working on $1: threshold [-0-9.e]* (F1 \([0-9.]*\) on the other rooms)/\1/p" "$tmp/loo.err")
+  own=$(awk -F, -v r="$2" '$1 == r { print $9 }' "$tmp/own.csv")
+  [ -n "$tuned" ] && awk -v t="$tuned" -v o="$own" 'BEGIN { exit !(t + 1e-6 >= o) }' ||
+    { echo "--loo-threshold on $1: F1 $tuned on $2, below its own threshold's $own"; cat "$tmp/loo.err"; exit 1; }
+done
+set +e
+"$bin" -q -m "$model" --loo-threshold "$tmp/office-11" >/dev/null 2>&1; [ $? -eq 2 ] || { echo "--loo-threshold with one group should exit 2"; exit 1; }
+set -e
+
 mesh=$data/scannet-scene0470_00/scene0470_00_vh_clean_2.labels.ply
 if [ ! -f "$mesh" ]; then
   echo "ScanNet scene0470_00 absent under $data: the real-scan part skipped"

@@ -3,7 +3,8 @@
 // is a true positive when a ground-truth skeleton stands at that x, y
 // within ±π/6, and a ground-truth cell counts as found when a prediction
 // stands there. The model is used as it will be on a robot: its weights,
-// bias and threshold, nothing tuned on the test rooms.
+// bias and threshold, nothing tuned on the test rooms — unless
+// --loo-threshold asks for each room's threshold to be tuned on the others.
 #include "afm/afm.h"
 #include "learn/dataset.h"
 #include "learn/metrics.h"
@@ -41,6 +42,12 @@ const char kUsage[] =
     "      --csv FILE         the rows as CSV: room, affordance, predicted, tp, truth,\n"
     "                         found, precision, recall, f1, best_truth, above\n"
     "      --threads N        threads for scoring (default 0 = all cores)\n"
+    "      --loo-threshold    instead of the model's threshold, each room gets the\n"
+    "                         one (the model's plus -8 .. +4 in steps of 0.1) that\n"
+    "                         maximises the pooled F1 of the rooms of the other\n"
+    "                         groups (rooms in one parent directory are one group:\n"
+    "                         the scans of one real room): the model's ranking with\n"
+    "                         a threshold learned on other scans of the same kind\n"
     "  -q, --quiet            no progress on stderr\n"
     "  -h, --help             show this help\n"
     "\n"
@@ -80,10 +87,29 @@ struct Row {
     // model that ranks the right poses first but misses its threshold on a
     // new kind of scan shows a high best score and a small share.
     double best_truth = NAN, above = NAN;
+    std::vector<afm::learn::Counts> at; // --loo-threshold: the counts at each candidate
+    int group = 0;
 };
 
+// --loo-threshold's candidates: offsets from the model's threshold.
+std::vector<float> threshold_offsets() {
+    std::vector<float> v;
+    for (int k = -80; k <= 40; ++k)
+        v.push_back(0.1f * static_cast<float>(k));
+    return v;
+}
+
+std::string parent_of(const std::string &dir) {
+    std::string d = dir;
+    while (d.size() > 1 && d.back() == '/')
+        d.pop_back();
+    const size_t k = d.find_last_of('/');
+    return k == std::string::npos ? "." : d.substr(0, k);
+}
+
 // One affordance of the model on one room.
-void test_room(const afm_model_affordance_t &a, const Room &r, int threads, Row &row) {
+void test_room(const afm_model_affordance_t &a, const Room &r, int threads, const std::vector<float> *offsets,
+               Row &row) {
     afm_pose_grid_t g;
     afm_pose_grid_default(&g);
     g.theta_steps = a.theta_steps;
@@ -96,6 +122,10 @@ void test_room(const afm_model_affordance_t &a, const Room &r, int threads, Row 
     int dims[4];
     afm_pose_iter_dims(sd.it.get(), dims, nullptr);
     row.counts = afm::learn::evaluate(dims, scores.data(), sd.positive.data(), a.threshold, M_PI / 6, sd.ignore());
+    if (offsets)
+        for (float o : *offsets)
+            row.at.push_back(
+                afm::learn::evaluate(dims, scores.data(), sd.positive.data(), a.threshold + o, M_PI / 6, sd.ignore()));
     if (sd.positives.empty())
         return;
     float best = -INFINITY;
@@ -130,12 +160,13 @@ int main(int argc, char **argv) {
     std::string model_path, csv_path;
     std::vector<std::string> only;
     int threads = 0;
-    bool quiet = false;
+    bool quiet = false, loo = false;
     static const option longs[] = {{"model", required_argument, nullptr, 'm'},
                                    {"affordance", required_argument, nullptr, 'a'},
                                    {"csv", required_argument, nullptr, 'C'},
                                    {"threads", required_argument, nullptr, 'T'},
                                    {"quiet", no_argument, nullptr, 'q'},
+                                   {"loo-threshold", no_argument, nullptr, 'L'},
                                    {"help", no_argument, nullptr, 'h'},
                                    {nullptr, 0, nullptr, 0}};
     for (int c; (c = getopt_long(argc, argv, "m:a:qh", longs, nullptr)) != -1;) {
@@ -152,6 +183,7 @@ int main(int argc, char **argv) {
             break;
         }
         case 'q': quiet = true; break;
+        case 'L': loo = true; break;
         case 'h': std::fputs(kUsage, stdout); return 0;
         default: usage_error("unknown option");
         }
@@ -184,6 +216,7 @@ int main(int argc, char **argv) {
     }
 
     std::vector<Room> rooms;
+    std::vector<std::string> parents; // group i's parent directory
     for (int i = optind; i < argc; ++i) {
         if (!quiet)
             std::fprintf(stderr, "afm-test: loading %s\n", argv[i]);
@@ -193,6 +226,9 @@ int main(int argc, char **argv) {
             die(afm_error_detail());
         Room r;
         r.dir = argv[i];
+        const std::string parent = parent_of(r.dir);
+        if (std::find(parents.begin(), parents.end(), parent) == parents.end())
+            parents.push_back(parent);
         r.scene.reset(s);
         r.labels.reset(l);
         rooms.push_back(std::move(r));
@@ -200,23 +236,57 @@ int main(int argc, char **argv) {
 
     std::printf("%-24s %-17s %9s %9s %9s %6s %6s %6s %11s %9s\n", "room", "affordance", "predicted", "truth", "found",
                 "P", "R", "F1", "best@truth", "above");
+    if (loo && parents.size() < 2)
+        usage_error("--loo-threshold needs rooms in two or more parent directories");
+    const std::vector<float> offsets = threshold_offsets();
     std::vector<Row> rows;
     for (const auto &a : affordances) {
         if (!quiet)
             std::fprintf(stderr, "afm-test: %s: threshold %g\n", a.skeleton.name, double(a.threshold));
-        Row pooled{"(all rooms)", a.skeleton.name, {}};
+        Row pooled;
+        pooled.room = "(all rooms)";
+        pooled.affordance = a.skeleton.name;
+        std::vector<Row> mine;
         for (const Room &r : rooms) {
             if (!quiet)
                 std::fprintf(stderr, "afm-test: %s on %s\n", a.skeleton.name, r.dir.c_str());
-            Row row{base_name(r.dir), a.skeleton.name, {}};
+            Row row;
+            row.room = base_name(r.dir);
+            row.affordance = a.skeleton.name;
+            row.group = static_cast<int>(std::find(parents.begin(), parents.end(), parent_of(r.dir)) - parents.begin());
             try {
-                test_room(a, r, threads, row);
+                test_room(a, r, threads, loo ? &offsets : nullptr, row);
             } catch (const std::exception &e) {
                 die(r.dir + ": " + a.skeleton.name + ": " + e.what());
             }
+            mine.push_back(std::move(row));
+        }
+        if (loo)
+            for (Row &row : mine) {
+                // The candidate with the best F1 pooled over the other groups'
+                // rooms (ties: the one nearest the model's threshold).
+                size_t best = 0;
+                double best_f1 = -1;
+                for (size_t k = 0; k < offsets.size(); ++k) {
+                    afm::learn::Counts c;
+                    for (const Row &o : mine)
+                        if (o.group != row.group)
+                            c += o.at[k];
+                    const double f = c.f1();
+                    if (f > best_f1 + 1e-12 || (f > best_f1 - 1e-12 && std::fabs(offsets[k]) < std::fabs(offsets[best]))) {
+                        best_f1 = std::max(best_f1, f);
+                        best = k;
+                    }
+                }
+                row.counts = row.at[best];
+                if (!quiet)
+                    std::fprintf(stderr, "afm-test: %s on %s: threshold %g (F1 %.3f on the other rooms)\n",
+                                 a.skeleton.name, row.room.c_str(), double(a.threshold + offsets[best]), best_f1);
+            }
+        for (Row &row : mine) {
             pooled.counts += row.counts;
             print_row(row);
-            rows.push_back(row);
+            rows.push_back(std::move(row));
         }
         if (rooms.size() > 1) {
             print_row(pooled);
