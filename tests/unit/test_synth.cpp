@@ -180,6 +180,45 @@ TEST(SynthScan, MaxPointsKeepsARandomSubsetAndTheLabels) {
     EXPECT_NE(std::string(afm_error_detail()).find("max_points"), std::string::npos);
 }
 
+// real_heights: seats and work tops spread as on the real rooms, and over
+// most of that spread across a few rooms (not the standard furniture's).
+TEST(SynthRoom, RealHeightsSpreadSeatsAndTops) {
+    double seat_lo = 9, seat_hi = 0, top_lo = 9, top_hi = 0;
+    for (uint64_t seed = 0; seed < 4; ++seed)
+        for (afm_room_kind_t kind : {AFM_ROOM_OFFICE, AFM_ROOM_KITCHEN}) {
+            afm_synth_params_t p;
+            afm_synth_params_default(&p);
+            p.kind = kind;
+            p.seed = seed;
+            p.real_heights = 1;
+            p.image_width = 16; // the layout is what is tested
+            p.image_height = 12;
+            p.views_per_stop = 1;
+            Room r(afm_synth_room_create(&p));
+            ASSERT_NE(r, nullptr) << afm_error_detail();
+            for (const auto &it : items_of(r.get())) {
+                if (it.kind == AFM_ITEM_CHAIR || it.kind == AFM_ITEM_OFFICE_CHAIR) {
+                    EXPECT_GE(it.surface_z, 0.36 - 1e-9) << it.name;
+                    EXPECT_LE(it.surface_z, 0.52 + 1e-9) << it.name;
+                    seat_lo = std::min(seat_lo, it.surface_z), seat_hi = std::max(seat_hi, it.surface_z);
+                } else if (it.kind == AFM_ITEM_DESK || it.kind == AFM_ITEM_MEETING_TABLE || it.kind == AFM_ITEM_TABLE) {
+                    EXPECT_GE(it.surface_z, 0.62 - 1e-9) << it.name;
+                    EXPECT_LE(it.surface_z, 0.84 + 1e-9) << it.name;
+                    top_lo = std::min(top_lo, it.surface_z), top_hi = std::max(top_hi, it.surface_z);
+                }
+            }
+        }
+    EXPECT_LT(seat_lo, 0.41);
+    EXPECT_GT(seat_hi, 0.48);
+    EXPECT_LT(top_lo, 0.69);
+    EXPECT_GT(top_hi, 0.77);
+    afm_synth_params_t p;
+    afm_synth_params_default(&p);
+    EXPECT_EQ(p.real_heights, 0);
+    p.real_heights = 2;
+    EXPECT_EQ(afm_synth_room_create(&p), nullptr);
+}
+
 TEST(SynthRoom, DimensionsInRanges) {
     for (afm_room_kind_t kind : kKinds)
         for (uint64_t seed = 0; seed < 6; ++seed) {

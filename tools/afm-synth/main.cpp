@@ -45,6 +45,9 @@ const char kUsage[] =
     "      --swivel P         office chairs at desks stand swivelled 25-80 degrees with\n"
     "                         probability P, their labels still facing the desk\n"
     "                         (default 0)\n"
+    "      --real-heights     seats 0.36-0.52 m and desk and table tops 0.62-0.84 m\n"
+    "                         high, as measured on real rooms (default: standard\n"
+    "                         furniture, 0.42-0.47 and 0.70-0.76 m)\n"
     "  -q, --quiet            no progress on stderr\n"
     "  -h, --help             show this help\n"
     "\n"
@@ -90,6 +93,7 @@ struct Options {
     int ppm = 80;
     uint64_t max_points = 0; // afm_synth_params_t.max_points
     double swivel = 0;       // afm_synth_params_t.swivel
+    bool real_heights = false; // afm_synth_params_t.real_heights
 };
 
 // Positives and all poses of the grid, per affordance, for one room.
@@ -111,6 +115,7 @@ bool one_room(const Options &o, afm_room_kind_t kind, uint64_t seed, const std::
     p.seed = seed;
     p.max_points = o.max_points;
     p.swivel = o.swivel;
+    p.real_heights = o.real_heights ? 1 : 0;
     afm_synth_room_t *room = afm_synth_room_create(&p);
     if (!room)
         return fail_msg("cannot generate room", dir, AFM_EINVAL);
@@ -188,7 +193,7 @@ int main(int argc, char **argv) {
     Options o;
     const char *out_dir = nullptr, *bench_dir = nullptr;
     long count = 6;
-    enum { kBench = 256, kCount, kNoPly, kNoPcd, kPpm, kMaxPoints, kSwivel };
+    enum { kBench = 256, kCount, kNoPly, kNoPcd, kPpm, kMaxPoints, kSwivel, kRealHeights };
     static const option opts[] = {{"kind", required_argument, nullptr, 'k'},
                                   {"seed", required_argument, nullptr, 's'},
                                   {"out", required_argument, nullptr, 'o'},
@@ -199,6 +204,7 @@ int main(int argc, char **argv) {
                                   {"ppm", required_argument, nullptr, kPpm},
                                   {"max-points", required_argument, nullptr, kMaxPoints},
                                   {"swivel", required_argument, nullptr, kSwivel},
+                                  {"real-heights", no_argument, nullptr, kRealHeights},
                                   {"quiet", no_argument, nullptr, 'q'},
                                   {"help", no_argument, nullptr, 'h'},
                                   {nullptr, 0, nullptr, 0}};
@@ -224,6 +230,7 @@ int main(int argc, char **argv) {
         case kNoPly: o.ply = false; break;
         case kNoPcd: o.pcd = false; break;
         case kPpm: o.ppm = static_cast<int>(parse_long(optarg, "--ppm", 10, 400)); break;
+        case kRealHeights: o.real_heights = true; break;
         case kSwivel: {
             char *end = nullptr;
             o.swivel = std::strtod(optarg, &end);

@@ -119,6 +119,11 @@ typedef struct {
      * the chair to sit; the real rooms' labels follow the same rule).
      * Default 0 (every chair square to its desk). Range [0, 1]. */
     double swivel;
+    /* 1: chairs' seats 0.36-0.52 m and desks' and tables' tops 0.62-0.84 m
+     * high, the spread measured on the real rooms (afm-scan2cad's reports:
+     * seats 0.34-0.49 m, tops 0.63-0.86 m), instead of standard furniture's
+     * 0.42-0.47 and 0.70-0.76 m. Default 0. */
+    int real_heights;
 } afm_synth_params_t;
 
 /* Fills p with the documented defaults. */

@@ -70,8 +70,9 @@ struct SeatDims {
     double depth, width, top; // seat top rectangle and height, metres
     int backrest, armrests;
 };
-SeatDims draw_office_chair(Rng &rng);
-SeatDims draw_plain_chair(Rng &rng);
+// wide: seat heights drawn from the spread of real rooms (afm_synth_params_t.real_heights).
+SeatDims draw_office_chair(Rng &rng, bool wide = false);
+SeatDims draw_plain_chair(Rng &rng, bool wide = false);
 // Chairs' frames are centred on the seat.
 int build_office_chair(Builder &b, Rng &rng, const Pose2 &pose, int group, const SeatDims &d);
 int build_plain_chair(Builder &b, const Pose2 &pose, int group, const SeatDims &d);

@@ -15,21 +15,21 @@ namespace {
 constexpr double kThin = 0.03; // parts thinner than this are "thin" for the sensor (scan.cpp)
 } // namespace
 
-SeatDims draw_office_chair(Rng &rng) {
+SeatDims draw_office_chair(Rng &rng, bool wide) {
     SeatDims d;
     d.depth = rng.uniform(0.44, 0.48);
     d.width = rng.uniform(0.46, 0.52);
-    d.top = rng.uniform(0.42, 0.47);
+    d.top = wide ? rng.uniform(0.36, 0.52) : rng.uniform(0.42, 0.47);
     d.backrest = 1;
     d.armrests = rng.chance(0.5);
     return d;
 }
 
-SeatDims draw_plain_chair(Rng &rng) {
+SeatDims draw_plain_chair(Rng &rng, bool wide) {
     SeatDims d;
     d.depth = rng.uniform(0.40, 0.45);
     d.width = rng.uniform(0.40, 0.46);
-    d.top = rng.uniform(0.43, 0.47);
+    d.top = wide ? rng.uniform(0.36, 0.52) : rng.uniform(0.43, 0.47);
     d.backrest = 1;
     d.armrests = 0;
     return d;

@@ -139,7 +139,8 @@ void build_shell(Ctx &c) {
 // facing it (pushed in with a realistic gap) or, with probability p_away,
 // pulled back and turned away. Returns the chair or -1.
 int chair_at(Ctx &c, int table, const Pose2 &edge_frame, int group, bool office, double p_away) {
-    const SeatDims d = office ? draw_office_chair(c.rng) : draw_plain_chair(c.rng);
+    const bool wide = c.room.params.real_heights != 0;
+    const SeatDims d = office ? draw_office_chair(c.rng, wide) : draw_plain_chair(c.rng, wide);
     const bool away = c.rng.chance(p_away);
     Pose2 p;
     double swivel = 0; // an office chair turned on its base, still at the desk
@@ -178,7 +179,7 @@ int chair_at(Ctx &c, int table, const Pose2 &edge_frame, int group, bool office,
 }
 
 bool desk_group(Ctx &c, const Pose2 &p, int g, double depth, double width) {
-    const double top = c.rng.uniform(0.70, 0.76);
+    const double top = c.room.params.real_heights ? c.rng.uniform(0.62, 0.84) : c.rng.uniform(0.70, 0.76);
     const int desk = build_table(c.b, c.rng, AFM_ITEM_DESK, p, g, {depth, width}, top);
     const int n_mon = width >= 1.5 && c.rng.chance(0.4) ? 2 : 1;
     for (int k = 0; k < n_mon; ++k) {
@@ -199,7 +200,9 @@ bool desk_group(Ctx &c, const Pose2 &p, int g, double depth, double width) {
 bool table_with_chairs(Ctx &c, const Pose2 &p, int g, afm_item_kind_t kind, bool office) {
     const double depth = kind == AFM_ITEM_MEETING_TABLE ? c.rng.uniform(0.9, 1.1) : c.rng.uniform(0.8, 0.9);
     const double width = kind == AFM_ITEM_MEETING_TABLE ? c.rng.uniform(1.6, 2.4) : c.rng.uniform(1.2, 1.6);
-    const double top = kind == AFM_ITEM_MEETING_TABLE ? c.rng.uniform(0.72, 0.75) : c.rng.uniform(0.73, 0.76);
+    const double top = c.room.params.real_heights ? c.rng.uniform(0.62, 0.84)
+                       : kind == AFM_ITEM_MEETING_TABLE ? c.rng.uniform(0.72, 0.75)
+                                                        : c.rng.uniform(0.73, 0.76);
     const int t = build_table(c.b, c.rng, kind, p, g, {depth, width}, top);
     c.b.keepout(g, p, -depth / 2 - 0.9, depth / 2 + 0.9, -width / 2 - 0.3, width / 2 + 0.3);
     const int per_side = width >= 2.0 ? 3 : width >= 1.35 ? 2 : 1;

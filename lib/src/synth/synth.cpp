@@ -57,6 +57,7 @@ void check_params(const afm_synth_params_t &p) {
     range(p.voxel, 0.005, 0.2, "voxel");
     range(p.min_returns, 1, 1000, "min_returns");
     range(p.swivel, 0, 1, "swivel");
+    range(p.real_heights, 0, 1, "real_heights");
     if (p.max_points > 100000000)
         afm::fail(AFM_EINVAL, "afm_synth_params_t.max_points = %llu, expected at most 100 000 000",
                   static_cast<unsigned long long>(p.max_points));
@@ -119,6 +120,7 @@ void afm_synth_params_default(afm_synth_params_t *p) {
     p->min_returns = 2;
     p->max_points = 0;
     p->swivel = 0;
+    p->real_heights = 0;
 }
 
 afm_synth_room_t *afm_synth_room_create(const afm_synth_params_t *params) {
