@@ -48,6 +48,12 @@ for pair in "office-11 office-12" "office-12 office-11"; do
   [ -n "$tuned" ] && awk -v t="$tuned" -v o="$own" 'BEGIN { exit !(t + 1e-6 >= o) }' ||
     { echo "--loo-threshold on $1: F1 $tuned on $2, below its own threshold's $own"; cat "$tmp/loo.err"; exit 1; }
 done
+# --contributions: a table per affordance, groups as rows, with the mean
+# ground-truth score.
+"$bin" -q -m "$model" -a sitting-working --contributions "$tmp/office-11" > "$tmp/contrib.txt"
+grep -q "^sitting-working: mean w_i \* x_i at the ground-truth poses" "$tmp/contrib.txt" &&
+  grep -Eq "^dist +-?[0-9]" "$tmp/contrib.txt" && grep -Eq "^score +-?[0-9]" "$tmp/contrib.txt" ||
+  { echo "--contributions table missing:"; cat "$tmp/contrib.txt"; exit 1; }
 set +e
 "$bin" -q -m "$model" --loo-threshold "$tmp/office-11" >/dev/null 2>&1; [ $? -eq 2 ] || { echo "--loo-threshold with one group should exit 2"; exit 1; }
 set -e

@@ -17,6 +17,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -48,6 +49,12 @@ const char kUsage[] =
     "                         groups (rooms in one parent directory are one group:\n"
     "                         the scans of one real room): the model's ranking with\n"
     "                         a threshold learned on other scans of the same kind\n"
+    "      --contributions    also print, per affordance, what each group of features\n"
+    "                         adds to the score at the ground truth: the mean of\n"
+    "                         w_i * x_i over each room's ground-truth poses, for the\n"
+    "                         distances, occupancies, squared distances and each\n"
+    "                         layer of the normal cube (nz2: the n_z of layer 2 from\n"
+    "                         the bottom; sq: squares), and the mean score\n"
     "  -q, --quiet            no progress on stderr\n"
     "  -h, --help             show this help\n"
     "\n"
@@ -88,6 +95,7 @@ struct Row {
     // new kind of scan shows a high best score and a small share.
     double best_truth = NAN, above = NAN;
     std::vector<afm::learn::Counts> at; // --loo-threshold: the counts at each candidate
+    std::map<std::string, double> contrib; // --contributions: group -> mean w·x at the truth
     int group = 0;
 };
 
@@ -108,8 +116,21 @@ std::string parent_of(const std::string &dir) {
 }
 
 // One affordance of the model on one room.
+// The feature group of feature f of layout L (--contributions).
+std::string feature_group(const afm_feature_layout_t &L, int f) {
+    const int J = L.n_joints, C = L.cube_cells;
+    if (f < L.offset_collision)
+        return "dist";
+    if (f < L.offset_collision + J)
+        return "occ";
+    if (f < L.offset_normals)
+        return "dist^2";
+    const int r = f - L.offset_normals, cell = r / L.cell_features, ch = r % L.cell_features;
+    return std::string(ch >= 3 ? "sq" : "") + "n" + "xyz"[ch % 3] + std::to_string(cell / (C * C));
+}
+
 void test_room(const afm_model_affordance_t &a, const Room &r, int threads, const std::vector<float> *offsets,
-               Row &row) {
+               bool contributions, Row &row) {
     afm_pose_grid_t g;
     afm_pose_grid_default(&g);
     g.theta_steps = a.theta_steps;
@@ -136,6 +157,46 @@ void test_room(const afm_model_affordance_t &a, const Room &r, int threads, cons
         above += v > best;
     row.best_truth = best;
     row.above = static_cast<double>(above) / static_cast<double>(scores.size());
+    if (!contributions)
+        return;
+    std::vector<float> x(static_cast<size_t>(a.layout.n_features));
+    const double n = static_cast<double>(sd.positives.size());
+    double score = a.bias;
+    for (uint32_t i : sd.positives) {
+        d.features(0, i, x.data());
+        for (int f = 0; f < a.layout.n_features; ++f) {
+            const double v = static_cast<double>(a.weights[f]) * x[static_cast<size_t>(f)] / n;
+            row.contrib[feature_group(a.layout, f)] += v;
+            score += v;
+        }
+    }
+    row.contrib["score"] = score;
+}
+
+// --contributions: groups as rows, rooms with ground truth as columns; a
+// group is shown when it adds 0.3 or more somewhere.
+void print_contributions(const std::string &affordance, const std::vector<Row> &rows) {
+    std::vector<const Row *> with;
+    for (const Row &r : rows)
+        if (r.affordance == affordance && !r.contrib.empty())
+            with.push_back(&r);
+    if (with.empty())
+        return;
+    std::printf("\n%s: mean w_i * x_i at the ground-truth poses\n%-8s", affordance.c_str(), "group");
+    for (const Row *r : with)
+        std::printf(" %12.12s", r->room.c_str());
+    std::printf("\n");
+    for (const auto &kv : with.front()->contrib) {
+        double most = 0;
+        for (const Row *r : with)
+            most = std::max(most, std::fabs(r->contrib.at(kv.first)));
+        if (most < 0.3 && kv.first != "score")
+            continue;
+        std::printf("%-8s", kv.first.c_str());
+        for (const Row *r : with)
+            std::printf(" %12.2f", r->contrib.at(kv.first));
+        std::printf("\n");
+    }
 }
 
 void print_row(const Row &r) {
@@ -160,13 +221,14 @@ int main(int argc, char **argv) {
     std::string model_path, csv_path;
     std::vector<std::string> only;
     int threads = 0;
-    bool quiet = false, loo = false;
+    bool quiet = false, loo = false, contributions = false;
     static const option longs[] = {{"model", required_argument, nullptr, 'm'},
                                    {"affordance", required_argument, nullptr, 'a'},
                                    {"csv", required_argument, nullptr, 'C'},
                                    {"threads", required_argument, nullptr, 'T'},
                                    {"quiet", no_argument, nullptr, 'q'},
                                    {"loo-threshold", no_argument, nullptr, 'L'},
+                                   {"contributions", no_argument, nullptr, 'X'},
                                    {"help", no_argument, nullptr, 'h'},
                                    {nullptr, 0, nullptr, 0}};
     for (int c; (c = getopt_long(argc, argv, "m:a:qh", longs, nullptr)) != -1;) {
@@ -184,6 +246,7 @@ int main(int argc, char **argv) {
         }
         case 'q': quiet = true; break;
         case 'L': loo = true; break;
+        case 'X': contributions = true; break;
         case 'h': std::fputs(kUsage, stdout); return 0;
         default: usage_error("unknown option");
         }
@@ -255,7 +318,7 @@ int main(int argc, char **argv) {
             row.affordance = a.skeleton.name;
             row.group = static_cast<int>(std::find(parents.begin(), parents.end(), parent_of(r.dir)) - parents.begin());
             try {
-                test_room(a, r, threads, loo ? &offsets : nullptr, row);
+                test_room(a, r, threads, loo ? &offsets : nullptr, contributions, row);
             } catch (const std::exception &e) {
                 die(r.dir + ": " + a.skeleton.name + ": " + e.what());
             }
@@ -292,6 +355,8 @@ int main(int argc, char **argv) {
             print_row(pooled);
             rows.push_back(pooled);
         }
+        if (contributions)
+            print_contributions(a.skeleton.name, rows);
     }
     if (!csv_path.empty()) {
         FILE *f = std::fopen(csv_path.c_str(), "w");
