@@ -22,6 +22,8 @@
 #include "learn/naive_bayes.h"
 #include "learn/ssvm.h"
 
+#include "../common/room_dirs.h"
+
 #include <getopt.h>
 #include <sys/stat.h>
 
@@ -164,13 +166,7 @@ struct Room {
     bool train_only = false; // --train-also: never validates or tests
 };
 
-std::string parent_of(const std::string &dir) {
-    std::string d = dir;
-    while (d.size() > 1 && d.back() == '/')
-        d.pop_back();
-    const size_t k = d.find_last_of('/');
-    return k == std::string::npos ? "." : d.substr(0, k);
-}
+using afm_tools::parent_of;
 
 // Groups: each room its own, in order; with by_parent, one per distinct
 // parent directory, numbered in order of first appearance. Returns their

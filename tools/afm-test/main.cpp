@@ -9,6 +9,8 @@
 #include "learn/dataset.h"
 #include "learn/metrics.h"
 
+#include "../common/room_dirs.h"
+
 #include <getopt.h>
 
 #include <algorithm>
@@ -107,13 +109,7 @@ std::vector<float> threshold_offsets() {
     return v;
 }
 
-std::string parent_of(const std::string &dir) {
-    std::string d = dir;
-    while (d.size() > 1 && d.back() == '/')
-        d.pop_back();
-    const size_t k = d.find_last_of('/');
-    return k == std::string::npos ? "." : d.substr(0, k);
-}
+using afm_tools::parent_of;
 
 // One affordance of the model on one room.
 // The feature group of feature f of layout L (--contributions).

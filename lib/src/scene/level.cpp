@@ -281,6 +281,20 @@ void transform(afm_cloud &c, const double *T) {
 
 } // namespace
 
+namespace {
+
+// The parameters given, or the defaults for NULL, checked.
+afm_level_params_t checked(const afm_level_params_t *params) {
+    afm_level_params_t p;
+    afm_level_params_default(&p);
+    if (params)
+        p = *params;
+    check(p);
+    return p;
+}
+
+} // namespace
+
 extern "C" {
 
 void afm_level_params_default(afm_level_params_t *p) {
@@ -297,13 +311,8 @@ int afm_level_estimate(const afm_cloud_t *cloud, const afm_level_params_t *param
     return afm::guard([&] {
         if (!cloud || !out)
             fail(AFM_EINVAL, "afm_level_estimate: NULL argument");
-        afm_level_params_t p;
-        afm_level_params_default(&p);
-        if (params)
-            p = *params;
-        check(p);
         afm_level_t r{};
-        estimate(*cloud, p, r);
+        estimate(*cloud, checked(params), r);
         *out = r;
     });
 }
@@ -320,13 +329,8 @@ int afm_cloud_level(afm_cloud_t *cloud, const afm_level_params_t *params, afm_le
     return afm::guard([&] {
         if (!cloud)
             fail(AFM_EINVAL, "afm_cloud_level: NULL cloud");
-        afm_level_params_t p;
-        afm_level_params_default(&p);
-        if (params)
-            p = *params;
-        check(p);
         afm_level_t r{};
-        estimate(*cloud, p, r);
+        estimate(*cloud, checked(params), r);
         transform(*cloud, r.transform);
         if (out)
             *out = r;
