@@ -229,6 +229,14 @@ TEST(CloudTransform, RefusesWhatIsNotRigidAndLeavesTheCloud) {
     const double nan[16] = {1, 0, 0, NAN, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
     refused(nan, "not finite");
     refused(nullptr, "NULL");
+    // A rotation by 45 degrees takes (3e38, 3e38, 0) beyond float's range.
+    const float big[3] = {3e38f, 3e38f, 0};
+    Cloud huge(afm_cloud_create(big, nullptr, 1));
+    const double s = std::sqrt(0.5);
+    const double turn[16] = {s, -s, 0, 0, s, s, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+    EXPECT_EQ(afm_cloud_transform(huge.get(), turn), AFM_EINVAL);
+    EXPECT_NE(std::strstr(afm_error_detail(), "leaves the range of float"), nullptr) << afm_error_detail();
+    EXPECT_EQ(afm_cloud_points(huge.get())[0], 3e38f);
     const double id[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
     EXPECT_EQ(afm_cloud_transform(nullptr, id), AFM_EINVAL);
 }

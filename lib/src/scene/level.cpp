@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <unordered_map>
 #include <vector>
 
@@ -261,9 +262,11 @@ void transform(afm_cloud &c, const double *T) {
     for (size_t i = 0; i < n; ++i) {
         const Eigen::Vector3d q = R * point(c, i) + t;
         for (int a = 0; a < 3; ++a) {
-            moved[3 * i + a] = static_cast<float>(q(a));
-            if (!std::isfinite(moved[3 * i + a]))
+            // Checked before the cast: a double beyond float's range does
+            // not convert (undefined behaviour, not infinity).
+            if (!(std::fabs(q(a)) <= static_cast<double>(std::numeric_limits<float>::max())))
                 fail(AFM_EINVAL, "afm_cloud_transform: point %zu leaves the range of float", i);
+            moved[3 * i + a] = static_cast<float>(q(a));
         }
     }
     c.xyz.swap(moved);
