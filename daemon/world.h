@@ -49,11 +49,13 @@ struct WorldParams {
 
 // What integrating one scan did.
 struct Update {
-    bool changed = false;   // the map changed (else nothing to publish)
+    bool changed = false;   // the scene and so maybe the map changed (else nothing to publish)
     bool full = false;      // recomputed everywhere (first scan, grid grew, floor moved)
     // When !full: the box round the (x, y) columns that changed (map frame),
     // and the share of the map's (x, y, θ) rescored (those whose poses read
-    // a voxel that changed: afm_map_update_scene).
+    // a voxel that changed: afm_map_update_scene). It may be 0: voxels
+    // above every pose's reach change the scene (and the planning view
+    // built from it) but no score.
     double region_min[2] = {0, 0}, region_max[2] = {0, 0};
     double rescored_fraction = 0;
     size_t flips = 0;       // OctoMap voxels whose occupancy the scan changed

@@ -27,7 +27,8 @@
 // finite points, no more than the message had; integrate throws nothing
 // but std::exception (afmd catches those and counts the scan rejected); an
 // OctoMap voxel is occupied only where a point of the input fell; a
-// changed map has a map, an update in place a rectangle; and the grid and
+// changed map has a map, an update in place a rectangle and a rescored
+// share in [0, 1]; and the grid and
 // skeleton messages afmd would publish pass afm_lcm_check.
 //
 //   AFM_FUZZ_WRITE_SEEDS=tests/fuzz/seeds/afmd_world build/fuzz/fuzz_afmd_world
@@ -139,8 +140,10 @@ void integrate(afmd::World &world, const afmd::Scan &scan, KeySet &keys) {
         die("integrate says the map changed, but there is no map");
     if (!u.full && !(u.region_min[0] <= u.region_max[0] && u.region_min[1] <= u.region_max[1]))
         die("an update in place with an empty rectangle");
-    if (!u.full && !(u.rescored_fraction > 0 && u.rescored_fraction <= 1))
-        die("an update in place rescored a share of the map outside (0, 1]", std::to_string(u.rescored_fraction));
+    // 0 is a share too: voxels that changed where no pose reads them (above
+    // every torso's reach) change the scene, not a score (crash-0d78db89).
+    if (!u.full && !(u.rescored_fraction >= 0 && u.rescored_fraction <= 1))
+        die("an update in place rescored a share of the map outside [0, 1]", std::to_string(u.rescored_fraction));
     // Daemon::publish_map.
     const afm_map_t *map = world.map();
     for (size_t a = 0; a < afm_map_count(map); ++a)
