@@ -11,6 +11,13 @@ AFM_BUILD=${AFM_BUILD:-build}
 fail() { echo "FAIL: $*"; exit 1; }
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 
+# In a git checkout, every seed is committed: a seed only this machine has
+# (as .gitignore once made of every crash-*) protects no one else.
+if git rev-parse --is-inside-work-tree >/dev/null 2>&1; then
+  stray=$(git ls-files --others -- tests/fuzz/seeds)
+  [ -z "$stray" ] || fail "seeds not committed (git add them): $stray"
+fi
+
 n=0
 for src in tests/fuzz/fuzz_*.cpp; do
   name=$(basename "$src" .cpp); name=${name#fuzz_}
