@@ -37,6 +37,7 @@ inline afm_pose_grid_t seat_grid() {
     afm_pose_grid_default(&g);
     g.theta_steps = 8;
     g.z_levels = 1;
+    g.seat_levels = 0; // the band alone: the 0.74 m table would be a raised seat (afm_scene_seats)
     return g;
 }
 

@@ -86,6 +86,15 @@ inline std::vector<float> small_room() {
     return xyz;
 }
 
+// small_room with a bar stool: a 0.36 m box whose top is 0.72 m high (0.70 m
+// over the floor), in the room's free corner. The table (1.2 m²) is no seat;
+// the stool is (afm_scene_seats).
+inline std::vector<float> stool_room() {
+    std::vector<float> xyz = small_room();
+    add_box(xyz, 0.52, 0.42, 0.02, 0.88, 0.78, 0.72, 0.02);
+    return xyz;
+}
+
 } // namespace fixtures
 
 #endif

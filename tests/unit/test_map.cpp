@@ -45,8 +45,9 @@ std::string slurp(const std::string &path) {
 // Thesis §3.4.2: the map holds, per (x, y, θ), the best score over z. The
 // oracle scores each pose through its feature vector. With squares, the
 // second affordance's layout holds squared features.
-static void expect_volume_is_max_over_z(bool squares) {
-    fixtures::Cloud cloud = fixtures::make_cloud(fixtures::small_room());
+static void expect_volume_is_max_over_z(bool squares, const std::vector<float> &room = fixtures::small_room(),
+                                        int levels = 3) {
+    fixtures::Cloud cloud = fixtures::make_cloud(room);
     fixtures::Scene scene = fixtures::make_scene(cloud.get());
     Model model = model_with_positives(scene.get(), squares);
     Map map = infer(model.get(), scene.get());
@@ -61,6 +62,7 @@ static void expect_volume_is_max_over_z(bool squares) {
         ASSERT_NE(it, nullptr);
         int dims[4];
         afm_pose_iter_dims(it, dims, nullptr);
+        EXPECT_EQ(dims[2], levels) << "affordance " << a;
         int vd[3];
         const float *vol = afm_map_volume(map.get(), a, vd);
         ASSERT_EQ(vd[0], dims[0]);
@@ -118,6 +120,12 @@ static void expect_volume_is_max_over_z(bool squares) {
 TEST(Map, VolumeIsTheMaxOverZOfEveryPoseScoredOneByOne) { expect_volume_is_max_over_z(false); }
 
 TEST(Map, VolumeWithSquaredFeaturesIsTheMaxOverZOfEveryPose) { expect_volume_is_max_over_z(true); }
+
+// With a bar stool, both seated affordances (the fixture's two) get a fourth
+// torso level, above a gap: the map is still the max over every level.
+TEST(Map, VolumeIsTheMaxOverEveryLevelWithARaisedSeat) {
+    expect_volume_is_max_over_z(false, fixtures::stool_room(), 4);
+}
 
 TEST(Map, ThreadCountDoesNotChangeAnyBit) {
     fixtures::Cloud cloud = fixtures::make_cloud(fixtures::small_room());

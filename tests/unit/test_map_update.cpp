@@ -71,6 +71,14 @@ TwoScenes box_at_open_edge() {
     return TwoScenes(before, after, 0.1);
 }
 
+// The stool room, and the same with a box in a corner: the seated
+// skeletons' torso levels have a gap (afm_scene_seats) on both.
+TwoScenes stool_and_box() {
+    std::vector<float> before = fixtures::stool_room(), after = before;
+    fixtures::add_box(after, 3.02, 2.42, 0.02, 3.28, 2.68, 0.46, 0.02);
+    return TwoScenes(before, after, 1.0);
+}
+
 } // namespace
 
 // Every (x, y, θ) one of whose torso levels has another feature vector on
@@ -79,9 +87,12 @@ TwoScenes box_at_open_edge() {
 // Small margins put kernels over the grid's edge, where every pose is
 // marked; at the open edge that is what catches the clamped reads.
 TEST(MapUpdate, MarksEveryPoseWhoseFeaturesDifferAndFewOthers) {
-    for (int room = 0; room < 3; ++room) {
-        TwoScenes sc = room == 0 ? corner_boxes(1.0) : room == 1 ? corner_boxes(0.3) : box_at_open_edge();
-        const double margin = room == 0 ? 1.0 : 0.3;
+    for (int room = 0; room < 4; ++room) {
+        TwoScenes sc = room == 0   ? corner_boxes(1.0)
+                       : room == 1 ? corner_boxes(0.3)
+                       : room == 2 ? box_at_open_edge()
+                                   : stool_and_box();
+        const double margin = room == 0 || room == 3 ? 1.0 : 0.3;
         const afm::map::SceneChanges changes = afm::map::scene_changes(*sc.s0, *sc.s1);
         EXPECT_FALSE(changes.normal_columns.empty());
         EXPECT_FALSE(changes.voxels.empty());
@@ -155,6 +166,29 @@ TEST(MapUpdate, SceneUpdateEqualsFullRecompute) {
     ASSERT_EQ(afm_map_update_scene(region.get(), sc.s0.get(), sc.s1.get(), &rescored), AFM_OK)
         << afm_error_detail();
     expect_same_map(region.get(), region1.get());
+}
+
+// With a bar stool in both scenes (a seat level above a gap) the update is
+// the fresh inference; a stool that appears moves the torso levels, which
+// an update refuses (afmd then infers anew), leaving the map as it was.
+TEST(MapUpdate, SceneUpdateWithARaisedSeat) {
+    TwoScenes sc = stool_and_box();
+    Model model = model_with_positives(sc.s0.get());
+    Map map = infer(model.get(), sc.s0.get()), full1 = infer(model.get(), sc.s1.get());
+    size_t rescored = 0;
+    ASSERT_EQ(afm_map_update_scene(map.get(), sc.s0.get(), sc.s1.get(), &rescored), AFM_OK) << afm_error_detail();
+    EXPECT_GT(rescored, 0u);
+    expect_same_map(map.get(), full1.get());
+
+    TwoScenes appear(fixtures::small_room(), fixtures::stool_room(), 1.0);
+    Map before = infer(model.get(), appear.s0.get()), fresh = infer(model.get(), appear.s0.get());
+    EXPECT_EQ(afm_map_update_scene(before.get(), appear.s0.get(), appear.s1.get(), &rescored), AFM_EMISMATCH);
+    expect_same_map(before.get(), fresh.get());
+    afm_scene_info_t g;
+    afm_scene_info(appear.s0.get(), &g);
+    std::vector<uint8_t> columns(size_t(g.nx) * g.ny, 1);
+    EXPECT_EQ(afm_map_update_columns(before.get(), appear.s1.get(), columns.data(), nullptr), AFM_EMISMATCH);
+    expect_same_map(before.get(), fresh.get());
 }
 
 TEST(MapUpdate, SceneUpdateRefusesOtherGridsAndNull) {

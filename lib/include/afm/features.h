@@ -110,6 +110,12 @@ typedef struct {
     /* The torso z levels: the voxel holding floor + torso_height, and this
      * many voxels above and below it. Default 1 (three levels). Range [0, 50]. */
     int z_levels;
+    /* 1 (the default): for a seated skeleton (its hips within 0.15 m of its
+     * knees' height), also the torso level that puts its hips on each of
+     * the scene's raised seats (afm_scene_seats) when the band above misses
+     * it, at most 4 more levels (the seats of largest area first): a person
+     * on a bar stool or a high chair. 0: the band alone, as the thesis. */
+    int seat_levels;
     /* The x, y rectangle whose voxel centres are visited, metres (inclusive
      * bounds). NaN (the default) in any of the four means the points'
      * bounding box. It is clipped to the grid. */
@@ -143,8 +149,15 @@ AFM_API void afm_pose_iter_destroy(afm_pose_iter_t *it);
 AFM_API uint64_t afm_pose_iter_count(const afm_pose_iter_t *it);
 
 /* The grid's extent: dims = {NX, NY, NZ, NT}; first = scene voxel indices
- * (ix, iy, iz) of pose index 0. Either pointer may be NULL. */
+ * (ix, iy, iz) of pose index 0. Either pointer may be NULL. The torso
+ * levels are not always consecutive (seat_levels): afm_pose_iter_z_cells
+ * has them all. */
 AFM_API void afm_pose_iter_dims(const afm_pose_iter_t *it, int dims[4], int first[3]);
+
+/* The scene voxel z index of each of the NZ torso levels, ascending: first
+ * the band of the template's height, then any seat levels above it. Owned
+ * by the iterator; NULL for a NULL iterator. */
+AFM_API const int *afm_pose_iter_z_cells(const afm_pose_iter_t *it);
 
 /* The feature layout the iterator computes. */
 AFM_API const afm_feature_layout_t *afm_pose_iter_layout(const afm_pose_iter_t *it);

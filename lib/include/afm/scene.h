@@ -146,6 +146,27 @@ AFM_API const float *afm_scene_distance(const afm_scene_t *scene);
  * grids differ in size, origin or resolution). */
 AFM_API int afm_scene_changed_columns(const afm_scene_t *a, const afm_scene_t *b, uint8_t *mask, size_t *changed);
 
+/* A raised seat: a small horizontal surface facing up with room above it
+ * for a seated body, its top 0.30 to 0.85 m over the floor (a stool, a high
+ * chair, a bench, a low table: geometry alone cannot tell them apart). The
+ * pose grid adds a torso level for each (afm_pose_grid_t.seat_levels). */
+typedef struct {
+    double height;  /* the surface over the floor, metres (mean of its voxels' centres) */
+    double min[2];  /* x, y extent, metres (voxel edges) */
+    double max[2];
+    double area;    /* m², its (x, y) voxels */
+} afm_seat_t;
+
+/* The seats found when the scene was built (docs/map.md, "Seats at any
+ * height"): the voxels of its layers 0.30–0.85 m over the floor that are
+ * occupied, face up (normal z >= 0.5) and have 0.30 m of free voxels above,
+ * joined into 8-connected patches (across neighbouring layers too), kept
+ * when a patch covers 0.05 to 1.0 m² and is at least 0.2 m across and at
+ * most 2 m long. Sorted by height, then x, then y. *out (may be NULL)
+ * receives the scene's own array. Returns the number of seats (0 for a NULL
+ * scene). */
+AFM_API size_t afm_scene_seats(const afm_scene_t *scene, const afm_seat_t **out);
+
 /* Finds the voxel containing point p (metres). Writes its indices to ijk[3]
  * and returns 0, or returns AFM_ERANGE when p lies outside the grid (ijk then
  * holds the nearest voxel, clamped to the grid). */

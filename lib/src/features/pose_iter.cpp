@@ -35,7 +35,7 @@ afm_pose_t pose_at(const afm_pose_iter &it, uint64_t index) {
     const int ix = static_cast<int>(index % nx);
     const int iy = static_cast<int>(index / nx);
     const afm_scene &s = *it.scene;
-    return afm_pose_t{s.centre(it.first[0] + ix, 0), s.centre(it.first[1] + iy, 1), s.centre(it.first[2] + iz, 2),
+    return afm_pose_t{s.centre(it.first[0] + ix, 0), s.centre(it.first[1] + iy, 1), s.centre(it.z_cells[iz], 2),
                       it.theta[itheta]};
 }
 
@@ -44,8 +44,35 @@ void features_at(const afm_pose_iter &it, uint64_t index, float *out) {
     const int itheta = static_cast<int>(index % nt);
     index /= nt;
     const int t[3] = {it.first[0] + static_cast<int>((index / nz) % nx), it.first[1] + static_cast<int>(index / nz / nx),
-                      it.first[2] + static_cast<int>(index % nz)};
+                      it.z_cells[index % nz]};
     afm::features::gather(*it.scene, t, it.kernels[itheta], it.layout, out);
+}
+
+// Seat levels (afm_pose_grid_t.seat_levels): a seated template is one whose
+// thighs are about level; each raised seat of the scene gets the torso level
+// that puts the mean of its hip joints at the seat's height, unless the band
+// already holds it. The seats of largest area choose first.
+constexpr double kSeatedThighs = 0.15; // metres between mean hip and mean knee height
+constexpr size_t kMaxSeatLevels = 4;
+
+void add_seat_levels(const afm_scene &s, const afm_skeleton_t &sk, std::vector<int> &cells) {
+    const double hips = (sk.joints[AFM_JOINT_LEFT_HIP][2] + sk.joints[AFM_JOINT_RIGHT_HIP][2]) / 2.0;
+    const double knees = (sk.joints[AFM_JOINT_LEFT_KNEE][2] + sk.joints[AFM_JOINT_RIGHT_KNEE][2]) / 2.0;
+    if (!(std::abs(hips - knees) <= kSeatedThighs) || s.seats.empty())
+        return;
+    std::vector<afm_seat_t> by_area = s.seats;
+    std::stable_sort(by_area.begin(), by_area.end(),
+                     [](const afm_seat_t &a, const afm_seat_t &b) { return a.area > b.area; });
+    const size_t band = cells.size();
+    for (const afm_seat_t &seat : by_area) {
+        if (cells.size() - band >= kMaxSeatLevels)
+            break;
+        const int z = s.cell_of(s.info.floor_z + seat.height - hips, 2);
+        if (z < 0 || z >= s.info.nz || std::find(cells.begin(), cells.end(), z) != cells.end())
+            continue;
+        cells.push_back(z);
+    }
+    std::sort(cells.begin(), cells.end());
 }
 
 } // namespace
@@ -63,6 +90,8 @@ afm_pose_iter *afm::features::create_iter(const afm_scene_t *scene, const afm_sk
         fail(AFM_EINVAL, "pose grid: theta_steps %d is outside [1, 3600]", g.theta_steps);
     if (g.z_levels < 0 || g.z_levels > 50)
         fail(AFM_EINVAL, "pose grid: z_levels %d is outside [0, 50]", g.z_levels);
+    if (g.seat_levels != 0 && g.seat_levels != 1)
+        fail(AFM_EINVAL, "pose grid: seat_levels %d is neither 0 nor 1", g.seat_levels);
     if (!std::isfinite(skeleton->torso_height))
         fail(AFM_EINVAL, "pose grid: skeleton '%.*s' has a non-finite torso height", AFM_SKELETON_NAME_MAX,
              skeleton->name);
@@ -92,8 +121,12 @@ afm_pose_iter *afm::features::create_iter(const afm_scene_t *scene, const afm_sk
     const double target = info.floor_z + skeleton->torso_height;
     const int centre = scene->cell_of(target, 2);
     const int zlo = std::max(centre - g.z_levels, 0), zhi = std::min(centre + g.z_levels, info.nz - 1);
-    it->first[2] = zlo;
-    it->dims[2] = zhi >= zlo ? zhi - zlo + 1 : 0;
+    for (int z = zlo; z <= zhi; ++z)
+        it->z_cells.push_back(z);
+    if (g.seat_levels)
+        add_seat_levels(*scene, *skeleton, it->z_cells);
+    it->first[2] = it->z_cells.empty() ? zlo : it->z_cells.front();
+    it->dims[2] = static_cast<int>(it->z_cells.size());
     it->dims[3] = g.theta_steps;
 
     const double zero[3] = {0, 0, 0};
@@ -123,6 +156,7 @@ void afm_pose_grid_default(afm_pose_grid_t *g) {
         return;
     g->theta_steps = 63;
     g->z_levels = 1;
+    g->seat_levels = 1;
     g->region_min[0] = g->region_min[1] = NAN;
     g->region_max[0] = g->region_max[1] = NAN;
 }
@@ -145,6 +179,8 @@ void afm_pose_iter_dims(const afm_pose_iter_t *it, int dims[4], int first[3]) {
     if (first)
         std::copy(it->first, it->first + 3, first);
 }
+
+const int *afm_pose_iter_z_cells(const afm_pose_iter_t *it) { return it ? it->z_cells.data() : nullptr; }
 
 const afm_feature_layout_t *afm_pose_iter_layout(const afm_pose_iter_t *it) { return it ? &it->layout : nullptr; }
 
@@ -170,8 +206,16 @@ int afm_pose_iter_index_of(const afm_pose_iter_t *it, const afm_pose_t *pose, ui
         if (!std::isfinite(p[a]))
             return AFM_EINVAL;
         const double c = std::round((p[a] - s.info.origin[a]) / r - 0.5);
-        if (std::abs(p[a] - (s.info.origin[a] + (c + 0.5) * r)) > 1e-3 || c - it->first[a] < 0 ||
-            c - it->first[a] >= it->dims[a])
+        if (std::abs(p[a] - (s.info.origin[a] + (c + 0.5) * r)) > 1e-3)
+            return AFM_ENOTFOUND;
+        if (a == 2) {
+            const auto z = std::find(it->z_cells.begin(), it->z_cells.end(), static_cast<int>(c));
+            if (z == it->z_cells.end())
+                return AFM_ENOTFOUND;
+            cell[2] = static_cast<int>(z - it->z_cells.begin());
+            continue;
+        }
+        if (c - it->first[a] < 0 || c - it->first[a] >= it->dims[a])
             return AFM_ENOTFOUND;
         cell[a] = static_cast<int>(c) - it->first[a];
     }

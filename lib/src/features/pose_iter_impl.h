@@ -14,6 +14,7 @@ struct afm_pose_iter {
     afm_feature_layout_t layout;
     int dims[4];  // NX, NY, NZ, NT
     int first[3]; // scene voxel of pose 0
+    std::vector<int> z_cells; // scene voxel z of each torso level (dims[2] of them, ascending; z_cells[0] = first[2])
     std::vector<double> theta;
     std::vector<afm::features::PoseKernel> kernels; // one per θ, torso at a voxel centre
     // The grid the kernels' index steps are for (the scene may be gone when

@@ -69,7 +69,10 @@ void mark_heading(const afm_pose_iter &it, int t, const std::vector<features::Po
                   const SceneChanges &c, uint8_t *m, std::vector<std::array<int, 2>> &columns) {
     const afm_scene_info_t &g = it.scene->info;
     const int NX = it.dims[0], NY = it.dims[1], NZ = it.dims[2];
+    // The torso levels fz .. ztop (seat levels may leave gaps: poses at a
+    // gap's heights do not exist, so marking for them marks a superset).
     const int fx = it.first[0], fy = it.first[1], fz = it.first[2];
+    const int ztop = NZ > 0 ? it.z_cells.back() : fz - 1;
     const size_t plane = static_cast<size_t>(NX) * static_cast<size_t>(NY);
     const features::PoseKernel &k = it.kernels[t];
     // A heading scored with other offsets, or whose kernels leave the grid
@@ -77,7 +80,7 @@ void mark_heading(const afm_pose_iter &it, int t, const std::vector<features::Po
     // (Kernels depend on the skeleton, layout, θ and resolution only, so the
     // first never happens on one grid; it costs nothing to be sure.)
     if (t >= static_cast<int>(scored_with.size()) || !same_offsets(k, scored_with[t]) || fz + k.lo[2] < 0 ||
-        fz + NZ - 1 + k.hi[2] >= g.nz) {
+        ztop + k.hi[2] >= g.nz) {
         std::fill(m, m + plane, uint8_t(1));
         return;
     }
@@ -86,8 +89,8 @@ void mark_heading(const afm_pose_iter &it, int t, const std::vector<features::Po
         if (px >= 0 && py >= 0 && px < NX && py < NY)
             m[static_cast<size_t>(py) * NX + px] = 1;
     };
-    // Normals: the torso levels fz .. fz + NZ - 1 read cube column (dx, dy)
-    // at heights fz + dz0 .. fz + NZ - 1 + dz1. A yaw leaves every column
+    // Normals: the torso levels fz .. ztop read cube column (dx, dy)
+    // at heights fz + dz0 .. ztop + dz1. A yaw leaves every column
     // of the cube its full height, so the changed columns in view are found
     // once per span of heights, not once per cube column.
     const std::vector<CellColumn> cube = cell_columns(k);
@@ -98,7 +101,7 @@ void mark_heading(const afm_pose_iter &it, int t, const std::vector<features::Po
             span1 = cc.dz1;
             columns.clear();
             for (const auto &n : c.normal_columns)
-                if (n[3] >= fz + span0 && n[2] <= fz + NZ - 1 + span1)
+                if (n[3] >= fz + span0 && n[2] <= ztop + span1)
                     columns.push_back({n[0], n[1]});
         }
         for (const auto &n : columns)
@@ -108,7 +111,7 @@ void mark_heading(const afm_pose_iter &it, int t, const std::vector<features::Po
     for (const auto &v : c.voxels)
         for (const auto &o : k.joints) {
             const int tz = v[2] - o[2];
-            if (tz >= fz && tz < fz + NZ)
+            if (tz >= fz && tz <= ztop)
                 mark(v[0] - o[0], v[1] - o[1]);
         }
     // Poses whose kernels leave the grid in x or y read clamped voxels.

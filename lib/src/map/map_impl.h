@@ -32,6 +32,7 @@ struct Layer {
     IterPtr it;                     // every pose of the map's region, on the scene it was built from
     int dims[4] = {0, 0, 0, 0};     // the iterator's NX, NY, NZ, NT
     int first[3] = {0, 0, 0};       // its scene voxel of pose 0
+    std::vector<int> z_cells;       // its torso levels (scene voxel z), best_z's values index them
     std::vector<float> volume;      // NX·NY·NT: max over z
     std::vector<uint8_t> best_z;    // NX·NY·NT: the z level that won
     std::array<std::vector<float>, AFM_MAP_LAYER_COUNT> layers; // NX·NY each

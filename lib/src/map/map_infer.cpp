@@ -169,9 +169,10 @@ size_t update_rects(afm_map &map, const afm_scene_t *scene, const std::vector<st
             const Layer &L = map.layers[a];
             owned.push_back(make_iter(L, scene, lo, hi));
             const afm_pose_iter &it = *owned.back();
-            if (it.first[2] != L.first[2] || it.dims[2] != L.dims[2])
-                fail(AFM_EMISMATCH, "map update: the floor moved (torso levels from voxel %d, were %d)", it.first[2],
-                     L.first[2]);
+            if (it.z_cells != L.z_cells)
+                fail(AFM_EMISMATCH, "map update: the torso levels moved (the floor or a raised seat changed: %d "
+                                    "levels from voxel %d, were %d from %d)",
+                     it.dims[2], it.first[2], L.dims[2], L.first[2]);
             if (it.count == 0)
                 continue;
             blocks.push_back({a, &it});
@@ -205,8 +206,9 @@ size_t update_scene(afm_map &map, const afm_scene_t *before, const afm_scene_t *
         iters.push_back(map.whole ? make_iter(L, after, nullptr, nullptr, L.it.get())
                                   : make_iter(L, after, lo, hi, L.it.get()));
         const afm_pose_iter &it = *iters.back();
-        if (!std::equal(it.dims, it.dims + 4, L.dims) || !std::equal(it.first, it.first + 3, L.first))
-            fail(AFM_EMISMATCH, "afm_map_update_scene: the poses moved (the floor or the extent changed)");
+        if (!std::equal(it.dims, it.dims + 4, L.dims) || !std::equal(it.first, it.first + 3, L.first) ||
+            it.z_cells != L.z_cells)
+            fail(AFM_EMISMATCH, "afm_map_update_scene: the poses moved (the floor, a raised seat or the extent changed)");
         const size_t marked = afm::map::mark_changed_poses(it, L.it->kernels, changes, masks[a], map.params.nthreads);
         if (marked == 0)
             continue;
@@ -267,6 +269,7 @@ int afm_map_infer(const afm_model_t *model, const afm_scene_t *scene, const doub
                 fail(AFM_EEMPTY, "afm_map_infer: the region holds no pose");
             std::copy(L.it->dims, L.it->dims + 4, L.dims);
             std::copy(L.it->first, L.it->first + 3, L.first);
+            L.z_cells = L.it->z_cells;
             const size_t cells = static_cast<size_t>(L.dims[0]) * L.dims[1];
             L.volume.assign(cells * L.dims[3], 0.0f);
             L.best_z.assign(cells * L.dims[3], 0);

@@ -22,7 +22,7 @@ afm_map_skeleton_t pose_at(const Layer &L, const afm_scene_info_t &g, size_t cel
     afm_map_skeleton_t s{};
     s.x = static_cast<float>(voxel_centre(g, 0, L.first[0] + ix));
     s.y = static_cast<float>(voxel_centre(g, 1, L.first[1] + iy));
-    s.z = static_cast<float>(voxel_centre(g, 2, L.first[2] + L.best_z[v]));
+    s.z = static_cast<float>(voxel_centre(g, 2, L.z_cells[L.best_z[v]]));
     s.theta = static_cast<float>(L.it->theta[t]);
     s.score = score;
     s.probability = static_cast<float>(afm_model_probability(&L.model, score));
@@ -74,7 +74,7 @@ void reduce(Layer &L, const afm_pose_iter_t *it, const std::vector<float> &score
                     bt = t;
             L.layers[AFM_MAP_SCORE][cell] = vol[bt];
             L.layers[AFM_MAP_THETA][cell] = static_cast<float>(it->theta[bt]);
-            L.layers[AFM_MAP_Z][cell] = static_cast<float>(voxel_centre(g, 2, L.first[2] + bz[bt]));
+            L.layers[AFM_MAP_Z][cell] = static_cast<float>(voxel_centre(g, 2, it->z_cells[bz[bt]]));
             L.layers[AFM_MAP_LIKELIHOOD][cell] = static_cast<float>(afm_model_probability(&L.model, vol[bt]));
         }
 }

@@ -58,6 +58,7 @@ afm_scene *create_scene(const afm_cloud &cloud, const afm_scene_params_t &p, Pca
         s->info.floor_z = p.floor_z;
         s->info.floor_estimated = 0;
     }
+    s->seats = find_seats(*s);
     s->distance.resize(s->occupancy.size());
     int rc = afm_edt_compute(s->occupancy.data(), s->info.nx, s->info.ny, s->info.nz,
                              static_cast<float>(s->info.resolution), p.nthreads, s->distance.data());

@@ -17,6 +17,7 @@ struct afm_scene {
     // voxels, x y z: the surface at twice the voxel resolution, for the
     // skeleton map's 3D check, where a whole voxel is too coarse a body.
     std::vector<float> surface;
+    std::vector<afm_seat_t> seats; // raised seats (seats.cpp), found once per scene
 
     size_t index(int ix, int iy, int iz) const {
         return static_cast<size_t>(ix) +
@@ -103,6 +104,10 @@ void compute_normals(const afm_cloud &cloud, std::vector<FineCell> &cells, afm_s
 // afm_scene_create's pipeline; with memo, as compute_normals, and memo
 // takes this build's cells. memo is left as it was if this throws.
 afm_scene *create_scene(const afm_cloud &cloud, const afm_scene_params_t &p, PcaMemo *memo);
+
+// The raised seats of a built scene (occupancy, normals, floor), as
+// afm_scene_seats documents them (seats.cpp).
+std::vector<afm_seat_t> find_seats(const afm_scene &s);
 
 // Estimates the floor height from upward-facing fine cells or voxels
 // (floor.cpp).

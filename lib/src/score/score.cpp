@@ -31,8 +31,10 @@ Box box_of(const afm_pose_iter &it, int iy0, int iy1) {
     Box b;
     b.y0 = std::max(0, it.first[1] + iy0 + lo[1]);
     b.y1 = std::min(g.ny - 1, it.first[1] + iy1 + hi[1]);
-    b.z0 = std::max(0, it.first[2] + lo[2]);
-    b.z1 = std::min(g.nz - 1, it.first[2] + it.dims[2] - 1 + hi[2]);
+    if (it.z_cells.empty()) // no pose: an empty box
+        return Box{0, -1, 0, -1};
+    b.z0 = std::max(0, it.z_cells.front() + lo[2]);
+    b.z1 = std::min(g.nz - 1, it.z_cells.back() + hi[2]);
     return b;
 }
 
@@ -342,7 +344,7 @@ Engine engine() {
 void score_one(const Row &r, int ix, int iz, std::vector<float> &scratch) {
     const afm_pose_iter &it = *r.it;
     scratch.resize(static_cast<size_t>(it.layout.n_features));
-    const int t3[3] = {it.first[0] + ix, it.first[1] + r.iy, it.first[2] + iz};
+    const int t3[3] = {it.first[0] + ix, it.first[1] + r.iy, it.z_cells[iz]};
     features::gather(*it.scene, t3, it.kernels[r.t], it.layout, scratch.data());
     r.out[pose_index(it, ix, r.iy, iz, r.t)] = afm_score_features(r.w, r.b, scratch.data(), it.layout.n_features);
     if (r.macs)

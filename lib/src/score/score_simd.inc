@@ -152,7 +152,7 @@ template <int R, int V> void score_rows(const Row &r) {
     const int ty = it.first[1] + r.iy;
     const bool y_inside = ty + k.lo[1] >= 0 && ty + R - 1 + k.hi[1] < n[1];
     for (int iz = 0; iz < it.dims[2]; ++iz) {
-        const int tz = it.first[2] + iz;
+        const int tz = it.z_cells[iz];
         const bool yz_inside = y_inside && tz + k.lo[2] >= 0 && tz + k.hi[2] < n[2];
         // Blocks of voxels side by side take the vector path when every
         // kernel of the block stays on the grid. A block may start before

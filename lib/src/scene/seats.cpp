@@ -1,0 +1,138 @@
+// Raised seats (issue #22): the thesis searches torso heights within one
+// voxel of the template's (§3.2.6), so a person on a bar stool or a high
+// chair is never posed. The scene lists the small up-facing surfaces with
+// room above them at seat heights the template's band does not reach; the
+// pose grid adds one torso level for each (features/pose_iter.cpp).
+#include "scene/scene_impl.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <tuple>
+#include <vector>
+
+namespace afm {
+namespace scene {
+namespace {
+
+constexpr double kLowest = 0.30, kHighest = 0.85; // seat tops over the floor, metres
+constexpr float kMinUp = 0.5f;                   // normal z of an up-facing voxel (voxel normals are means: shorter at edges)
+constexpr double kHeadroom = 0.30;               // free space above a seat, metres
+constexpr double kMinArea = 0.05, kMaxArea = 1.0; // m²
+constexpr double kMinWidth = 0.2, kMaxLength = 2.0; // metres
+
+struct Voxel {
+    int x, y, z;
+};
+
+// Union-find over the candidate voxels (path halving).
+int root(std::vector<int> &parent, int i) {
+    while (parent[i] != i)
+        i = parent[i] = parent[parent[i]];
+    return i;
+}
+
+} // namespace
+
+std::vector<afm_seat_t> find_seats(const afm_scene &s) {
+    const afm_scene_info_t &g = s.info;
+    const double r = g.resolution;
+    const int z0 = std::max(0, static_cast<int>(std::ceil((g.floor_z + kLowest - g.origin[2]) / r - 0.5)));
+    const int z1 = std::min(g.nz - 1, static_cast<int>(std::floor((g.floor_z + kHighest - g.origin[2]) / r - 0.5)));
+    const int room = static_cast<int>(std::ceil(kHeadroom / r - 1e-9));
+    std::vector<Voxel> cand;
+    std::vector<int> at(static_cast<size_t>(g.nx) * g.ny * std::max(0, z1 - z0 + 1), -1);
+    auto slot = [&](int x, int y, int z) { return (static_cast<size_t>(z - z0) * g.ny + y) * g.nx + x; };
+    for (int z = z0; z <= z1; ++z)
+        for (int y = 0; y < g.ny; ++y)
+            for (int x = 0; x < g.nx; ++x) {
+                const size_t v = s.index(x, y, z);
+                if (!s.occupancy[v] || s.normals[3 * v + 2] < kMinUp)
+                    continue;
+                bool free = true; // above the grid counts as free: nothing was seen there
+                for (int k = 1; k <= room && z + k < g.nz && free; ++k)
+                    free = !s.occupancy[s.index(x, y, z + k)];
+                if (!free)
+                    continue;
+                at[slot(x, y, z)] = static_cast<int>(cand.size());
+                cand.push_back({x, y, z});
+            }
+    std::vector<int> parent(cand.size());
+    for (size_t i = 0; i < cand.size(); ++i)
+        parent[i] = static_cast<int>(i);
+    for (size_t i = 0; i < cand.size(); ++i) {
+        const Voxel &c = cand[i];
+        for (int dz = -1; dz <= 1; ++dz)
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx) {
+                    const int x = c.x + dx, y = c.y + dy, z = c.z + dz;
+                    if (x < 0 || y < 0 || x >= g.nx || y >= g.ny || z < z0 || z > z1)
+                        continue;
+                    const int j = at[slot(x, y, z)];
+                    if (j >= 0)
+                        parent[root(parent, j)] = root(parent, static_cast<int>(i));
+                }
+    }
+    // Per patch: its voxels' (x, y) columns (a column counted once), the
+    // bounding box and the mean height.
+    struct Patch {
+        std::vector<std::pair<int, int>> columns;
+        int x0 = 1 << 30, x1 = -1, y0 = 1 << 30, y1 = -1;
+        double zsum = 0;
+        size_t n = 0;
+    };
+    std::vector<int> patch_of(cand.size(), -1);
+    std::vector<Patch> patches;
+    for (size_t i = 0; i < cand.size(); ++i) {
+        const int rt = root(parent, static_cast<int>(i));
+        if (patch_of[rt] < 0) {
+            patch_of[rt] = static_cast<int>(patches.size());
+            patches.emplace_back();
+        }
+        Patch &p = patches[patch_of[rt]];
+        const Voxel &c = cand[i];
+        p.columns.push_back({c.y, c.x});
+        p.x0 = std::min(p.x0, c.x);
+        p.x1 = std::max(p.x1, c.x);
+        p.y0 = std::min(p.y0, c.y);
+        p.y1 = std::max(p.y1, c.y);
+        p.zsum += s.centre(c.z, 2);
+        ++p.n;
+    }
+    std::vector<afm_seat_t> seats;
+    for (Patch &p : patches) {
+        std::sort(p.columns.begin(), p.columns.end());
+        const size_t cols = static_cast<size_t>(std::unique(p.columns.begin(), p.columns.end()) - p.columns.begin());
+        const double area = static_cast<double>(cols) * r * r;
+        const double wx = (p.x1 - p.x0 + 1) * r, wy = (p.y1 - p.y0 + 1) * r;
+        if (area < kMinArea - 1e-9 || area > kMaxArea + 1e-9 || std::min(wx, wy) < kMinWidth - 1e-9 ||
+            std::max(wx, wy) > kMaxLength + 1e-9)
+            continue;
+        afm_seat_t seat{};
+        seat.height = p.zsum / static_cast<double>(p.n) - g.floor_z;
+        seat.min[0] = g.origin[0] + p.x0 * r;
+        seat.min[1] = g.origin[1] + p.y0 * r;
+        seat.max[0] = g.origin[0] + (p.x1 + 1) * r;
+        seat.max[1] = g.origin[1] + (p.y1 + 1) * r;
+        seat.area = area;
+        seats.push_back(seat);
+    }
+    std::sort(seats.begin(), seats.end(), [](const afm_seat_t &a, const afm_seat_t &b) {
+        return std::tie(a.height, a.min[0], a.min[1]) < std::tie(b.height, b.min[0], b.min[1]);
+    });
+    return seats;
+}
+
+} // namespace scene
+} // namespace afm
+
+extern "C" size_t afm_scene_seats(const afm_scene_t *scene, const afm_seat_t **out) {
+    if (!scene) {
+        if (out)
+            *out = nullptr;
+        return 0;
+    }
+    if (out)
+        *out = scene->seats.data();
+    return scene->seats.size();
+}
