@@ -86,12 +86,13 @@ inline std::vector<float> small_room() {
     return xyz;
 }
 
-// small_room with a bar stool: a 0.36 m box whose top is 0.72 m high (0.70 m
+// small_room with a bar stool: a 0.36 m box whose top is 0.82 m high (0.80 m
 // over the floor), in the room's free corner. The table (1.2 m²) is no seat;
-// the stool is (afm_scene_seats).
+// the stool is (afm_scene_seats), high enough that the seated torso level
+// it adds leaves a gap above the template's band.
 inline std::vector<float> stool_room() {
     std::vector<float> xyz = small_room();
-    add_box(xyz, 0.52, 0.42, 0.02, 0.88, 0.78, 0.72, 0.02);
+    add_box(xyz, 0.52, 0.42, 0.02, 0.88, 0.78, 0.82, 0.02);
     return xyz;
 }
 

@@ -78,7 +78,7 @@ TEST(Seats, FindsRaisedSeatsNotTablesShelvesLedgesOrTheFloor) {
     } want[3] = {{0.45, 0.75, 0.75}, {0.70, 0.95, 3.0}, {0.75, 2.3, 0.7}};
     for (size_t i = 0; i < n; ++i) {
         const afm_seat_t &s = seats[i];
-        EXPECT_NEAR(s.height, want[i].height, 0.06) << "seat " << i;
+        EXPECT_NEAR(s.height, want[i].height, 0.03) << "seat " << i;
         EXPECT_NEAR((s.min[0] + s.max[0]) / 2, want[i].cx, 0.1) << "seat " << i;
         EXPECT_NEAR((s.min[1] + s.max[1]) / 2, want[i].cy, 0.1) << "seat " << i;
         EXPECT_GE(s.area, 0.05);
@@ -102,7 +102,7 @@ TEST(Seats, PoseGridAddsTheLevelThatPutsTheHipsOnTheStool) {
     const afm_seat_t *seats = nullptr;
     ASSERT_EQ(afm_scene_seats(scene.get(), &seats), 1u);
     const double seat_z = info.floor_z + seats[0].height;
-    EXPECT_NEAR(seat_z, 0.72, 0.06);
+    EXPECT_NEAR(seat_z, 0.82, 0.03);
 
     for (const char *name : {"sitting-working", "sitting-relaxing"}) {
         const Iter band = iter_of(scene.get(), name, 0), with = iter_of(scene.get(), name, 1);

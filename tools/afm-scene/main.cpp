@@ -166,13 +166,30 @@ int main(int argc, char **argv) {
         afm_skeleton_builtin(i, &sk);
         afm_pose_iter_t *it = afm_pose_iter_create(scene, &sk, nullptr, nullptr);
         unsigned long long n = it ? static_cast<unsigned long long>(afm_pose_iter_count(it)) : 0;
+        int dims[4] = {0, 0, 0, 0};
+        afm_pose_iter_dims(it, dims, nullptr);
         afm_pose_iter_destroy(it);
         char line[160];
-        std::snprintf(line, sizeof line, "  %-18s torso %.2f m above floor: %llu poses\n", sk.name,
-                      static_cast<double>(sk.torso_height), n);
+        std::snprintf(line, sizeof line, "  %-18s torso %.2f m above floor, %d levels: %llu poses\n", sk.name,
+                      static_cast<double>(sk.torso_height), dims[2], n);
         poses_text += line;
         std::snprintf(line, sizeof line, "%s\"%s\": %llu", i ? ", " : "", sk.name, n);
         poses_json += line;
+    }
+
+    // Raised seats (afm_scene_seats): what adds torso levels for seated poses.
+    const afm_seat_t *seats = nullptr;
+    const size_t n_seats = afm_scene_seats(scene, &seats);
+    std::string seats_text, seats_json;
+    for (size_t i = 0; i < n_seats; ++i) {
+        char one[200];
+        std::snprintf(one, sizeof one, "             %.2f m high, %.2f m2, x %.2f..%.2f y %.2f..%.2f\n", seats[i].height,
+                      seats[i].area, seats[i].min[0], seats[i].max[0], seats[i].min[1], seats[i].max[1]);
+        seats_text += one;
+        std::snprintf(one, sizeof one, "%s{\"height\": %.4f, \"area\": %.4f, \"min\": [%.4f, %.4f], \"max\": [%.4f, %.4f]}",
+                      i ? ", " : "", seats[i].height, seats[i].area, seats[i].min[0], seats[i].min[1], seats[i].max[0],
+                      seats[i].max[1]);
+        seats_json += one;
     }
 
     if (json) {
@@ -180,12 +197,12 @@ int main(int argc, char **argv) {
                     "\"bounds_min\": [%.4f, %.4f, %.4f], \"bounds_max\": [%.4f, %.4f, %.4f], "
                     "\"resolution\": %.4f, \"grid\": [%d, %d, %d], \"origin\": [%.4f, %.4f, %.4f], "
                     "\"occupied\": %llu, \"floor_z\": %.4f, \"floor_estimated\": %s, "
-                    "\"load_s\": %.4f, \"scene_s\": %.4f, \"poses\": {%s}}\n",
+                    "\"load_s\": %.4f, \"scene_s\": %.4f, \"poses\": {%s}, \"seats\": [%s]}\n",
                     path, static_cast<unsigned long long>(in.n_points), in.normals_from_cloud ? "cloud" : "pca",
                     in.bounds_min[0], in.bounds_min[1], in.bounds_min[2], in.bounds_max[0], in.bounds_max[1],
                     in.bounds_max[2], in.resolution, in.nx, in.ny, in.nz, in.origin[0], in.origin[1], in.origin[2],
                     static_cast<unsigned long long>(in.n_occupied), in.floor_z, in.floor_estimated ? "true" : "false",
-                    t_load, t_scene, poses_json.c_str());
+                    t_load, t_scene, poses_json.c_str(), seats_json.c_str());
     } else {
         std::printf("%s\n", path);
         std::printf("  points     %llu (normals from %s), loaded in %.3f s\n",
@@ -198,7 +215,10 @@ int main(int argc, char **argv) {
                     static_cast<unsigned long long>(in.n_occupied));
         std::printf("  floor      z = %.3f m (%s)\n", in.floor_z, in.floor_estimated ? "estimated" : "given");
         std::printf("  built in   %.3f s (voxels, normals, floor, distance transform)\n", t_scene);
-        std::printf("  poses per affordance (63 headings, 3 torso heights):\n%s", poses_text.c_str());
+        std::printf("  seats      %zu raised (small up-facing surfaces 0.30-0.85 m high)\n%s", n_seats,
+                    seats_text.c_str());
+        std::printf("  poses per affordance (63 headings; 3 torso heights, and one per raised seat for\n"
+                    "  the seated ones):\n%s", poses_text.c_str());
     }
 
     int status = 0;

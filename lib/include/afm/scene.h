@@ -151,7 +151,7 @@ AFM_API int afm_scene_changed_columns(const afm_scene_t *a, const afm_scene_t *b
  * chair, a bench, a low table: geometry alone cannot tell them apart). The
  * pose grid adds a torso level for each (afm_pose_grid_t.seat_levels). */
 typedef struct {
-    double height;  /* the surface over the floor, metres (mean of its voxels' centres) */
+    double height;  /* the surface over the floor, metres: the mean over its voxels of the highest point in each */
     double min[2];  /* x, y extent, metres (voxel edges) */
     double max[2];
     double area;    /* m², its (x, y) voxels */
@@ -161,8 +161,8 @@ typedef struct {
  * height"): the voxels of its layers 0.30–0.85 m over the floor that are
  * occupied, face up (normal z >= 0.5) and have 0.30 m of free voxels above,
  * joined into 8-connected patches (across neighbouring layers too), kept
- * when a patch covers 0.05 to 1.0 m² and is at least 0.2 m across and at
- * most 2 m long. Sorted by height, then x, then y. *out (may be NULL)
+ * when a patch's height is 0.30–0.85 m, it covers 0.05 to 1.0 m² and is at
+ * least 0.2 m across and at most 2 m long. Sorted by height, then x, then y. *out (may be NULL)
  * receives the scene's own array. Returns the number of seats (0 for a NULL
  * scene). */
 AFM_API size_t afm_scene_seats(const afm_scene_t *scene, const afm_seat_t **out);

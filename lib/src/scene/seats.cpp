@@ -37,8 +37,10 @@ int root(std::vector<int> &parent, int i) {
 std::vector<afm_seat_t> find_seats(const afm_scene &s) {
     const afm_scene_info_t &g = s.info;
     const double r = g.resolution;
-    const int z0 = std::max(0, static_cast<int>(std::ceil((g.floor_z + kLowest - g.origin[2]) / r - 0.5)));
-    const int z1 = std::min(g.nz - 1, static_cast<int>(std::floor((g.floor_z + kHighest - g.origin[2]) / r - 0.5)));
+    // The layers holding heights kLowest .. kHighest; a patch's own height
+    // (from its points, below) decides.
+    const int z0 = std::max(0, s.cell_of(g.floor_z + kLowest, 2));
+    const int z1 = std::min(g.nz - 1, s.cell_of(g.floor_z + kHighest, 2));
     const int room = static_cast<int>(std::ceil(kHeadroom / r - 1e-9));
     std::vector<Voxel> cand;
     std::vector<int> at(static_cast<size_t>(g.nx) * g.ny * std::max(0, z1 - z0 + 1), -1);
@@ -73,8 +75,21 @@ std::vector<afm_seat_t> find_seats(const afm_scene &s) {
                         parent[root(parent, j)] = root(parent, static_cast<int>(i));
                 }
     }
+    // Each candidate's top: the highest surface point (afm_scene::surface,
+    // the mean point of each occupied fine cell) in it, a finer height than
+    // the voxel's centre.
+    std::vector<float> top(cand.size(), -INFINITY);
+    for (size_t i = 0; i + 2 < s.surface.size(); i += 3) {
+        const float *p = &s.surface[i];
+        const int x = s.cell_of(p[0], 0), y = s.cell_of(p[1], 1), z = s.cell_of(p[2], 2);
+        if (x < 0 || y < 0 || x >= g.nx || y >= g.ny || z < z0 || z > z1)
+            continue;
+        const int c = at[slot(x, y, z)];
+        if (c >= 0)
+            top[c] = std::max(top[c], p[2]);
+    }
     // Per patch: its voxels' (x, y) columns (a column counted once), the
-    // bounding box and the mean height.
+    // bounding box and the mean height of their tops.
     struct Patch {
         std::vector<std::pair<int, int>> columns;
         int x0 = 1 << 30, x1 = -1, y0 = 1 << 30, y1 = -1;
@@ -96,8 +111,10 @@ std::vector<afm_seat_t> find_seats(const afm_scene &s) {
         p.x1 = std::max(p.x1, c.x);
         p.y0 = std::min(p.y0, c.y);
         p.y1 = std::max(p.y1, c.y);
-        p.zsum += s.centre(c.z, 2);
-        ++p.n;
+        if (std::isfinite(top[i])) {
+            p.zsum += top[i];
+            ++p.n;
+        }
     }
     std::vector<afm_seat_t> seats;
     for (Patch &p : patches) {
@@ -105,11 +122,13 @@ std::vector<afm_seat_t> find_seats(const afm_scene &s) {
         const size_t cols = static_cast<size_t>(std::unique(p.columns.begin(), p.columns.end()) - p.columns.begin());
         const double area = static_cast<double>(cols) * r * r;
         const double wx = (p.x1 - p.x0 + 1) * r, wy = (p.y1 - p.y0 + 1) * r;
-        if (area < kMinArea - 1e-9 || area > kMaxArea + 1e-9 || std::min(wx, wy) < kMinWidth - 1e-9 ||
+        if (p.n == 0 || area < kMinArea - 1e-9 || area > kMaxArea + 1e-9 || std::min(wx, wy) < kMinWidth - 1e-9 ||
             std::max(wx, wy) > kMaxLength + 1e-9)
             continue;
         afm_seat_t seat{};
         seat.height = p.zsum / static_cast<double>(p.n) - g.floor_z;
+        if (seat.height < kLowest || seat.height > kHighest)
+            continue;
         seat.min[0] = g.origin[0] + p.x0 * r;
         seat.min[1] = g.origin[1] + p.y0 * r;
         seat.max[0] = g.origin[0] + (p.x1 + 1) * r;
