@@ -6,7 +6,9 @@
 // change: the square itself, the square grown by the skeleton's reach
 // (every pose whose features can see the change), and a table put down
 // (only the poses that read a changed voxel); and two changes far apart,
-// rescored in tiles round each or in one box round both.
+// rescored in tiles round each or in one box round both; and the same room
+// with bar stools, whose raised seats add a torso level to the seated
+// affordances, beside the room without.
 #include "bench_util.h"
 #include "dense_fma.h"
 #include "rooms.h"
@@ -23,6 +25,20 @@ namespace {
 
 afm_bench::Room &room() {
     static afm_bench::Room r(10, 10);
+    return r;
+}
+
+// The same room with four bar stools (seats 0.75 m high) in its free back
+// half: one raised seat level more for each seated affordance (the pose
+// grid's seat levels, docs/features.md), what afm pays for seats at any
+// height.
+afm_bench::Room &stool_room() {
+    static afm_bench::Room r(10, 10, [] {
+        std::vector<float> xyz;
+        for (int k = 0; k < 4; ++k)
+            afm_bench::box_points(xyz, 3.02 + k, 7.82, 0.01, 3.38 + k, 8.18, 0.75);
+        return xyz;
+    }());
     return r;
 }
 
@@ -59,7 +75,8 @@ afm_model_t *model(int squares = 0) {
 // The map's poses; *macs: the multiply-adds of the features' definition,
 // *executed: those the scorer does (it skips normal-cube cells in free
 // air), counted in one run of the map's own scoring.
-uint64_t poses_and_macs(uint64_t *macs, uint64_t *executed = nullptr, int squares = 0) {
+uint64_t poses_and_macs(uint64_t *macs, uint64_t *executed = nullptr, int squares = 0,
+                        const afm_scene_t *scene = room().scene) {
     uint64_t poses = 0;
     std::vector<afm_pose_iter_t *> its;
     std::vector<std::vector<float>> out;
@@ -70,7 +87,7 @@ uint64_t poses_and_macs(uint64_t *macs, uint64_t *executed = nullptr, int square
         afm_model_get(model(squares), k, &a);
         afm_pose_grid_t g;
         afm_pose_grid_default(&g);
-        afm_pose_iter_t *it = afm_pose_iter_create(room().scene, &a.skeleton, &a.layout, &g);
+        afm_pose_iter_t *it = afm_pose_iter_create(scene, &a.skeleton, &a.layout, &g);
         poses += afm_pose_iter_count(it);
         *macs += afm_pose_iter_count(it) * static_cast<uint64_t>(a.layout.n_features);
         its.push_back(it);
@@ -78,21 +95,22 @@ uint64_t poses_and_macs(uint64_t *macs, uint64_t *executed = nullptr, int square
         jobs.push_back({it, a.weights, a.bias, out.back().data()});
     }
     if (executed)
-        afm::score::score_jobs(*room().scene, jobs, 0, executed);
+        afm::score::score_jobs(*scene, jobs, 0, executed);
     for (afm_pose_iter_t *it : its)
         afm_pose_iter_destroy(it);
     return poses;
 }
 
-void infer_room(benchmark::State &state, int nthreads, int squares) {
+void infer_room(benchmark::State &state, int nthreads, int squares, bool stools) {
     afm_map_params_t p;
     afm_map_params_default(&p);
     p.nthreads = nthreads;
     uint64_t macs = 0;
-    const uint64_t poses = poses_and_macs(&macs, nullptr, squares);
+    const afm_scene_t *scene = stools ? stool_room().scene : room().scene;
+    const uint64_t poses = poses_and_macs(&macs, nullptr, squares, scene);
     for (auto _ : state) {
         afm_map_t *m = nullptr;
-        if (afm_map_infer(model(squares), room().scene, nullptr, nullptr, &p, &m) != AFM_OK)
+        if (afm_map_infer(model(squares), scene, nullptr, nullptr, &p, &m) != AFM_OK)
             afm_bench::die("infer: %s", afm_error_detail());
         afm_map_destroy(m);
     }
@@ -199,14 +217,17 @@ void update_scene(benchmark::State &state, int squares) {
 }
 
 const bool registered = [] {
-    benchmark::RegisterBenchmark("map/afm_1thread/room10x10", infer_room, 1, 0)
+    benchmark::RegisterBenchmark("map/afm_1thread/room10x10", infer_room, 1, 0, false)
         ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
-    benchmark::RegisterBenchmark("map/afm_allthreads/room10x10", infer_room, 0, 0)
+    benchmark::RegisterBenchmark("map/afm_allthreads/room10x10", infer_room, 0, 0, false)
         ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
     benchmark::RegisterBenchmark("map/dense_fma_reference/room10x10", dense_reference, 0)
         ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
     afm_bench::peer("map/afm_allthreads/room10x10", "map/dense_fma_reference/room10x10");
-    benchmark::RegisterBenchmark("map/afm_allthreads_squares/room10x10", infer_room, 0, 1)
+    benchmark::RegisterBenchmark("map/afm_allthreads/room10x10_bar_stools", infer_room, 0, 0, true)
+        ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+    afm_bench::peer("map/afm_allthreads/room10x10_bar_stools", "map/afm_allthreads/room10x10");
+    benchmark::RegisterBenchmark("map/afm_allthreads_squares/room10x10", infer_room, 0, 1, false)
         ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
     benchmark::RegisterBenchmark("map/dense_fma_reference_squares/room10x10", dense_reference, 1)
         ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);

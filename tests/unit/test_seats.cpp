@@ -110,7 +110,8 @@ TEST(Seats, PoseGridAddsTheLevelThatPutsTheHipsOnTheStool) {
         ASSERT_EQ(zb.size(), 3u);
         ASSERT_EQ(zs.size(), 4u) << name;
         EXPECT_TRUE(std::equal(zb.begin(), zb.end(), zs.begin()));
-        const int want = static_cast<int>(std::floor((seat_z - mean_hips(name) - info.origin[2]) / info.resolution));
+        const int want =
+            static_cast<int>(std::floor((seat_z + 0.05 - mean_hips(name) - info.origin[2]) / info.resolution));
         EXPECT_EQ(zs.back(), want) << name;
         EXPECT_GT(zs.back(), zb.back() + 1) << name << ": the stool is above the band";
         EXPECT_EQ(afm_pose_iter_count(with.get()), afm_pose_iter_count(band.get()) / 3 * 4);

@@ -42,6 +42,8 @@ const char kUsage[] =
     "      --nms R            metres between skeletons of the skeleton map (default 0.5)\n"
     "      --check-collisions test each skeleton's limbs in 3D against the scan (FCL)\n"
     "      --drop-collisions  ... and leave colliding skeletons out\n"
+    "      --no-seat-levels   pose seated skeletons in the template's band of torso\n"
+    "                         heights only, not also on raised seats (the thesis)\n"
     "      --no-pictures      write the data files only\n"
     "      --ppv N            picture pixels per voxel (default 6)\n"
     "  -r, --resolution M     voxel edge in metres (default 0.10)\n"
@@ -96,13 +98,14 @@ int main(int argc, char **argv) {
     afm_map_params_default(&mp);
     afm_render_params_t rp;
     afm_render_params_default(&rp);
-    enum { kRegion = 256, kNms, kCheck, kDrop, kNoPictures, kPpv, kFloor, kQuantum, kLevel };
+    enum { kRegion = 256, kNms, kCheck, kDrop, kNoPictures, kPpv, kFloor, kQuantum, kLevel, kNoSeats };
     static const option opts[] = {{"model", required_argument, nullptr, 'm'},
                                   {"out", required_argument, nullptr, 'o'},
                                   {"region", required_argument, nullptr, kRegion},
                                   {"threads", required_argument, nullptr, 'j'},
                                   {"nms", required_argument, nullptr, kNms},
                                   {"check-collisions", no_argument, nullptr, kCheck},
+                                  {"no-seat-levels", no_argument, nullptr, kNoSeats},
                                   {"drop-collisions", no_argument, nullptr, kDrop},
                                   {"no-pictures", no_argument, nullptr, kNoPictures},
                                   {"ppv", required_argument, nullptr, kPpv},
@@ -130,6 +133,7 @@ int main(int argc, char **argv) {
         case 'j': mp.nthreads = static_cast<int>(number(optarg, "--threads")); break;
         case kNms: mp.nms_radius = number(optarg, "--nms"); break;
         case kCheck: mp.check_collisions = 1; break;
+        case kNoSeats: mp.seat_levels = 0; break;
         case kDrop: mp.check_collisions = mp.drop_collisions = 1; break;
         case kNoPictures: pictures = false; break;
         case kPpv: rp.pixels_per_voxel = static_cast<int>(number(optarg, "--ppv")); break;

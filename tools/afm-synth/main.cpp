@@ -48,6 +48,9 @@ const char kUsage[] =
     "      --real-heights     seats 0.36-0.52 m and desk and table tops 0.62-0.84 m\n"
     "                         high, as measured on real rooms (default: standard\n"
     "                         furniture, 0.42-0.47 and 0.70-0.76 m)\n"
+    "      --bar-stools       label the bar stools at kitchen islands sitting-working\n"
+    "                         (seats 0.62-0.72 m, reached by the pose grid's seat\n"
+    "                         levels; default: stools unlabelled)\n"
     "  -q, --quiet            no progress on stderr\n"
     "  -h, --help             show this help\n"
     "\n"
@@ -94,6 +97,7 @@ struct Options {
     uint64_t max_points = 0; // afm_synth_params_t.max_points
     double swivel = 0;       // afm_synth_params_t.swivel
     bool real_heights = false; // afm_synth_params_t.real_heights
+    bool bar_stools = false;   // afm_synth_params_t.bar_stools
 };
 
 // Positives and all poses of the grid, per affordance, for one room.
@@ -116,6 +120,7 @@ bool one_room(const Options &o, afm_room_kind_t kind, uint64_t seed, const std::
     p.max_points = o.max_points;
     p.swivel = o.swivel;
     p.real_heights = o.real_heights ? 1 : 0;
+    p.bar_stools = o.bar_stools ? 1 : 0;
     afm_synth_room_t *room = afm_synth_room_create(&p);
     if (!room)
         return fail_msg("cannot generate room", dir, AFM_EINVAL);
@@ -193,7 +198,7 @@ int main(int argc, char **argv) {
     Options o;
     const char *out_dir = nullptr, *bench_dir = nullptr;
     long count = 6;
-    enum { kBench = 256, kCount, kNoPly, kNoPcd, kPpm, kMaxPoints, kSwivel, kRealHeights };
+    enum { kBench = 256, kCount, kNoPly, kNoPcd, kPpm, kMaxPoints, kSwivel, kRealHeights, kBarStools };
     static const option opts[] = {{"kind", required_argument, nullptr, 'k'},
                                   {"seed", required_argument, nullptr, 's'},
                                   {"out", required_argument, nullptr, 'o'},
@@ -205,6 +210,7 @@ int main(int argc, char **argv) {
                                   {"max-points", required_argument, nullptr, kMaxPoints},
                                   {"swivel", required_argument, nullptr, kSwivel},
                                   {"real-heights", no_argument, nullptr, kRealHeights},
+                                  {"bar-stools", no_argument, nullptr, kBarStools},
                                   {"quiet", no_argument, nullptr, 'q'},
                                   {"help", no_argument, nullptr, 'h'},
                                   {nullptr, 0, nullptr, 0}};
@@ -231,6 +237,7 @@ int main(int argc, char **argv) {
         case kNoPcd: o.pcd = false; break;
         case kPpm: o.ppm = static_cast<int>(parse_long(optarg, "--ppm", 10, 400)); break;
         case kRealHeights: o.real_heights = true; break;
+        case kBarStools: o.bar_stools = true; break;
         case kSwivel: {
             char *end = nullptr;
             o.swivel = std::strtod(optarg, &end);

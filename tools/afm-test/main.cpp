@@ -57,6 +57,8 @@ const char kUsage[] =
     "                         distances, occupancies, squared distances and each\n"
     "                         layer of the normal cube (nz2: the n_z of layer 2 from\n"
     "                         the bottom; sq: squares), and the mean score\n"
+    "      --no-seat-levels   pose seated skeletons in the template's band of torso\n"
+    "                         heights only, not also on raised seats (the thesis)\n"
     "  -q, --quiet            no progress on stderr\n"
     "  -h, --help             show this help\n"
     "\n"
@@ -125,12 +127,13 @@ std::string feature_group(const afm_feature_layout_t &L, int f) {
     return std::string(ch >= 3 ? "sq" : "") + "n" + "xyz"[ch % 3] + std::to_string(cell / (C * C));
 }
 
-void test_room(const afm_model_affordance_t &a, const Room &r, int threads, const std::vector<float> *offsets,
-               bool contributions, Row &row) {
+void test_room(const afm_model_affordance_t &a, const Room &r, int threads, int seat_levels,
+               const std::vector<float> *offsets, bool contributions, Row &row) {
     afm_pose_grid_t g;
     afm_pose_grid_default(&g);
     g.theta_steps = a.theta_steps;
     g.z_levels = a.z_levels;
+    g.seat_levels = seat_levels;
     afm::learn::Dataset d(a.skeleton, &g, &a.layout);
     d.add(r.scene.get(), r.labels.get(), r.dir);
     const afm::learn::SceneData &sd = d.scene(0);
@@ -218,6 +221,7 @@ int main(int argc, char **argv) {
     std::vector<std::string> only;
     int threads = 0;
     bool quiet = false, loo = false, contributions = false;
+    int seat_levels = 1;
     static const option longs[] = {{"model", required_argument, nullptr, 'm'},
                                    {"affordance", required_argument, nullptr, 'a'},
                                    {"csv", required_argument, nullptr, 'C'},
@@ -225,6 +229,7 @@ int main(int argc, char **argv) {
                                    {"quiet", no_argument, nullptr, 'q'},
                                    {"loo-threshold", no_argument, nullptr, 'L'},
                                    {"contributions", no_argument, nullptr, 'X'},
+                                   {"no-seat-levels", no_argument, nullptr, 'S'},
                                    {"help", no_argument, nullptr, 'h'},
                                    {nullptr, 0, nullptr, 0}};
     for (int c; (c = getopt_long(argc, argv, "m:a:qh", longs, nullptr)) != -1;) {
@@ -243,6 +248,7 @@ int main(int argc, char **argv) {
         case 'q': quiet = true; break;
         case 'L': loo = true; break;
         case 'X': contributions = true; break;
+        case 'S': seat_levels = 0; break;
         case 'h': std::fputs(kUsage, stdout); return 0;
         default: usage_error("unknown option");
         }
@@ -314,7 +320,7 @@ int main(int argc, char **argv) {
             row.affordance = a.skeleton.name;
             row.group = static_cast<int>(std::find(parents.begin(), parents.end(), parent_of(r.dir)) - parents.begin());
             try {
-                test_room(a, r, threads, loo ? &offsets : nullptr, contributions, row);
+                test_room(a, r, threads, seat_levels, loo ? &offsets : nullptr, contributions, row);
             } catch (const std::exception &e) {
                 die(r.dir + ": " + a.skeleton.name + ": " + e.what());
             }

@@ -111,8 +111,8 @@ typedef struct {
      * many voxels above and below it. Default 1 (three levels). Range [0, 50]. */
     int z_levels;
     /* 1 (the default): for a seated skeleton (its hips within 0.15 m of its
-     * knees' height), also the torso level that puts its hips on each of
-     * the scene's raised seats (afm_scene_seats) when the band above misses
+     * knees' height), also the torso level that puts its hips 0-0.1 m over
+     * each of the scene's raised seats (afm_scene_seats) when the band misses
      * it, at most 4 more levels (the seats of largest area first): a person
      * on a bar stool or a high chair. 0: the band alone, as the thesis. */
     int seat_levels;

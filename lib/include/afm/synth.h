@@ -124,6 +124,15 @@ typedef struct {
      * seats 0.34-0.49 m, tops 0.63-0.86 m), instead of standard furniture's
      * 0.42-0.47 and 0.70-0.76 m. Default 0. */
     int real_heights;
+    /* 1: the bar stools at a kitchen island are labelled sitting-working,
+     * facing the island, hands on its top, feet anywhere from the floor to
+     * 0.15 m under the seat (a footrest); their seats (0.62-0.72 m) are
+     * above the seated templates' band and are reached through the pose
+     * grid's seat levels (afm_pose_grid_t.seat_levels). The stools stand
+     * pulled out 0.15 m from the island's edge, knees under its overhang,
+     * instead of tucked under it. Default 0 (stools unlabelled and tucked
+     * in, as in the benchmark rooms). */
+    int bar_stools;
 } afm_synth_params_t;
 
 /* Fills p with the documented defaults. */

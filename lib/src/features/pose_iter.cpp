@@ -50,9 +50,13 @@ void features_at(const afm_pose_iter &it, uint64_t index, float *out) {
 
 // Seat levels (afm_pose_grid_t.seat_levels): a seated template is one whose
 // thighs are about level; each raised seat of the scene gets the torso level
-// that puts the mean of its hip joints at the seat's height, unless the band
-// already holds it. The seats of largest area choose first.
+// that puts the mean of its hip joints 0.00-0.10 m above the seat (the
+// voxel holding seat + kHipsOverSeat: a hip joint is inside the body, above
+// what it sits on; the labels take hips from 0.02 under a seat to 0.20 over
+// it), unless the band already holds it. The seats of largest area choose
+// first.
 constexpr double kSeatedThighs = 0.15; // metres between mean hip and mean knee height
+constexpr double kHipsOverSeat = 0.05; // metres
 constexpr size_t kMaxSeatLevels = 4;
 
 void add_seat_levels(const afm_scene &s, const afm_skeleton_t &sk, std::vector<int> &cells) {
@@ -67,7 +71,7 @@ void add_seat_levels(const afm_scene &s, const afm_skeleton_t &sk, std::vector<i
     for (const afm_seat_t &seat : by_area) {
         if (cells.size() - band >= kMaxSeatLevels)
             break;
-        const int z = s.cell_of(s.info.floor_z + seat.height - hips, 2);
+        const int z = s.cell_of(s.info.floor_z + seat.height + kHipsOverSeat - hips, 2);
         if (z < 0 || z >= s.info.nz || std::find(cells.begin(), cells.end(), z) != cells.end())
             continue;
         cells.push_back(z);

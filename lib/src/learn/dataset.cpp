@@ -33,7 +33,7 @@ void Dataset::add(const afm_scene_t *scene, const afm_labels_t *labels, const st
         if (afm_pose_iter_index_of(it.get(), &p[i], &idx) != AFM_OK)
             fail(AFM_EMISMATCH,
                  "%s: labelled pose (%.3f, %.3f, %.3f, %.4f) of %s is not on this pose grid (labels expanded "
-                 "with another resolution, heading count or floor?)",
+                 "with another resolution, heading count, floor or seat levels?)",
                  name.c_str(), p[i].x, p[i].y, p[i].z, p[i].theta, sk_.name);
         l->positive[idx] = 1;
     }

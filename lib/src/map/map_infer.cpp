@@ -22,6 +22,8 @@ void check_params(const afm_map_params_t &p) {
         fail(AFM_EINVAL, "map: nms_radius %g m is outside [0, 10]", p.nms_radius);
     if (!(p.limb_radius >= 0 && p.limb_radius <= 0.5))
         fail(AFM_EINVAL, "map: limb_radius %g m is outside [0, 0.5]", p.limb_radius);
+    if (p.seat_levels != 0 && p.seat_levels != 1)
+        fail(AFM_EINVAL, "map: seat_levels %d is neither 0 nor 1", p.seat_levels);
 }
 
 // region_min/max both NULL (whole scan) or both set and finite.
@@ -37,12 +39,13 @@ void check_region(const double *lo, const double *hi, const char *fn) {
 
 // The poses of layer L on scene, in the region lo, hi (NULL: the whole
 // scene); reuse (may be NULL): an iterator whose kernels to copy if they fit.
-afm::map::IterPtr make_iter(const Layer &L, const afm_scene_t *scene, const double *lo, const double *hi,
-                            const afm_pose_iter *reuse = nullptr) {
+afm::map::IterPtr make_iter(const afm_map_params_t &p, const Layer &L, const afm_scene_t *scene, const double *lo,
+                            const double *hi, const afm_pose_iter *reuse = nullptr) {
     afm_pose_grid_t g;
     afm_pose_grid_default(&g);
     g.theta_steps = L.model.theta_steps;
     g.z_levels = L.model.z_levels;
+    g.seat_levels = p.seat_levels;
     if (lo)
         for (int a = 0; a < 2; ++a) {
             g.region_min[a] = lo[a];
@@ -117,7 +120,7 @@ afm_scene_info_t check_update(const afm_map &map, const afm_scene_t *scene, cons
     // fresh inference takes the new one.
     if (map.whole) {
         const Layer &L0 = map.layers.front();
-        const afm::map::IterPtr it = make_iter(L0, scene, nullptr, nullptr);
+        const afm::map::IterPtr it = make_iter(map.params, L0, scene, nullptr, nullptr);
         for (int a = 0; a < 2; ++a)
             if (it->first[a] != L0.first[a] || it->dims[a] != L0.dims[a])
                 fail(AFM_EMISMATCH, "%s: the scene's extent moved (poses from column %d, %d of them along %c; the map "
@@ -167,7 +170,7 @@ size_t update_rects(afm_map &map, const afm_scene_t *scene, const std::vector<st
             continue; // nothing of the map inside
         for (size_t a = 0; a < map.layers.size(); ++a) {
             const Layer &L = map.layers[a];
-            owned.push_back(make_iter(L, scene, lo, hi));
+            owned.push_back(make_iter(map.params, L, scene, lo, hi));
             const afm_pose_iter &it = *owned.back();
             if (it.z_cells != L.z_cells)
                 fail(AFM_EMISMATCH, "map update: the torso levels moved (the floor or a raised seat changed: %d "
@@ -203,8 +206,8 @@ size_t update_scene(afm_map &map, const afm_scene_t *before, const afm_scene_t *
     size_t poses = 0;
     for (size_t a = 0; a < map.layers.size(); ++a) {
         const Layer &L = map.layers[a];
-        iters.push_back(map.whole ? make_iter(L, after, nullptr, nullptr, L.it.get())
-                                  : make_iter(L, after, lo, hi, L.it.get()));
+        iters.push_back(map.whole ? make_iter(map.params, L, after, nullptr, nullptr, L.it.get())
+                                  : make_iter(map.params, L, after, lo, hi, L.it.get()));
         const afm_pose_iter &it = *iters.back();
         if (!std::equal(it.dims, it.dims + 4, L.dims) || !std::equal(it.first, it.first + 3, L.first) ||
             it.z_cells != L.z_cells)
@@ -235,6 +238,7 @@ void afm_map_params_default(afm_map_params_t *p) {
     p->check_collisions = 0;
     p->drop_collisions = 0;
     p->limb_radius = 0.03;
+    p->seat_levels = 1;
 }
 
 int afm_map_infer(const afm_model_t *model, const afm_scene_t *scene, const double region_min[2],
@@ -264,7 +268,7 @@ int afm_map_infer(const afm_model_t *model, const afm_scene_t *scene, const doub
             afm::features::check_layout(L.model.layout);
             L.weights.assign(L.model.weights, L.model.weights + L.model.layout.n_features);
             L.model.weights = L.weights.data();
-            L.it = make_iter(L, scene, region_min, region_max);
+            L.it = make_iter(m->params, L, scene, region_min, region_max);
             if (L.it->count == 0)
                 fail(AFM_EEMPTY, "afm_map_infer: the region holds no pose");
             std::copy(L.it->dims, L.it->dims + 4, L.dims);

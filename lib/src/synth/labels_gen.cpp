@@ -48,6 +48,21 @@ afm_region_label_t seat_label(const Item &seat, const char *affordance) {
     return l;
 }
 
+// A bar stool's seat is smaller than a person's hips: they may overhang it
+// by 5 cm a side; the feet rest on a footrest or hang, anywhere from the
+// floor to 0.15 m under the seat, ahead of it and as wide as the template's
+// stance (its feet are 0.3 m apart).
+afm_region_label_t stool_label(const Item &stool) {
+    afm_region_label_t l{};
+    std::snprintf(l.affordance, sizeof l.affordance, "sitting-working");
+    std::snprintf(l.source, sizeof l.source, "%s", stool.pub.name);
+    const Pose2 p = pose_of(stool);
+    const double h = stool.pub.surface_z, half = stool.seat_w / 2 / 0.7 + 0.05; // seat_w is 1.4 radii
+    l.hips = region(p, -half, half, -half, half, h - 0.02, h + 0.20);
+    l.feet = region(p, 0.0, 0.75, -0.40, 0.40, -0.05, h - 0.15);
+    return l;
+}
+
 } // namespace
 } // namespace synth
 } // namespace afm
@@ -100,7 +115,23 @@ extern "C" int afm_synth_room_labels(const afm_synth_room_t *room, afm_labels_t 
                 l.work_surface = region(p, -e, e, it.stand_y0, it.stand_y1, top - 0.30, top + 0.25);
                 break;
             }
-            default: continue; // stools: too high for any built-in template; the rest hold no one
+            case AFM_ITEM_STOOL: {
+                // A bar stool at an island (afm_synth_params_t.bar_stools):
+                // sitting-working on a seat the seat levels reach, the feet
+                // on a footrest or hanging. Free-standing stools hold no
+                // label: without a backrest or a work surface, neither
+                // template fits.
+                if (!room->params.bar_stools || it.pub.faces_item < 0)
+                    continue;
+                l = stool_label(it);
+                const Item &t = room->items[static_cast<size_t>(it.pub.faces_item)];
+                const double top = t.pub.surface_z;
+                l.has_work_surface = 1;
+                l.work_surface = region(pose_of(t), -t.pub.length / 2, t.pub.length / 2, -t.pub.width / 2,
+                                        t.pub.width / 2, top - 0.05, top + 0.30);
+                break;
+            }
+            default: continue; // the rest hold no one
             }
             const int rc = afm_labels_add_region(labels, &l);
             if (rc != AFM_OK)

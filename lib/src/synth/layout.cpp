@@ -245,7 +245,11 @@ bool island_group(Ctx &c, const Pose2 &p, int g) {
     for (int k = 0; k < n; ++k) {
         const double y = (k + 0.5) * width / n - width / 2;
         const Builder::Mark m = c.b.mark();
-        build_stool(c.b, c.rng, p.child(-depth / 2 + oh - 0.24, y, 0), g, c.rng.uniform(0.62, 0.72));
+        // Tucked under the overhang; with bar_stools, pulled out to where a
+        // person sits on it, knees under the overhang (as the label wants).
+        const double x = c.room.params.bar_stools ? -depth / 2 - 0.15 : -depth / 2 + oh - 0.24;
+        const int stool = build_stool(c.b, c.rng, p.child(x, y, 0), g, c.rng.uniform(0.62, 0.72));
+        c.b.at(stool).pub.faces_item = it; // a person on it faces the island (afm_synth_params_t.bar_stools)
         c.b.commit_or_rollback(m);
     }
     scatter_clutter(c.b, c.rng, it, g, -depth / 2 + 0.1, depth / 2 - 0.35, -width / 2 + 0.15, width / 2 - 0.15, top, 2);

@@ -58,6 +58,7 @@ void check_params(const afm_synth_params_t &p) {
     range(p.min_returns, 1, 1000, "min_returns");
     range(p.swivel, 0, 1, "swivel");
     range(p.real_heights, 0, 1, "real_heights");
+    range(p.bar_stools, 0, 1, "bar_stools");
     if (p.max_points > 100000000)
         afm::fail(AFM_EINVAL, "afm_synth_params_t.max_points = %llu, expected at most 100 000 000",
                   static_cast<unsigned long long>(p.max_points));
@@ -121,6 +122,7 @@ void afm_synth_params_default(afm_synth_params_t *p) {
     p->max_points = 0;
     p->swivel = 0;
     p->real_heights = 0;
+    p->bar_stools = 0;
 }
 
 afm_synth_room_t *afm_synth_room_create(const afm_synth_params_t *params) {
