@@ -5,6 +5,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <cstdarg>
 #include <cstdio>
 #include <cstdlib>
@@ -54,7 +55,11 @@ std::string json_string(const std::string &s) {
     return o + "\"";
 }
 
+// JSON has no NaN or infinity: a ratio of two zero counts (0 / 0) is null,
+// which every JSON reader takes, where "-nan" breaks them all.
 std::string json_number(double v) {
+    if (!std::isfinite(v))
+        return "null";
     char buf[64];
     std::snprintf(buf, sizeof buf, "%.6g", v);
     return buf;

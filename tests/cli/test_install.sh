@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # make install puts headers, libraries, programs and afm.pc under PREFIX, and
 # a plain C program builds against the installed library with pkg-config and
-# runs: the public headers are C, not C++.
+# runs (a scene and a map: every private library afm.pc names is needed):
+# the public headers are C, not C++.
 set -eu
 cd "$(dirname "$0")/../.."
 if [ "${SAN:-0}" = 1 ]; then echo "skipped under SAN=1 (the sanitized library needs the sanitizer runtime)"; exit 77; fi
@@ -25,6 +26,29 @@ int main(void) {
     afm_scene_info_t info;
     if (!s || afm_scene_info(s, &info) != AFM_OK) { fprintf(stderr, "%s\n", afm_error_detail()); return 1; }
     printf("afm %s: %d x %d x %d voxels\n", afm_version(), info.nx, info.ny, info.nz);
+    /* A map, which needs FCL and libccd (afm.pc's private libraries). */
+    afm_model_t *m = afm_model_create();
+    afm_model_affordance_t a;
+    memset(&a, 0, sizeof a);
+    static float w[3030];
+    if (!m || afm_skeleton_builtin(0, &a.skeleton) != AFM_OK) return 1;
+    afm_feature_layout_default(&a.layout);
+    a.theta_steps = 4;
+    a.z_levels = 1;
+    a.weights = w;
+    a.threshold = 1.0f;
+    a.platt_a = -1;
+    afm_map_t *map = NULL;
+    afm_map_params_t mp;
+    afm_map_params_default(&mp);
+    mp.check_collisions = 1;
+    if (afm_model_add(m, &a) != AFM_OK || afm_map_infer(m, s, NULL, NULL, &mp, &map) != AFM_OK) {
+        fprintf(stderr, "map: %s\n", afm_error_detail());
+        return 1;
+    }
+    printf("map: %s\n", afm_map_name(map, 0));
+    afm_map_destroy(map);
+    afm_model_destroy(m);
     afm_scene_destroy(s);
     afm_cloud_destroy(c);
     return strcmp(afm_strerror(AFM_EIO), "input/output error") != 0;

@@ -4,8 +4,11 @@
  * clouds in), scene.h (voxels, normals, floor, distance transform), body.h
  * (skeleton templates and poses) and features.h (pose features and the pose
  * iterator), labels.h (ground truth from marked regions), score.h (linear
- * scores of every pose), synth.h (synthetic labelled rooms) and render.h
- * (pictures). edt.h is the distance transform on its own.
+ * scores of every pose), learn.h and model.h (training, models), map.h and
+ * grid.h (affordance maps), plan.h (paths), search.h and search_eval.h
+ * (object search), navsim.h (simulated walks among people), level.h
+ * (levelling a tilted scan), synth.h (synthetic labelled rooms) and
+ * render.h (pictures). edt.h is the distance transform on its own.
  */
 #ifndef AFM_AFM_H
 #define AFM_AFM_H
@@ -25,5 +28,9 @@
 #include "afm/plan.h"
 #include "afm/search.h"
 #include "afm/level.h"
+#include "afm/grid.h"
+#include "afm/map.h"
+#include "afm/navsim.h"
+#include "afm/search_eval.h"
 
 #endif /* AFM_AFM_H */

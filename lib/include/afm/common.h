@@ -3,7 +3,8 @@
  * common.h: error codes, error details, logging and version, shared by every
  * part of the public C API.
  *
- * Conventions of the whole API (see ../../../README.md and docs/api.md):
+ * Conventions of the whole API (the README's "Using the library" and each
+ * header's own comments say the rest):
  *  - Units are SI: metres, radians, seconds. Frames are right-handed, z up;
  *    a yaw θ = 0 faces +x.
  *  - Functions return int: 0 on success, a negative AFM_E* code on failure.
