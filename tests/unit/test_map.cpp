@@ -46,7 +46,7 @@ std::string slurp(const std::string &path) {
 // oracle scores each pose through its feature vector. With squares, the
 // second affordance's layout holds squared features.
 static void expect_volume_is_max_over_z(bool squares, const std::vector<float> &room = fixtures::small_room(),
-                                        int levels = 3) {
+                                        std::vector<int> levels = {3, 3}) {
     fixtures::Cloud cloud = fixtures::make_cloud(room);
     fixtures::Scene scene = fixtures::make_scene(cloud.get());
     Model model = model_with_positives(scene.get(), squares);
@@ -62,7 +62,7 @@ static void expect_volume_is_max_over_z(bool squares, const std::vector<float> &
         ASSERT_NE(it, nullptr);
         int dims[4];
         afm_pose_iter_dims(it, dims, nullptr);
-        EXPECT_EQ(dims[2], levels) << "affordance " << a;
+        EXPECT_EQ(dims[2], levels[a]) << "affordance " << a;
         int vd[3];
         const float *vol = afm_map_volume(map.get(), a, vd);
         ASSERT_EQ(vd[0], dims[0]);
@@ -121,10 +121,11 @@ TEST(Map, VolumeIsTheMaxOverZOfEveryPoseScoredOneByOne) { expect_volume_is_max_o
 
 TEST(Map, VolumeWithSquaredFeaturesIsTheMaxOverZOfEveryPose) { expect_volume_is_max_over_z(true); }
 
-// With a bar stool, both seated affordances (the fixture's two) get a fourth
-// torso level, above a gap: the map is still the max over every level.
+// With a bar stool, the upright seated affordance (the fixture's second,
+// sitting-working) gets a fourth torso level, above a gap; the reclined one
+// does not: the map is still the max over every level of each.
 TEST(Map, VolumeIsTheMaxOverEveryLevelWithARaisedSeat) {
-    expect_volume_is_max_over_z(false, fixtures::stool_room(), 4);
+    expect_volume_is_max_over_z(false, fixtures::stool_room(), {3, 4});
 }
 
 TEST(Map, ThreadCountDoesNotChangeAnyBit) {

@@ -51,15 +51,16 @@ std::vector<int> z_cells(const afm_pose_iter_t *it) {
 } // namespace
 
 // A chair seat at 0.45 m, a stool at 0.75 m and the top of a shelf are seats;
-// the floor, a 1.3 m² table at the stool's height, the shelf's lower board
-// (0.2 m under the top: no room for a body) and a ledge 0.1 m wide are not.
+// the floor, a 1.2 m x 0.62 m desk at the stool's height (0.74 m²), the
+// shelf's lower board (0.2 m under the top: no room for a body) and a ledge
+// 0.1 m wide are not.
 TEST(Seats, FindsRaisedSeatsNotTablesShelvesLedgesOrTheFloor) {
     std::vector<float> xyz;
     const double f_lo[2] = {0.02, 0.02}, f_hi[2] = {4.98, 3.98};
     add_plane(xyz, 2, 0.02, f_lo, f_hi, 0.02);
     add_box(xyz, 0.52, 0.52, 0.02, 0.98, 0.98, 0.47, 0.02); // chair seat
     add_box(xyz, 2.12, 0.52, 0.02, 2.48, 0.88, 0.77, 0.02); // stool
-    add_box(xyz, 3.02, 1.52, 0.02, 4.48, 2.38, 0.77, 0.02); // table, 1.46 x 0.86 m
+    add_box(xyz, 3.02, 1.52, 0.02, 4.22, 2.14, 0.77, 0.02); // desk, 1.2 x 0.62 m
     const double s_lo[2] = {0.52, 2.82}, s_hi[2] = {1.38, 3.18};
     add_plane(xyz, 2, 0.52, s_lo, s_hi, 0.02); // shelf board
     add_plane(xyz, 2, 0.72, s_lo, s_hi, 0.02); // shelf top
@@ -91,8 +92,9 @@ TEST(Seats, FindsRaisedSeatsNotTablesShelvesLedgesOrTheFloor) {
     EXPECT_EQ(seats, nullptr);
 }
 
-// A seated template gets the torso level that puts its hips on the stool,
-// above its band; a standing one does not, nor a grid without seat levels.
+// An upright seated template gets the torso level that puts its hips on the
+// stool, above its band; a reclined one (sitting-relaxing) does not, nor a
+// standing one, nor a grid without seat levels.
 // Every pose of that level is where the iterator says, and index_of finds it.
 TEST(Seats, PoseGridAddsTheLevelThatPutsTheHipsOnTheStool) {
     Cloud cloud = make_cloud(stool_room());
@@ -104,7 +106,7 @@ TEST(Seats, PoseGridAddsTheLevelThatPutsTheHipsOnTheStool) {
     const double seat_z = info.floor_z + seats[0].height;
     EXPECT_NEAR(seat_z, 0.82, 0.03);
 
-    for (const char *name : {"sitting-working", "sitting-relaxing"}) {
+    for (const char *name : {"sitting-working"}) {
         const Iter band = iter_of(scene.get(), name, 0), with = iter_of(scene.get(), name, 1);
         const std::vector<int> zb = z_cells(band.get()), zs = z_cells(with.get());
         ASSERT_EQ(zb.size(), 3u);
@@ -135,8 +137,10 @@ TEST(Seats, PoseGridAddsTheLevelThatPutsTheHipsOnTheStool) {
         uint64_t ignored;
         EXPECT_EQ(afm_pose_iter_index_of(with.get(), &gap, &ignored), AFM_ENOTFOUND);
     }
-    const Iter standing = iter_of(scene.get(), "standing-working", 1);
-    EXPECT_EQ(z_cells(standing.get()).size(), 3u);
+    for (const char *name : {"standing-working", "sitting-relaxing"}) {
+        const Iter other = iter_of(scene.get(), name, 1);
+        EXPECT_EQ(z_cells(other.get()).size(), 3u) << name;
+    }
 
     afm_skeleton_t sk;
     ASSERT_EQ(afm_skeleton_builtin(0, &sk), AFM_OK);

@@ -110,8 +110,10 @@ typedef struct {
     /* The torso z levels: the voxel holding floor + torso_height, and this
      * many voxels above and below it. Default 1 (three levels). Range [0, 50]. */
     int z_levels;
-    /* 1 (the default): for a seated skeleton (its hips within 0.15 m of its
-     * knees' height), also the torso level that puts its hips 0-0.1 m over
+    /* 1 (the default): for an upright seated skeleton (its hips within
+     * 0.15 m of its knees' height, its head no more than 0.1 m behind its
+     * torso: sitting-working, not the reclined sitting-relaxing, whose band
+     * covers sofas and armchairs), also the torso level that puts its hips 0-0.1 m over
      * each of the scene's raised seats (afm_scene_seats) when the band misses
      * it, at most 4 more levels (the seats of largest area first): a person
      * on a bar stool or a high chair. 0: the band alone, as the thesis. */

@@ -61,7 +61,7 @@ typedef struct {
                                than a limb: joints are recorded inside the body, and a
                                seated person's thighs rest on the seat's voxels).
                                Range [0, 0.5]. */
-    int seat_levels;        /* 1: the seated affordances also pose on the scene's raised
+    int seat_levels;        /* 1: the upright seated affordances also pose on the scene's raised
                                seats (afm_pose_grid_t.seat_levels). Default 1; 0: the
                                template's band alone, as the thesis. */
 } afm_map_params_t;

@@ -160,9 +160,11 @@ typedef struct {
 /* The seats found when the scene was built (docs/map.md, "Seats at any
  * height"): the voxels of its layers 0.30–0.85 m over the floor that are
  * occupied, face up (normal z >= 0.5) and have 0.30 m of free voxels above,
- * joined into 8-connected patches (across neighbouring layers too), kept
- * when a patch's height is 0.30–0.85 m, it covers 0.05 to 1.0 m² and is at
- * least 0.2 m across and at most 2 m long. Sorted by height, then x, then y. *out (may be NULL)
+ * joined into patches (voxels up to 0.2 m apart join, across neighbouring
+ * layers too: a table top broken by clutter is one patch), kept when a
+ * patch's height is 0.30–0.85 m, it covers 0.05 to 0.6 m² and, along its
+ * principal axes, is 0.2 to 0.7 m across and at most 2 m long. Sorted by
+ * height, then x, then y. *out (may be NULL)
  * receives the scene's own array. Returns the number of seats (0 for a NULL
  * scene). */
 AFM_API size_t afm_scene_seats(const afm_scene_t *scene, const afm_seat_t **out);

@@ -48,21 +48,25 @@ void features_at(const afm_pose_iter &it, uint64_t index, float *out) {
     afm::features::gather(*it.scene, t, it.kernels[itheta], it.layout, out);
 }
 
-// Seat levels (afm_pose_grid_t.seat_levels): a seated template is one whose
-// thighs are about level; each raised seat of the scene gets the torso level
+// Seat levels (afm_pose_grid_t.seat_levels): for an upright seated template
+// (thighs about level, head not behind the torso: a reclined one needs a
+// backrest, which stools and benches lack, and its band already covers
+// sofas and armchairs) each raised seat of the scene gets the torso level
 // that puts the mean of its hip joints 0.00-0.10 m above the seat (the
 // voxel holding seat + kHipsOverSeat: a hip joint is inside the body, above
 // what it sits on; the labels take hips from 0.02 under a seat to 0.20 over
 // it), unless the band already holds it. The seats of largest area choose
 // first.
 constexpr double kSeatedThighs = 0.15; // metres between mean hip and mean knee height
+constexpr double kUprightHead = -0.10; // metres: the head's x in the template frame (forward +x) at least this
 constexpr double kHipsOverSeat = 0.05; // metres
 constexpr size_t kMaxSeatLevels = 4;
 
 void add_seat_levels(const afm_scene &s, const afm_skeleton_t &sk, std::vector<int> &cells) {
     const double hips = (sk.joints[AFM_JOINT_LEFT_HIP][2] + sk.joints[AFM_JOINT_RIGHT_HIP][2]) / 2.0;
     const double knees = (sk.joints[AFM_JOINT_LEFT_KNEE][2] + sk.joints[AFM_JOINT_RIGHT_KNEE][2]) / 2.0;
-    if (!(std::abs(hips - knees) <= kSeatedThighs) || s.seats.empty())
+    if (!(std::abs(hips - knees) <= kSeatedThighs) || !(sk.joints[AFM_JOINT_HEAD][0] >= kUprightHead) ||
+        s.seats.empty())
         return;
     std::vector<afm_seat_t> by_area = s.seats;
     std::stable_sort(by_area.begin(), by_area.end(),

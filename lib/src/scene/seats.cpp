@@ -18,8 +18,15 @@ namespace {
 constexpr double kLowest = 0.30, kHighest = 0.85; // seat tops over the floor, metres
 constexpr float kMinUp = 0.5f;                   // normal z of an up-facing voxel (voxel normals are means: shorter at edges)
 constexpr double kHeadroom = 0.30;               // free space above a seat, metres
-constexpr double kMinArea = 0.05, kMaxArea = 1.0; // m²
-constexpr double kMinWidth = 0.2, kMaxLength = 2.0; // metres
+// A seat's size: a stool's 0.3 m disc to a bench 0.45 m deep and 1.3 m
+// long. Desks and tables are deeper (0.6 m and more) or larger; a small
+// side table is not, and the classifier has to tell it from a stool.
+constexpr double kMinArea = 0.05, kMaxArea = 0.6; // m²
+constexpr double kMinWidth = 0.2, kMaxWidth = 0.7, kMaxLength = 2.0; // metres, across and along the patch
+// Patches this close (metres, across x and y) join: a real scan's table top
+// broken by clutter and holes into pieces under 1 m² is one table, not a
+// row of seats. Bar stools 0.55 m apart may join into a bench of them.
+constexpr double kBridge = 0.2;
 
 struct Voxel {
     int x, y, z;
@@ -30,6 +37,41 @@ int root(std::vector<int> &parent, int i) {
     while (parent[i] != i)
         i = parent[i] = parent[parent[i]];
     return i;
+}
+
+// The extents of a set of (y, x) voxel columns along its principal axes
+// (its 2x2 covariance's eigenvectors), voxel edges included: a bench turned
+// 45 degrees is as narrow as one square to the grid.
+void extents(const std::pair<int, int> *cols, size_t n, double r, double &width, double &length) {
+    double mx = 0, my = 0;
+    for (size_t i = 0; i < n; ++i) {
+        mx += cols[i].second;
+        my += cols[i].first;
+    }
+    mx /= static_cast<double>(n);
+    my /= static_cast<double>(n);
+    double sxx = 0, sxy = 0, syy = 0;
+    for (size_t i = 0; i < n; ++i) {
+        const double dx = cols[i].second - mx, dy = cols[i].first - my;
+        sxx += dx * dx;
+        sxy += dx * dy;
+        syy += dy * dy;
+    }
+    const double angle = 0.5 * std::atan2(2 * sxy, sxx - syy); // the major axis
+    const double ux = std::cos(angle), uy = std::sin(angle);
+    double a0 = INFINITY, a1 = -INFINITY, b0 = INFINITY, b1 = -INFINITY;
+    for (size_t i = 0; i < n; ++i) {
+        const double dx = cols[i].second - mx, dy = cols[i].first - my;
+        const double a = dx * ux + dy * uy, b = -dx * uy + dy * ux;
+        a0 = std::min(a0, a);
+        a1 = std::max(a1, a);
+        b0 = std::min(b0, b);
+        b1 = std::max(b1, b);
+    }
+    length = (a1 - a0 + 1) * r;
+    width = (b1 - b0 + 1) * r;
+    if (width > length)
+        std::swap(width, length);
 }
 
 } // namespace
@@ -62,11 +104,12 @@ std::vector<afm_seat_t> find_seats(const afm_scene &s) {
     std::vector<int> parent(cand.size());
     for (size_t i = 0; i < cand.size(); ++i)
         parent[i] = static_cast<int>(i);
+    const int bridge = 1 + static_cast<int>(std::floor(kBridge / r + 1e-9)); // neighbours this many voxels away join
     for (size_t i = 0; i < cand.size(); ++i) {
         const Voxel &c = cand[i];
         for (int dz = -1; dz <= 1; ++dz)
-            for (int dy = -1; dy <= 1; ++dy)
-                for (int dx = -1; dx <= 1; ++dx) {
+            for (int dy = -bridge; dy <= bridge; ++dy)
+                for (int dx = -bridge; dx <= bridge; ++dx) {
                     const int x = c.x + dx, y = c.y + dy, z = c.z + dz;
                     if (x < 0 || y < 0 || x >= g.nx || y >= g.ny || z < z0 || z > z1)
                         continue;
@@ -121,9 +164,10 @@ std::vector<afm_seat_t> find_seats(const afm_scene &s) {
         std::sort(p.columns.begin(), p.columns.end());
         const size_t cols = static_cast<size_t>(std::unique(p.columns.begin(), p.columns.end()) - p.columns.begin());
         const double area = static_cast<double>(cols) * r * r;
-        const double wx = (p.x1 - p.x0 + 1) * r, wy = (p.y1 - p.y0 + 1) * r;
-        if (p.n == 0 || area < kMinArea - 1e-9 || area > kMaxArea + 1e-9 || std::min(wx, wy) < kMinWidth - 1e-9 ||
-            std::max(wx, wy) > kMaxLength + 1e-9)
+        double width = 0, length = 0;
+        extents(p.columns.data(), cols, r, width, length);
+        if (p.n == 0 || area < kMinArea - 1e-9 || area > kMaxArea + 1e-9 || width < kMinWidth - 1e-9 ||
+            width > kMaxWidth + 1e-9 || length > kMaxLength + 1e-9)
             continue;
         afm_seat_t seat{};
         seat.height = p.zsum / static_cast<double>(p.n) - g.floor_z;
