@@ -18,6 +18,7 @@
 // such a file was written in another frame and moving it silently would hide
 // that. Within the tolerance the torso is stored as exactly (0, 0, 0).
 #include "afm/body.h"
+#include "common/file_io.h"
 #include "common/internal.h"
 
 #include <algorithm>
@@ -26,10 +27,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <fcntl.h>
 #include <string>
-#include <sys/stat.h>
-#include <unistd.h>
 #include <vector>
 
 namespace {
@@ -252,39 +250,6 @@ void check_for_save(const afm_skeleton_t *t, int count) {
     }
 }
 
-// Writes all of data to a temporary file beside path, then renames it over
-// path, so that readers see the old file or the new one, never a torn one.
-void write_atomically(const char *path, const std::string &data) {
-    std::string tmp = std::string(path) + ".tmpXXXXXX";
-    int fd = mkstemp(&tmp[0]);
-    if (fd < 0)
-        afm::fail(AFM_EIO, "%s: cannot create a temporary file: %s", path, std::strerror(errno));
-    bool ok = fchmod(fd, 0644) == 0;
-    size_t done = 0;
-    while (ok && done < data.size()) {
-        ssize_t w = write(fd, data.data() + done, data.size() - done);
-        if (w < 0 && errno == EINTR)
-            continue;
-        ok = w > 0;
-        if (ok)
-            done += static_cast<size_t>(w);
-    }
-    ok = ok && fsync(fd) == 0;
-    int err = errno;
-    if (close(fd) != 0 && ok) {
-        ok = false;
-        err = errno;
-    }
-    if (ok && std::rename(tmp.c_str(), path) != 0) {
-        ok = false;
-        err = errno;
-    }
-    if (!ok) {
-        unlink(tmp.c_str());
-        afm::fail(AFM_EIO, "%s: cannot write: %s", path, std::strerror(err));
-    }
-}
-
 } // namespace
 
 extern "C" {
@@ -325,7 +290,7 @@ int afm_skeleton_save(const char *path, const afm_skeleton_t *t, int count) {
         if (!path || count < 0 || (count > 0 && !t))
             afm::fail(AFM_EINVAL, "afm_skeleton_save: need a path, count >= 0 and templates when count > 0");
         check_for_save(t, count);
-        write_atomically(path, render(t, count));
+        afm::io::write_file_atomic(path, render(t, count));
     });
 }
 

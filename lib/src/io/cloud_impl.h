@@ -2,6 +2,7 @@
 #ifndef AFM_SRC_IO_CLOUD_IMPL_H
 #define AFM_SRC_IO_CLOUD_IMPL_H
 
+#include "common/file_io.h"
 #include "afm/cloud.h"
 
 #include <octomap/OcTree.h>
@@ -62,11 +63,6 @@ void cloud_from_octree(const octomap::OcTree &tree, const std::string &name, uin
 // A .bt or .ot (type OcTree) file's tree, validated before OctoMap reads a
 // byte (its readers overrun on truncated input). Throws Error.
 std::unique_ptr<octomap::OcTree> read_octree(const Source &src);
-
-// Writes bytes to path atomically (temporary file, fsync, rename).
-void write_file_atomic(const std::string &path, const std::string &bytes);
-// Reads a whole file; throws Error(AFM_EIO) naming the path.
-std::string read_file(const std::string &path);
 
 } // namespace io
 } // namespace afm

@@ -5,7 +5,7 @@
 #include "labels/labels_impl.h"
 
 #include "common/internal.h"
-#include "io/cloud_impl.h"
+#include "common/file_io.h"
 
 #include <nlohmann/json.hpp>
 

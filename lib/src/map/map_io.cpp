@@ -5,7 +5,7 @@
 
 #include "common/checksum.h"
 #include "common/internal.h"
-#include "io/cloud_impl.h"
+#include "common/file_io.h"
 #include "render/canvas.h"
 
 #include <nlohmann/json.hpp>

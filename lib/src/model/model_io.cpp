@@ -6,7 +6,7 @@
 
 #include "common/checksum.h"
 #include "common/internal.h"
-#include "io/cloud_impl.h"
+#include "common/file_io.h"
 
 #include <nlohmann/json.hpp>
 

@@ -2,7 +2,7 @@
 #include "render/canvas.h"
 
 #include "common/internal.h"
-#include "io/cloud_impl.h"
+#include "common/file_io.h"
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>

@@ -1,8 +1,9 @@
 // Whole-file reads and atomic writes (temporary file in the same directory,
 // fsync, rename, fsync of the directory), so a crash leaves either the old
 // file or the new one at the path, never a torn one.
+#include "common/file_io.h"
+
 #include "common/internal.h"
-#include "io/cloud_impl.h"
 
 #include <atomic>
 #include <cerrno>
