@@ -3,6 +3,7 @@
 // and k-means over templates (how the thesis derived its three templates).
 #include "afm/body.h"
 #include "common/internal.h"
+#include "common/splitmix64.h"
 
 #include <algorithm>
 #include <cmath>
@@ -38,12 +39,7 @@ void check_template(const afm_skeleton_t &t, size_t index) {
 // the same clusters everywhere for a given seed.
 struct SplitMix64 {
     uint64_t s;
-    uint64_t next() {
-        uint64_t z = (s += 0x9e3779b97f4a7c15ULL);
-        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-        z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-        return z ^ (z >> 31);
-    }
+    uint64_t next() { return afm::splitmix64(s); }
     // Uniform in [0, 1) with 53 random bits.
     double unit() { return static_cast<double>(next() >> 11) * (1.0 / 9007199254740992.0); }
 };

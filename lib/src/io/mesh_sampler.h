@@ -5,6 +5,7 @@
 #define AFM_SRC_IO_MESH_SAMPLER_H
 
 #include "io/cloud_impl.h"
+#include "common/splitmix64.h"
 
 #include <cstdint>
 #include <string>
@@ -21,10 +22,7 @@ class SplitMix64 {
   public:
     explicit SplitMix64(uint64_t seed) : s_(seed) {}
     uint64_t next() {
-        uint64_t z = (s_ += 0x9E3779B97F4A7C15ull);
-        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-        z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-        return z ^ (z >> 31);
+        return afm::splitmix64(s_);
     }
     // Uniform in [0, 1): the top 53 bits as a double's mantissa.
     double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }

@@ -3,6 +3,7 @@
 
 #include "afm/score.h"
 #include "learn/metrics.h"
+#include "common/splitmix64.h"
 
 #include <algorithm>
 #include <cmath>
@@ -49,14 +50,7 @@ Sample draw_sample(const Dataset &d, size_t max_negatives, uint64_t seed) {
     out.negatives_total = static_cast<double>(total_neg);
     uint64_t need = std::min<uint64_t>(max_negatives, total_neg), left = total_neg;
     uint64_t state = seed * 0x9E3779B97F4A7C15ull + 1;
-    auto uniform = [&state] {
-        state += 0x9E3779B97F4A7C15ull;
-        uint64_t z = state;
-        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-        z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-        z ^= z >> 31;
-        return static_cast<double>(z >> 11) * (1.0 / 9007199254740992.0);
-    };
+    auto uniform = [&state] { return afm::unit53(afm::splitmix64(state)); };
     std::vector<float> row(out.dims);
     for (size_t s = 0; s < d.size(); ++s) {
         const SceneData &sd = d.scene(s);

@@ -2,6 +2,7 @@
 #include "learn/liblinear_problem.h"
 
 #include "common/internal.h"
+#include "common/splitmix64.h"
 
 #include <algorithm>
 #include <cmath>
@@ -27,14 +28,7 @@ std::vector<RowRef> sample_rows(const Dataset &d, size_t max_negatives, uint64_t
         *negatives_total = total_neg;
     uint64_t need = std::min<uint64_t>(max_negatives, total_neg), left = total_neg;
     uint64_t state = seed * 0x9E3779B97F4A7C15ull + 0x632BE59BD9B4E019ull;
-    auto uniform = [&state] { // splitmix64 (Steele, Lea & Flood 2014), 53 bits
-        state += 0x9E3779B97F4A7C15ull;
-        uint64_t z = state;
-        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-        z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-        z ^= z >> 31;
-        return static_cast<double>(z >> 11) * (1.0 / 9007199254740992.0);
-    };
+    auto uniform = [&state] { return afm::unit53(afm::splitmix64(state)); };
     neg.reserve(need);
     for (size_t s = 0; s < d.size(); ++s) {
         const SceneData &sd = d.scene(s);

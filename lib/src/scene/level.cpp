@@ -9,6 +9,7 @@
 #include "afm/level.h"
 
 #include "common/internal.h"
+#include "common/splitmix64.h"
 #include "io/cloud_impl.h"
 
 #include <Eigen/Dense>
@@ -34,12 +35,7 @@ constexpr uint64_t kSeed = 0x6166'6d5f'6c65'7665ull; // "afm_leve": fixed, so th
 // distributions are not specified bit for bit).
 struct Rng {
     uint64_t s;
-    uint64_t next() {
-        uint64_t z = (s += 0x9e3779b97f4a7c15ull);
-        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-        z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-        return z ^ (z >> 31);
-    }
+    uint64_t next() { return afm::splitmix64(s); }
     size_t below(size_t n) { return static_cast<size_t>(next() % n); }
 };
 

@@ -5,18 +5,15 @@
 #ifndef AFM_SRC_SYNTH_RNG_H
 #define AFM_SRC_SYNTH_RNG_H
 
+#include "common/splitmix64.h"
+
 #include <cmath>
 #include <cstdint>
 
 namespace afm {
 namespace synth {
 
-inline uint64_t splitmix64(uint64_t &x) {
-    uint64_t z = (x += 0x9e3779b97f4a7c15ull);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    return z ^ (z >> 31);
-}
+using afm::splitmix64;
 
 class Rng {
   public:
