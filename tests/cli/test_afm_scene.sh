@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # afm-scene: --help, bad usage, a bad file, a generated scan round trip
-# (PLY written by the library), a tilted floor levelled (--level,
+# (PLY written by the library), a raised seat found, a tilted floor levelled (--level,
 # --save-cloud) and warned about without it, and the real ScanNet scan when
 # present.
 set -eu
@@ -29,6 +29,17 @@ echo "$msg" | grep -q "bad.ply" || { echo "error should name the file: $msg"; ex
 grep -q '"points": 3000' "$tmp/floor.json"
 grep -Eq '"floor_z": 0\.0[12]' "$tmp/floor.json" || { echo "floor not at 0.02: $(cat "$tmp/floor.json")"; exit 1; }
 for f in height distance normals; do [ -s "$tmp/out/$f.png" ] || { echo "missing $f.png"; exit 1; }; done
+grep -q '"seats": \[\]' "$tmp/floor.json" || { echo "a bare floor has no seat: $(cat "$tmp/floor.json")"; exit 1; }
+
+# The floor with a bar stool's seat (0.36 m square, 0.75 m high): one raised
+# seat, 0.73 m over the floor, in the text and the JSON.
+awk 'BEGIN { n = 3000 + 19 * 19; print "ply\nformat ascii 1.0\nelement vertex " n "\nproperty float x\nproperty float y\nproperty float z\nend_header"
+  for (i = 0; i < 60; i++) for (j = 0; j < 50; j++) printf "%.3f %.3f 0.02\n", 0.01 + i * 0.05, 0.01 + j * 0.05
+  for (i = 0; i < 19; i++) for (j = 0; j < 19; j++) printf "%.3f %.3f 0.75\n", 1.22 + i * 0.02, 1.02 + j * 0.02 }' > "$tmp/stool.ply"
+"$bin" "$tmp/stool.ply" > "$tmp/stool.txt"
+grep -q "seats      1 raised" "$tmp/stool.txt" || { echo "the stool is not a raised seat: $(cat "$tmp/stool.txt")"; exit 1; }
+grep -q "sitting-working .*, 4 levels" "$tmp/stool.txt" || { echo "no seat level for sitting-working: $(cat "$tmp/stool.txt")"; exit 1; }
+"$bin" --json "$tmp/stool.ply" | grep -Eq '"seats": \[\{"height": 0\.7[2-4]' || { echo "stool height wrong in JSON"; exit 1; }
 
 # The same floor tilted 5 degrees about y: a warning without --level; with
 # it the floor is levelled, the saved cloud is level, and the warning gone.
