@@ -28,15 +28,15 @@ afm_bench::Room &room() {
     return r;
 }
 
-// The same room with four bar stools (seats 0.75 m high) in its free back
-// half: one raised seat level more for each seated affordance (the pose
-// grid's seat levels, docs/features.md), what afm pays for seats at any
-// height.
+// The same room with four bar stools (seats 0.75 m high) along its free
+// strip beyond the last desks (x > 8.1 m): one raised seat level more for
+// sitting-working (the pose grid's seat levels, docs/features.md), what afm
+// pays for seats at any height.
 afm_bench::Room &stool_room() {
     static afm_bench::Room r(10, 10, [] {
         std::vector<float> xyz;
         for (int k = 0; k < 4; ++k)
-            afm_bench::box_points(xyz, 3.02 + k, 7.82, 0.01, 3.38 + k, 8.18, 0.75);
+            afm_bench::box_points(xyz, 9.02, 1.02 + k, 0.01, 9.38, 1.38 + k, 0.75);
         return xyz;
     }());
     return r;
