@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # afm-scan2cad --cloud: labels from per-point classes and object instances.
 # On a small made-up room whose answer is known (a chair turned away from a
-# table, a chair on its own, a chair pushed under the table, a counter),
+# table, a chair on its own, a chair pushed under the table, a counter, a
+# cabinet with a sink in its top and one without),
 # the rule of docs/labels.md; bad input; and — when the shared ScanNet
 # scans are present — that data/labels/scannet-rooms/ holds exactly what
 # scripts/label-real-rooms.sh makes now.
@@ -18,7 +19,7 @@ set +e
 set -e
 
 # The room, as ScanNet's detection clouds hold one: x y z label instance.
-# NYU40: 2 floor, 5 chair, 7 table, 12 counter.
+# NYU40: 2 floor, 3 cabinet, 5 chair, 7 table, 12 counter, 34 sink.
 awk 'function p(x, y, z, l, i) { pts[n++] = sprintf("%.3f %.3f %.3f %d %d", x, y, z, l, i) }
   function box(x0, x1, y0, y1, z0, z1, s, l, i,   x, y, z) {
     for (x = x0; x <= x1 + 1e-9; x += s) for (y = y0; y <= y1 + 1e-9; y += s) for (z = z0; z <= z1 + 1e-9; z += s) p(x, y, z, l, i) }
@@ -35,6 +36,10 @@ awk 'function p(x, y, z, l, i) { pts[n++] = sprintf("%.3f %.3f %.3f %d %d", x, y
     box(1.3, 1.7, 0.2, 0.6, 0.45, 0.45, 0.04, 5, 4); box(1.3, 1.7, 0.62, 0.62, 0.50, 0.70, 0.04, 5, 4)
     # counter 5: top 0.95 m, 1.0 x 0.6 m
     box(-0.8, 0.2, 2.0, 2.6, 0.95, 0.95, 0.05, 12, 5)
+    # cabinet 6: top 0.90 m, 1.0 x 0.6 m, sink 7 sunk into it: a counter
+    box(2.6, 3.6, -0.9, -0.3, 0.90, 0.90, 0.05, 3, 6); box(3.0, 3.3, -0.7, -0.5, 0.75, 0.75, 0.05, 34, 7)
+    # cabinet 8: top 0.90 m, no sink: a chest of drawers, no work surface
+    box(-0.8, 0.0, 1.2, 1.7, 0.90, 0.90, 0.05, 3, 8)
     print "ply\nformat ascii 1.0\nelement vertex " n
     print "property float x\nproperty float y\nproperty float z\nproperty int label\nproperty int instance\nend_header"
     for (k = 0; k < n; ++k) print pts[k]
@@ -46,8 +51,10 @@ expect "chair 2 .*sitting-working .*0.40 m from table 1 (top 0.75 m), facing it 
 expect "chair 3 .*sitting-relaxing .*seat 0.45 m high, no work surface"
 expect "chair 4 .*don't care .*under the top of table 1"
 expect "counter 5 .*standing-working .*top 0.95 m above the floor: 4 edges"
-# 1 + 1 seats, 4 counter edges, and chair 4's two don't-care labels.
-[ "$(grep -c '{"affordance":' "$tmp/regions.json")" -eq 8 ] || { echo "expected 8 regions"; cat "$tmp/regions.json"; exit 1; }
+expect "cabinet 6 .*standing-working .*a counter (sink 7 in it), top 0.90 m above the floor: 4 edges"
+! grep -q "cabinet 8" "$tmp/report.txt" || { echo "cabinet 8 (no sink) was taken for a work surface"; cat "$tmp/report.txt"; exit 1; }
+# 1 + 1 seats, 4 + 4 counter edges, and chair 4's two don't-care labels.
+[ "$(grep -c '{"affordance":' "$tmp/regions.json")" -eq 12 ] || { echo "expected 12 regions"; cat "$tmp/regions.json"; exit 1; }
 [ "$(grep -c '"dont_care": true' "$tmp/regions.json")" -eq 2 ] || { echo "expected 2 don't-care regions"; exit 1; }
 grep -B4 '"dont_care": true' "$tmp/regions.json" | grep -q '"source": "chair 4"' || { echo "chair 4 is not the don't-care one"; exit 1; }
 # Chair 2's label faces the table (+x, yaw 0), not its backrest's way (+y);

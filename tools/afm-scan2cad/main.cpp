@@ -182,7 +182,7 @@ void print_objects(const scan2cad::ObjectRoom &room, const std::vector<scan2cad:
     std::printf("%-12s %6s %8s %8s %16s %11s %11s\n", "seat", "points", "floor", "seat h", "seat centre", "seat LxW",
                 "heading");
     for (const scan2cad::Seat &s : room.seats) {
-        const std::string name = (s.cls == scan2cad::kSofa ? "sofa " : "chair ") + std::to_string(s.instance);
+        const std::string name = scan2cad::object_name(s.cls, s.instance);
         if (!s.has_seat) {
             std::printf("%-12s %6zu %8.3f  no seat layer\n", name.c_str(), s.points, s.floor_z);
             continue;
@@ -196,8 +196,7 @@ void print_objects(const scan2cad::ObjectRoom &room, const std::vector<scan2cad:
     std::printf("%-12s %6s %8s %8s %16s %11s %11s\n", "surface", "points", "floor", "top h", "top centre", "top LxW",
                 "yaw");
     for (const scan2cad::Surface &s : room.surfaces) {
-        const char *k = s.cls == scan2cad::kTable ? "table " : s.cls == scan2cad::kDesk ? "desk " : "counter ";
-        const std::string name = k + std::to_string(s.instance);
+        const std::string name = scan2cad::object_name(s.cls, s.instance);
         if (!s.has_top) {
             std::printf("%-12s %6zu %8.3f  no top layer\n", name.c_str(), s.points, s.floor_z);
             continue;

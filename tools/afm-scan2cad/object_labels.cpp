@@ -26,19 +26,6 @@ constexpr double kWorkBelow = 0.05, kWorkAbove = 0.30;
 constexpr double kStandHips0 = 0.10, kStandHips1 = 0.45, kStandHipsLo = 0.65, kStandHipsHi = 1.05;
 constexpr double kStandFeet = 0.70, kStandEdgeInset = 0.05, kStandWorkBelow = 0.30, kStandWorkAbove = 0.25;
 
-const char *class_name(uint32_t c) {
-    switch (c) {
-    case kChair: return "chair";
-    case kSofa: return "sofa";
-    case kTable: return "table";
-    case kDesk: return "desk";
-    case kCounter: return "counter";
-    default: return "object";
-    }
-}
-
-std::string name_of(uint32_t cls, uint32_t instance) { return std::string(class_name(cls)) + " " + std::to_string(instance); }
-
 afm_region_t region(const Rect &r, double zmin, double zmax) { return afm_region_t{r.cx, r.cy, r.length, r.width, r.yaw, zmin, zmax}; }
 
 // r moved by u along its yaw and v across it.
@@ -97,7 +84,7 @@ std::vector<Near> work_surfaces_near(const ObjectRoom &room, const Seat &st, con
 
 void add_standing(const Surface &su, const RuleParams &p, std::vector<afm_region_label_t> &out,
                   std::vector<Decision> &decisions) {
-    const std::string name = name_of(su.cls, su.instance);
+    const std::string name = object_name(su.cls, su.instance);
     int edges = 0;
     // The four edges, each as the outward heading of a strip along it.
     for (int e = 0; e < 4; ++e) {
@@ -123,9 +110,10 @@ void add_standing(const Surface &su, const RuleParams &p, std::vector<afm_region
         out.push_back(l);
         ++edges;
     }
-    char why[96];
-    std::snprintf(why, sizeof why, "top %.2f m above the floor: %d edges%s", su.top_z - su.floor_z, edges,
-                  edges ? "" : " of 0.40 m or more");
+    char why[128];
+    std::snprintf(why, sizeof why, "%stop %.2f m above the floor: %d edges%s",
+                  su.sink ? ("a counter (sink " + std::to_string(su.sink) + " in it), ").c_str() : "",
+                  su.top_z - su.floor_z, edges, edges ? "" : " of 0.40 m or more");
     decisions.push_back({name, "standing-working", false, why});
 }
 
@@ -148,12 +136,25 @@ void add_dont_care(const Seat &st0, const Surface &su, double heading, const std
 
 } // namespace
 
+std::string object_name(uint32_t cls, uint32_t instance) {
+    const char *name = "object";
+    switch (cls) {
+    case kChair: name = "chair"; break;
+    case kSofa: name = "sofa"; break;
+    case kTable: name = "table"; break;
+    case kDesk: name = "desk"; break;
+    case kCounter: name = "counter"; break;
+    case kCabinet: name = "cabinet"; break;
+    }
+    return std::string(name) + " " + std::to_string(instance);
+}
+
 std::vector<afm_region_label_t> object_labels(const ObjectRoom &room, const RuleParams &p,
                                               std::vector<Decision> &decisions) {
     std::vector<afm_region_label_t> out;
     char why[160];
     for (const Seat &st0 : room.seats) {
-        const std::string name = name_of(st0.cls, st0.instance);
+        const std::string name = object_name(st0.cls, st0.instance);
         if (!st0.has_seat) {
             decisions.push_back({name, "", false, "no seat layer at least 0.25 m wide found"});
             continue;
@@ -171,7 +172,7 @@ std::vector<afm_region_label_t> object_labels(const ObjectRoom &room, const Rule
             // Pushed under a table, or between two desks: a person might sit
             // there to work, or might not; neither a positive nor a negative.
             std::snprintf(why, sizeof why, "%s", nearest->under ? "under the top of " : "between ");
-            std::string w = why + name_of(room.surfaces[nearest->surface].cls, room.surfaces[nearest->surface].instance);
+            std::string w = why + object_name(room.surfaces[nearest->surface].cls, room.surfaces[nearest->surface].instance);
             if (two_ways)
                 w += " and another work surface";
             decisions.push_back({name, "sitting-working", true, w});
@@ -191,7 +192,7 @@ std::vector<afm_region_label_t> object_labels(const ObjectRoom &room, const Rule
             l.work_surface = region(su.top, su.top_z - kWorkBelow, su.top_z + kWorkAbove);
             out.push_back(l);
             std::snprintf(why, sizeof why, "seat %.2f m high, %.2f m from %s (top %.2f m), facing it%s",
-                          st0.seat_z - st0.floor_z, nearest->distance, name_of(su.cls, su.instance).c_str(),
+                          st0.seat_z - st0.floor_z, nearest->distance, object_name(su.cls, su.instance).c_str(),
                           su.top_z - su.floor_z,
                           st0.has_back && std::fabs(wrap(st0.heading - st.heading)) > kPi / 4 ? " (chair turned away)" : "");
             decisions.push_back({name, "sitting-working", false, why});
@@ -205,7 +206,7 @@ std::vector<afm_region_label_t> object_labels(const ObjectRoom &room, const Rule
                                               [](const Near &x, const Near &y) { return x.distance < y.distance; });
             const Surface &su = room.surfaces[b.surface];
             std::snprintf(why, sizeof why, "%.2f m from %s: beside it, out of reach", b.distance,
-                          name_of(su.cls, su.instance).c_str());
+                          object_name(su.cls, su.instance).c_str());
             decisions.push_back({name, "sitting-working", true, why});
             add_dont_care(st0, su, b.heading, name, out);
             continue;
@@ -220,7 +221,7 @@ std::vector<afm_region_label_t> object_labels(const ObjectRoom &room, const Rule
         if (su.has_top && h >= p.stand_top_lo && h <= p.stand_top_hi)
             add_standing(su, p, out, decisions);
         else if (!su.has_top)
-            decisions.push_back({name_of(su.cls, su.instance), "", false, "no top layer found"});
+            decisions.push_back({object_name(su.cls, su.instance), "", false, "no top layer found"});
     }
     return out;
 }

@@ -5,6 +5,12 @@
 // heights, which a backrest or a leg is not: a seat is the lowest layer
 // with half the densest one's points (armrests and a backrest's top are
 // above it), a top the highest (a shelf is below it).
+//
+// A kitchen's counter is as often annotated as base cabinets (NYU40
+// cabinet) as as a counter: the scans of one ScanNet kitchen (scene0003)
+// have it either way. A cabinet is taken for a counter when a sink stands
+// in its top; other cabinets (wardrobes, wall cabinets, a chest of drawers)
+// are not work surfaces.
 #include "objects.h"
 #include "scan2cad.h"
 
@@ -85,6 +91,23 @@ void measure_seat(Seat &st, const std::vector<Sample> &pts, const ObjectParams &
         st.has_seat = false;
 }
 
+// A sink: its instance and its points' centroid.
+struct Sink {
+    uint32_t instance;
+    double x, y, z;
+};
+
+// The instance of a sink in the top of su, 0 if none: its centroid within
+// p.sink_beside of the top's rectangle in plan, and between p.sink_below
+// under and p.sink_above over it (a basin is sunk into the top).
+uint32_t sink_in(const std::vector<Sink> &sinks, const Surface &su, const ObjectParams &p) {
+    for (const Sink &k : sinks)
+        if (inside_rect(grown(su.top, p.sink_beside), k.x, k.y) && k.z >= su.top_z - p.sink_below &&
+            k.z <= su.top_z + p.sink_above)
+            return k.instance;
+    return 0;
+}
+
 } // namespace
 
 ObjectRoom measure_objects(const std::string &path, const ObjectParams &p) {
@@ -122,14 +145,27 @@ ObjectRoom measure_objects(const std::string &path, const ObjectParams &p) {
         fz.push_back(s.z);
     room.floor_z = quantile(fz, 0.5);
     room.floor_points = floor.size();
+    // An instance's class: the one most of its points carry.
+    std::map<uint32_t, uint32_t> class_of;
+    std::vector<Sink> sinks;
     for (const auto &[id, pts] : objects) {
-        // An instance's class: the one most of its points carry.
-        uint32_t c = 0;
         size_t most = 0;
         for (const auto &[k, count] : votes[id])
             if (count > most)
-                most = count, c = k;
-        const bool seat = c == kChair || c == kSofa, surface = c == kTable || c == kDesk || c == kCounter;
+                most = count, class_of[id] = k;
+        if (class_of[id] == kSink) {
+            Sink k{id, 0, 0, 0};
+            centroid(pts, k.x, k.y);
+            for (const Sample &q : pts)
+                k.z += q.z;
+            k.z /= static_cast<double>(pts.size());
+            sinks.push_back(k);
+        }
+    }
+    for (const auto &[id, pts] : objects) {
+        const uint32_t c = class_of[id];
+        const bool seat = c == kChair || c == kSofa,
+                   surface = c == kTable || c == kDesk || c == kCounter || c == kCabinet;
         if ((!seat && !surface) || pts.size() < p.min_points)
             continue;
         double cx, cy;
@@ -146,6 +182,8 @@ ObjectRoom measure_objects(const std::string &path, const ObjectParams &p) {
             su.has_top = dominant_surface(pts, f + p.top_lo, f + p.top_hi, su.top_z, Layer::highest);
             if (su.has_top)
                 su.top = min_area_rect(surface_at(pts, su.top_z));
+            if (c == kCabinet && !(su.has_top && (su.sink = sink_in(sinks, su, p))))
+                continue;
             room.surfaces.push_back(su);
         }
     }

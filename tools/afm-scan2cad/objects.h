@@ -14,8 +14,9 @@
 
 namespace scan2cad {
 
-// NYU40 classes of seats and work surfaces (besides kChair, kTable).
-constexpr uint32_t kSofa = 6, kCounter = 12, kDesk = 14;
+// NYU40 classes of seats and work surfaces (besides kChair, kTable), and
+// of what makes a cabinet a counter.
+constexpr uint32_t kCabinet = 3, kSofa = 6, kCounter = 12, kDesk = 14, kSink = 34;
 
 struct ObjectParams {
     size_t min_points = 40;          // instances with fewer points are skipped
@@ -26,6 +27,8 @@ struct ObjectParams {
     double seat_min_side = 0.25;              // a narrower layer is no seat (a backrest's top)
     double sofa_hi = 0.60;                    // a sofa's seat is its lowest wide layer
     double top_lo = 0.35, top_hi = 1.25;      // work-surface search band
+    double sink_beside = 0.10;       // a cabinet holds a sink whose centre is this near its top (plan), metres
+    double sink_below = 0.35, sink_above = 0.10; // ... and this far under / over the top
     double back_above_seat = 0.10;   // backrest: points this far above the seat top (low backs are 0.3 m)
     size_t back_min_points = 20;     // and at least this many (and 10 % of the object's)
     bool level = false;              // rotate the cloud so that its floor is level first (afm/level.h)
@@ -49,6 +52,7 @@ struct Surface {
     bool has_top = false;
     double top_z = 0;            // the highest wide horizontal layer, metres
     Rect top;                    // its extent (minimum-area rectangle)
+    uint32_t sink = 0;           // a cabinet: the instance of the sink in its top (it is a counter then)
 };
 
 struct ObjectRoom {
@@ -57,7 +61,7 @@ struct ObjectRoom {
     bool levelled = false;           // ObjectParams::level: the cloud was levelled by `level`
     afm_level_t level{};
     std::vector<Seat> seats;         // chairs and sofas
-    std::vector<Surface> surfaces;   // tables, desks and counters
+    std::vector<Surface> surfaces;   // tables, desks, counters and cabinets that hold a sink
 };
 
 // Loads path (classes from `label`, instances from `instance`) and
@@ -82,6 +86,9 @@ struct Decision {
     bool dont_care = false;    // an ambiguous place: don't-care labels, neither positive nor negative
     std::string why;
 };
+
+// "chair 12", "cabinet 5": an object as the report and the labels' sources name it.
+std::string object_name(uint32_t cls, uint32_t instance);
 
 // The region labels of a measured room (docs/labels.md gives the rule).
 std::vector<afm_region_label_t> object_labels(const ObjectRoom &room, const RuleParams &p,
