@@ -12,6 +12,7 @@
 # Writes $OUT/{synthetic,real,both}.txt and .csv (default build/eval-real);
 # docs/results.md quotes them. Not part of make test: (b) and (c) train.
 #   LEARNERS=ssvm,logreg-f1 (default)  ITERATIONS=20  PARTS="a b c"
+#   AFFORDANCES="standing-working ..." (default: every affordance)
 #   VALID_EVERY=2: every 2nd training room validates, counted apart among
 #       the rooms with positives of the affordance and those without
 #       (afm-eval --valid-stratified): only 2-5 of the 7 rooms have any
@@ -26,6 +27,8 @@ LEARNERS=${LEARNERS:-ssvm,logreg-f1}
 ITERATIONS=${ITERATIONS:-20}
 VALID_EVERY=${VALID_EVERY:-2}
 PARTS=${PARTS:-a b c}
+only=()
+for a in ${AFFORDANCES:-}; do only+=(-a "$a"); done
 if ! ls "$DATA"/scene*.ply >/dev/null 2>&1; then
   echo "eval-real: no scans under $DATA (see ../shared/data/README.md)" >&2
   exit 1
@@ -47,12 +50,12 @@ for scan in "$DATA"/scene*.ply; do
   dirs+=("$dir")
 done
 nrooms=$(ls "$rooms" | wc -l)
-args=(-k "$nrooms" --group-by-parent --learner "$LEARNERS" --iterations "$ITERATIONS" --ssvm-init logreg-f1 --valid-every "$VALID_EVERY" --valid-stratified)
+args=("${only[@]}" -k "$nrooms" --group-by-parent --learner "$LEARNERS" --iterations "$ITERATIONS" --ssvm-init logreg-f1 --valid-every "$VALID_EVERY" --valid-stratified)
 for part in $PARTS; do
   case $part in
   a)
     echo "== (a) synthetic only: data/models/default.afm on ${#dirs[@]} real scans"
-    "$BUILD/bin/afm-test" -m data/models/default.afm --csv "$OUT/synthetic.csv" "${dirs[@]}" | tee "$OUT/synthetic.txt" ;;
+    "$BUILD/bin/afm-test" "${only[@]}" -m data/models/default.afm --csv "$OUT/synthetic.csv" "${dirs[@]}" | tee "$OUT/synthetic.txt" ;;
   b)
     echo "== (b) real only: afm-eval ${args[*]} (${#dirs[@]} scans)"
     "$BUILD/bin/afm-eval" "${args[@]}" --csv "$OUT/real.csv" "${dirs[@]}" | tee "$OUT/real.txt" ;;

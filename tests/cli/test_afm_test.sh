@@ -34,6 +34,17 @@ awk -F, '$2 == "sitting-working" { if ($5 > 0 && $6 == $5 && $9 > 0.5) ok = 1 } 
   { echo "the default model should find office-11's sitting-working poses:"; cat "$tmp/out.txt"; exit 1; }
 [ "$(wc -l < "$tmp/t.csv")" -eq 4 ] || { echo "one CSV row per affordance expected"; cat "$tmp/t.csv"; exit 1; }
 
+# --pictures: one PNG per room and affordance, made if missing; a directory
+# that cannot be made is an error naming it.
+"$bin" -q -m "$model" -a sitting-working --pictures "$tmp/pics" "$tmp/office-11" > /dev/null
+png=$tmp/pics/office-11-sitting-working.png
+[ "$(head -c 8 "$png" | od -An -tx1 | tr -d ' \n')" = 89504e470d0a1a0a ] || { echo "$png is not a PNG"; exit 1; }
+[ "$(ls "$tmp/pics" | wc -l)" -eq 1 ] || { echo "--pictures -a sitting-working should draw one picture"; ls "$tmp/pics"; exit 1; }
+set +e
+msg=$("$bin" -q -m "$model" --pictures "$tmp/bad.afm/pics" "$tmp/office-11" 2>&1); rc=$?
+set -e
+[ $rc -eq 1 ] && echo "$msg" | grep -q "bad.afm/pics" || { echo "an impossible --pictures dir: $rc $msg"; exit 1; }
+
 # --loo-threshold: office-11 gets the threshold best on office-12 and the
 # other way round; the model's own threshold is a candidate, so the F1
 # reported on the other room is at least that room's F1 at it.

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <vector>
 #include <unistd.h>
 
 namespace {
@@ -99,6 +100,32 @@ TEST(PlanView, LinesMarkersAndGlyphsLandOnTheirMapCoordinates) {
     EXPECT_LE(diff(p.at(1.05, 2.05), cv::Vec3b(40, 40, 220)), 10); // a filled sitting-working torso (red)
     const cv::Vec3b arrow = p.at(3.05, 1.55 + 0.25); // the viewpoint's heading arrow points up (+y)
     EXPECT_GT(arrow[0], arrow[2] + 100) << arrow;    // blue
+}
+
+TEST(PlanView, OnlyLabelledLinesTakeALegendRowAndTheStripFitsItsText) {
+    auto cloud = fixtures::make_cloud(fixtures::small_room());
+    auto s = fixtures::make_scene(cloud.get());
+    afm_render_overlay_t o{};
+    const Picture empty = draw(s.get(), o);
+    // 500 unlabelled lines (afm-test's predicted cells) and one labelled.
+    const double xy[4] = {0.5, 0.55, 3.5, 0.55};
+    std::vector<afm_render_line_t> lines(500, afm_render_line_t{xy, 2, {0, 150, 255}, 1, nullptr});
+    lines[0].label = "predicted";
+    o.lines = lines.data();
+    o.n_lines = lines.size();
+    const Picture many = draw(s.get(), o);
+    EXPECT_EQ(many.img.rows, empty.img.rows);
+    EXPECT_EQ(many.img.cols, empty.img.cols);
+    // A skeleton legend longer than the default strip widens it.
+    afm_map_skeleton_t sk{};
+    sk.x = 1.05f, sk.y = 2.05f;
+    o.skeletons = &sk;
+    o.n_skeletons = 1;
+    o.skeleton_affordance = "sitting-working";
+    const std::string label(60, 'x');
+    o.skeleton_label = label.c_str();
+    const Picture wide = draw(s.get(), o);
+    EXPECT_GT(wide.img.cols, empty.img.cols + 100);
 }
 
 TEST(PlanView, HeatAndBlockedCellsOfAnotherGeometryLineUp) {

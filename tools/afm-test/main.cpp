@@ -10,6 +10,7 @@
 #include "learn/metrics.h"
 
 #include "../common/room_dirs.h"
+#include "picture.h"
 
 #include <getopt.h>
 
@@ -23,6 +24,8 @@
 #include <memory>
 #include <string>
 #include <vector>
+
+#include <sys/stat.h>
 
 namespace {
 
@@ -57,6 +60,10 @@ const char kUsage[] =
     "                         distances, occupancies, squared distances and each\n"
     "                         layer of the normal cube (nz2: the n_z of layer 2 from\n"
     "                         the bottom; sq: squares), and the mean score\n"
+    "      --pictures DIR     also draw each room and affordance into DIR/ROOM-AFFORDANCE.png:\n"
+    "                         the best score over z and theta as a heat map, the\n"
+    "                         predicted cells outlined, the ground truth as skeletons\n"
+    "                         (filled: found by a prediction; hollow: missed)\n"
     "      --no-seat-levels   pose seated skeletons in the template's band of torso\n"
     "                         heights only, not also on raised seats (the thesis)\n"
     "  -q, --quiet            no progress on stderr\n"
@@ -128,7 +135,7 @@ std::string feature_group(const afm_feature_layout_t &L, int f) {
 }
 
 void test_room(const afm_model_affordance_t &a, const Room &r, int threads, int seat_levels,
-               const std::vector<float> *offsets, bool contributions, Row &row) {
+               const std::vector<float> *offsets, bool contributions, const std::string &pictures, Row &row) {
     afm_pose_grid_t g;
     afm_pose_grid_default(&g);
     g.theta_steps = a.theta_steps;
@@ -142,6 +149,12 @@ void test_room(const afm_model_affordance_t &a, const Room &r, int threads, int 
     int dims[4];
     afm_pose_iter_dims(sd.it.get(), dims, nullptr);
     row.counts = afm::learn::evaluate(dims, scores.data(), sd.positive.data(), a.threshold, M_PI / 6, sd.ignore());
+    if (!pictures.empty()) {
+        char title[200];
+        std::snprintf(title, sizeof title, "%s %s: F1 %.2f", row.room.c_str(), a.skeleton.name, row.counts.f1());
+        afm_test::write_picture(pictures + "/" + row.room + "-" + a.skeleton.name + ".png", title, a.skeleton.name,
+                                {r.scene.get(), sd.it.get(), scores.data(), sd.positive.data(), a.threshold, M_PI / 6});
+    }
     if (offsets)
         for (float o : *offsets)
             row.at.push_back(
@@ -217,7 +230,7 @@ std::string base_name(const std::string &dir) {
 } // namespace
 
 int main(int argc, char **argv) {
-    std::string model_path, csv_path;
+    std::string model_path, csv_path, pictures;
     std::vector<std::string> only;
     int threads = 0;
     bool quiet = false, loo = false, contributions = false;
@@ -230,6 +243,7 @@ int main(int argc, char **argv) {
                                    {"loo-threshold", no_argument, nullptr, 'L'},
                                    {"contributions", no_argument, nullptr, 'X'},
                                    {"no-seat-levels", no_argument, nullptr, 'S'},
+                                   {"pictures", required_argument, nullptr, 'P'},
                                    {"help", no_argument, nullptr, 'h'},
                                    {nullptr, 0, nullptr, 0}};
     for (int c; (c = getopt_long(argc, argv, "m:a:qh", longs, nullptr)) != -1;) {
@@ -249,6 +263,7 @@ int main(int argc, char **argv) {
         case 'L': loo = true; break;
         case 'X': contributions = true; break;
         case 'S': seat_levels = 0; break;
+        case 'P': pictures = optarg; break;
         case 'h': std::fputs(kUsage, stdout); return 0;
         default: usage_error("unknown option");
         }
@@ -257,6 +272,8 @@ int main(int argc, char **argv) {
         usage_error("no model (-m FILE)");
     if (optind >= argc)
         usage_error("no room directory");
+    if (!pictures.empty() && mkdir(pictures.c_str(), 0777) != 0 && errno != EEXIST)
+        die(pictures + ": " + std::strerror(errno));
 
     afm_model_t *raw = nullptr;
     if (afm_model_load(model_path.c_str(), &raw) != AFM_OK)
@@ -320,7 +337,7 @@ int main(int argc, char **argv) {
             row.affordance = a.skeleton.name;
             row.group = static_cast<int>(std::find(parents.begin(), parents.end(), parent_of(r.dir)) - parents.begin());
             try {
-                test_room(a, r, threads, seat_levels, loo ? &offsets : nullptr, contributions, row);
+                test_room(a, r, threads, seat_levels, loo ? &offsets : nullptr, contributions, pictures, row);
             } catch (const std::exception &e) {
                 die(r.dir + ": " + a.skeleton.name + ": " + e.what());
             }

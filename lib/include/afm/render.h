@@ -117,6 +117,7 @@ typedef struct {
     const afm_viewpoint_t *viewpoints;   /* markers with heading arrows, numbered 1… in this order */
     size_t n_viewpoints;
     const double *start, *goal;          /* markers (2 doubles each), or NULL */
+    const char *skeleton_label;          /* the skeletons' legend entry (NULL: "<affordance> skeletons (n)") */
 } afm_render_overlay_t;
 
 /* Draws a plan view of the scene with the overlay and a legend beside it,

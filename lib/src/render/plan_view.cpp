@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 using afm::fail;
 
@@ -201,15 +202,34 @@ extern "C" int afm_render_plan_png(const afm_scene_t *scene, const afm_render_ov
         const int w = background.cols * ppv, h = background.rows * ppv;
         draw_cells(framed, t, w, h, o);
 
-        // The legend strip on the right, and room below for its rows.
-        const int rows = (o.blocked ? 1 : 0) + (o.heat ? 1 : 0) + static_cast<int>(o.n_lines) +
-                         (o.n_skeletons ? 1 : 0) + (o.n_viewpoints ? 1 : 0) + (o.start ? 1 : 0) + (o.goal ? 1 : 0);
+        // The legend's rows (lines without a label have none), the strip on
+        // the right as wide as its longest row, and room below for them.
+        std::vector<std::string> texts;
+        if (o.heat)
+            texts.push_back(o.heat_label && *o.heat_label ? o.heat_label : "heat map");
+        if (o.blocked)
+            texts.push_back(o.blocked_label && *o.blocked_label ? o.blocked_label : "blocked");
+        for (size_t i = 0; i < o.n_lines; ++i)
+            if (o.lines[i].label && *o.lines[i].label)
+                texts.push_back(o.lines[i].label);
+        const std::string skeletons =
+            o.skeleton_label && *o.skeleton_label
+                ? std::string(o.skeleton_label)
+                : afm::format("%s skeletons (%zu)", o.skeleton_affordance ? o.skeleton_affordance : "", o.n_skeletons);
+        if (o.n_skeletons)
+            texts.push_back(skeletons);
+        int strip = kStrip;
+        for (const std::string &text : texts) {
+            int base = 0;
+            strip = std::max(strip, 40 + cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, 0.4, 1, &base).width);
+        }
+        const int rows = static_cast<int>(texts.size()) + (o.n_viewpoints ? 1 : 0) + (o.start ? 1 : 0) + (o.goal ? 1 : 0);
         const int need = PlanTransform::kFrameTop + 16 + 20 * rows;
-        if (framed.cols + kStrip > 16384)
+        if (framed.cols + strip > 16384)
             fail(AFM_ERANGE, "render: a picture %d pixels wide exceeds 16384; lower pixels_per_voxel",
-                 framed.cols + kStrip);
+                 framed.cols + strip);
         cv::Mat img;
-        cv::copyMakeBorder(framed, img, 0, std::max(0, need - framed.rows), 0, kStrip, cv::BORDER_CONSTANT, kWhite);
+        cv::copyMakeBorder(framed, img, 0, std::max(0, need - framed.rows), 0, strip, cv::BORDER_CONSTANT, kWhite);
 
         // Overlays, bottom up: lines, skeletons, viewpoints, markers.
         for (size_t i = 0; i < o.n_lines; ++i)
@@ -263,8 +283,7 @@ extern "C" int afm_render_plan_png(const afm_scene_t *scene, const afm_render_ov
         }
         if (o.n_skeletons) {
             skeleton_glyph(img, L.glyph_at(), 0, true, 5, 12, sc);
-            L.text(afm::format("%s skeletons (%zu)", o.skeleton_affordance ? o.skeleton_affordance : "",
-                               o.n_skeletons));
+            L.text(skeletons);
         }
         if (o.n_viewpoints) {
             viewpoint_glyph(img, L.glyph_at() + cv::Point2d(-4, 0), 0, 14);
