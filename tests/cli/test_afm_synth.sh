@@ -14,6 +14,11 @@ set +e
 "$bin" --kind garage --out "$tmp/x" >/dev/null 2>&1; [ $? -eq 2 ] || { echo "bad kind should exit 2"; exit 1; }
 "$bin" --seed -3 --out "$tmp/x" >/dev/null 2>&1; [ $? -eq 2 ] || { echo "bad seed should exit 2"; exit 1; }
 "$bin" --out "$tmp/a" --benchmark "$tmp/b" >/dev/null 2>&1; [ $? -eq 2 ] || { echo "both modes should exit 2"; exit 1; }
+"$bin" --camera-frame --out "$tmp/x" >/dev/null 2>&1; [ $? -eq 2 ] || { echo "--camera-frame alone should exit 2"; exit 1; }
+"$bin" --single-view 1 --benchmark "$tmp/b" >/dev/null 2>&1; [ $? -eq 2 ] || { echo "--single-view --benchmark should exit 2"; exit 1; }
+msg=$("$bin" -q --single-view 99999 --out "$tmp/x" 2>&1); rc=$?
+[ $rc -eq 1 ] && echo "$msg" | grep -q "single_view 99999, but the walk has frames 0-" ||
+  { echo "a frame past the walk: $rc $msg"; exit 1; }
 set -e
 
 "$bin" --kind living --seed 3 --out "$tmp/room" 2> "$tmp/log"

@@ -189,6 +189,100 @@ TEST(Level, RefusesBadInputWithAReason) {
     EXPECT_EQ(afm_cloud_level(walls.get(), nullptr, &l), AFM_ENOTFOUND);
 }
 
+TEST(UpAxis, EachRotationTurnsItsAxisOntoZAndIsProper) {
+    const double axes[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+    for (int up = AFM_UP_X; up <= AFM_UP_NEG_Z; ++up) {
+        double T[16];
+        ASSERT_EQ(afm_up_transform(up, T), AFM_OK);
+        for (int i = 0; i < 3; ++i) {
+            const double v = T[4 * i] * axes[up][0] + T[4 * i + 1] * axes[up][1] + T[4 * i + 2] * axes[up][2];
+            EXPECT_EQ(v, i == 2 ? 1.0 : 0.0) << afm_up_name(up) << " row " << i;
+            EXPECT_EQ(T[4 * i + 3], 0.0);
+        }
+        const double det = T[0] * (T[5] * T[10] - T[6] * T[9]) - T[1] * (T[4] * T[10] - T[6] * T[8]) +
+                           T[2] * (T[4] * T[9] - T[5] * T[8]);
+        EXPECT_EQ(det, 1.0) << afm_up_name(up); // turned, never mirrored
+        afm_up_t back;
+        ASSERT_EQ(afm_up_from_name(afm_up_name(up), &back), AFM_OK);
+        EXPECT_EQ(back, up);
+    }
+    // A camera frame (y down, z forward): forward becomes +y.
+    double T[16];
+    ASSERT_EQ(afm_up_transform(AFM_UP_NEG_Y, T), AFM_OK);
+    EXPECT_EQ(T[4 * 1 + 2], 1.0);
+    afm_up_t u;
+    EXPECT_EQ(afm_up_from_name("+y", &u), AFM_OK);
+    EXPECT_EQ(u, AFM_UP_Y);
+    EXPECT_EQ(afm_up_from_name("up", &u), AFM_EINVAL);
+    EXPECT_NE(std::string(afm_error_detail()).find("'up'"), std::string::npos) << afm_error_detail();
+    EXPECT_EQ(afm_up_transform(6, T), AFM_EINVAL);
+    EXPECT_STREQ(afm_up_name(-1), "?");
+}
+
+// What a depth camera at (x, y, h), looking along yaw and pitched down by
+// `pitch` degrees, sees of the cloud within a 58° × 45° field of view and
+// 5 m (occlusion ignored), in the camera's frame: x right, y down, z forward.
+Cloud camera_view(const afm_cloud_t *room, double x, double y, double h, double yaw_deg, double pitch_deg) {
+    const double yaw = yaw_deg * kPi / 180, pitch = pitch_deg * kPi / 180;
+    const double f[3] = {std::cos(yaw) * std::cos(pitch), std::sin(yaw) * std::cos(pitch), -std::sin(pitch)};
+    const double r[3] = {std::sin(yaw), -std::cos(yaw), 0};
+    const double d[3] = {f[1] * r[2] - f[2] * r[1], f[2] * r[0] - f[0] * r[2], f[0] * r[1] - f[1] * r[0]};
+    const float *p = afm_cloud_points(room);
+    std::vector<float> out;
+    for (size_t i = 0; i < afm_cloud_size(room); ++i) {
+        const double q[3] = {p[3 * i] - x, p[3 * i + 1] - y, p[3 * i + 2] - h};
+        const double cx = q[0] * r[0] + q[1] * r[1] + q[2] * r[2], cy = q[0] * d[0] + q[1] * d[1] + q[2] * d[2],
+                     cz = q[0] * f[0] + q[1] * f[1] + q[2] * f[2];
+        if (cz < 0.4 || std::hypot(cx, cy, cz) > 5 || std::fabs(std::atan2(cx, cz)) > 29 * kPi / 180 ||
+            std::fabs(std::atan2(cy, cz)) > 22.5 * kPi / 180)
+            continue;
+        out.insert(out.end(), {static_cast<float>(cx), static_cast<float>(cy), static_cast<float>(cz)});
+    }
+    return Cloud(afm_cloud_create(out.data(), nullptr, out.size() / 3));
+}
+
+TEST(UpAxis, FindsTheFloorOfACameraFrame) {
+    // The office as it is: +z.
+    Cloud c = office();
+    afm_up_t up;
+    afm_level_t l;
+    ASSERT_EQ(afm_level_find_up(c.get(), nullptr, &up, &l), AFM_OK) << afm_error_detail();
+    EXPECT_EQ(up, AFM_UP_Z);
+    // One frame of a camera 1.4 m up, pitched down 25°, in its own frame:
+    // along its z (forward) the best "floor" is the far wall, with the room
+    // in front of (under) it, which is no floor; -y is.
+    Cloud view = camera_view(c.get(), 1.0, 1.0, 1.4, 45, 25);
+    ASSERT_GT(afm_cloud_size(view.get()), 5000u);
+    afm_level_params_t lp;
+    afm_level_params_default(&lp);
+    EXPECT_EQ(afm_level_estimate(view.get(), &lp, &l), AFM_ENOTFOUND);
+    lp.max_tilt = 45; // the camera's pitch
+    EXPECT_EQ(afm_level_estimate(view.get(), &lp, &l), AFM_ENOTFOUND);
+    EXPECT_NE(std::string(afm_error_detail()).find("degrees of horizontal"), std::string::npos) << afm_error_detail();
+    ASSERT_EQ(afm_level_find_up(view.get(), &lp, &up, &l), AFM_OK) << afm_error_detail();
+    EXPECT_EQ(up, AFM_UP_NEG_Y);
+    EXPECT_NEAR(l.tilt, 25, 0.5);
+    // Turned up and levelled, its floor is 1.4 m under the camera (the
+    // frame's origin, which levelling moves to the transform's translation).
+    double T[16];
+    ASSERT_EQ(afm_up_transform(up, T), AFM_OK);
+    ASSERT_EQ(afm_cloud_transform(view.get(), T), AFM_OK);
+    ASSERT_EQ(afm_cloud_level(view.get(), &lp, &l), AFM_OK) << afm_error_detail();
+    EXPECT_NEAR(l.transform[11] - l.floor_z, 1.4, 0.05);
+    EXPECT_LT(l.tilt, 25.5);
+    // A cloud with no floor at all.
+    std::vector<float> ball;
+    for (int k = 0; k < 2000; ++k) {
+        const double a = 0.7 * k, b = std::acos(1 - 2 * (k + 0.5) / 2000);
+        ball.push_back(static_cast<float>(std::sin(b) * std::cos(a)));
+        ball.push_back(static_cast<float>(std::sin(b) * std::sin(a)));
+        ball.push_back(static_cast<float>(std::cos(b)));
+    }
+    Cloud sphere(afm_cloud_create(ball.data(), nullptr, ball.size() / 3));
+    EXPECT_EQ(afm_level_find_up(sphere.get(), nullptr, &up, &l), AFM_ENOTFOUND);
+    EXPECT_EQ(afm_level_find_up(nullptr, nullptr, &up, &l), AFM_EINVAL);
+}
+
 TEST(CloudTransform, MovesPointsNormalsAndSensorOrigin) {
     const float xyz[6] = {1, 0, 0, 0, 2, 0}, nrm[6] = {1, 0, 0, 0, 0, 1};
     Cloud c(afm_cloud_create(xyz, nrm, 2));

@@ -400,6 +400,54 @@ TEST(SynthScan, DensityLikeAReconstruction) {
         ASSERT_TRUE(std::isfinite(z));
 }
 
+TEST(SynthScan, ASingleViewIsOneFrameSeenFromItsCamera) {
+    afm_synth_params_t p;
+    afm_synth_params_default(&p);
+    p.seed = 11;
+    Room full(afm_synth_room_create(&p));
+    ASSERT_TRUE(full) << afm_error_detail();
+    p.single_view = 7;
+    Room view(afm_synth_room_create(&p));
+    ASSERT_TRUE(view) << afm_error_detail();
+    afm_synth_info_t fi, vi;
+    afm_synth_room_info(full.get(), &fi);
+    afm_synth_room_info(view.get(), &vi);
+    EXPECT_EQ(vi.n_viewpoints, 1u);
+    EXPECT_GT(vi.n_points, 1000u);
+    EXPECT_LT(vi.n_points, fi.n_points / 4);
+    // The same room: the walk's draws do not depend on which frame is kept.
+    EXPECT_EQ(vi.size_x, fi.size_x);
+    EXPECT_EQ(vi.n_items, fi.n_items);
+    // The camera is the cloud's sensor origin, on the walk's 2nd stop (6
+    // frames a stop), and the camera transform takes it to 0 and every point
+    // in front of it (z > 0), within the field of view and range.
+    double eye[3], T[16];
+    ASSERT_EQ(afm_cloud_sensor_origin(afm_synth_room_cloud(view.get()), eye), AFM_OK);
+    size_t n_stops = 0;
+    const double *path = afm_synth_room_camera_path(view.get(), &n_stops);
+    ASSERT_GT(n_stops, 1u);
+    for (int a = 0; a < 3; ++a)
+        EXPECT_EQ(eye[a], path[3 + a]);
+    ASSERT_EQ(afm_synth_room_view_camera(view.get(), T), AFM_OK);
+    for (int i = 0; i < 3; ++i)
+        EXPECT_NEAR(T[4 * i] * eye[0] + T[4 * i + 1] * eye[1] + T[4 * i + 2] * eye[2] + T[4 * i + 3], 0, 1e-9);
+    const afm_cloud_t *c = afm_synth_room_cloud(view.get());
+    const float *xyz = afm_cloud_points(c);
+    for (size_t k = 0; k < afm_cloud_size(c); ++k) {
+        double q[3];
+        for (int i = 0; i < 3; ++i)
+            q[i] = T[4 * i] * xyz[3 * k] + T[4 * i + 1] * xyz[3 * k + 1] + T[4 * i + 2] * xyz[3 * k + 2] + T[4 * i + 3];
+        ASSERT_GT(q[2], 0.4) << k; // range_min 0.5, less noise
+        ASSERT_LE(std::fabs(q[0] / q[2]), std::tan(p.fov_h / 2) + 0.02) << k;
+        ASSERT_LE(std::hypot(q[0], q[1], q[2]), p.range_max * 1.3 + 0.1) << k;
+    }
+    // Not a single view, or a frame past the walk.
+    EXPECT_EQ(afm_synth_room_view_camera(full.get(), T), AFM_EINVAL);
+    p.single_view = 100000;
+    EXPECT_EQ(afm_synth_room_create(&p), nullptr);
+    EXPECT_NE(std::string(afm_error_detail()).find("single_view 100000"), std::string::npos) << afm_error_detail();
+}
+
 TEST(SynthScan, OccludedSurfacesMissing) {
     int under_sofas = 0, under_tables = 0, behind = 0;
     for (afm_room_kind_t kind : {AFM_ROOM_OFFICE, AFM_ROOM_LIVING}) {

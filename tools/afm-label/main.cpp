@@ -35,6 +35,7 @@ const char kUsage[] =
     "      --floor Z          floor height in metres, instead of estimating it\n"
     "      --level            first rotate the scan so that its floor is level (the\n"
     "                         labels must be in the levelled frame: afm-scan2cad --level)\n"
+    AFM_TOOLS_UP_HELP
     "      --theta-steps N    headings per position (default 63)\n"
     "      --z-levels N       torso levels above and below the nominal one (default 1)\n"
     "  -h, --help             show this help\n"
@@ -67,8 +68,8 @@ int main(int argc, char **argv) {
     afm_scene_params_default(&sp);
     afm_pose_grid_t grid;
     afm_pose_grid_default(&grid);
-    bool level = false;
-    enum { kFloor = 256, kTheta, kZ, kLevel };
+    afm_tools::LevelOptions lo;
+    enum { kFloor = 256, kTheta, kZ, kLevel, kUp };
     static const option opts[] = {{"labels", required_argument, nullptr, 'l'},
                                   {"out", required_argument, nullptr, 'o'},
                                   {"plan", required_argument, nullptr, 'p'},
@@ -78,6 +79,7 @@ int main(int argc, char **argv) {
                                   {"theta-steps", required_argument, nullptr, kTheta},
                                   {"z-levels", required_argument, nullptr, kZ},
                                   {"level", no_argument, nullptr, kLevel},
+                                  {"up", required_argument, nullptr, kUp},
                                   {"help", no_argument, nullptr, 'h'},
                                   {nullptr, 0, nullptr, 0}};
     int c;
@@ -91,7 +93,11 @@ int main(int argc, char **argv) {
         case kFloor: sp.floor_z = number(optarg, "--floor"); break;
         case kTheta: grid.theta_steps = static_cast<int>(number(optarg, "--theta-steps")); break;
         case kZ: grid.z_levels = static_cast<int>(number(optarg, "--z-levels")); break;
-        case kLevel: level = true; break;
+        case kLevel: lo.level = true; break;
+        case kUp:
+            if (!lo.parse_up(optarg))
+                usage_error(std::string("--up: ") + afm_error_detail());
+            break;
         case 'h': std::fputs(kUsage, stdout); return 0;
         default: std::fputs("Try 'afm-label --help'.\n", stderr); return 2;
         }
@@ -119,7 +125,7 @@ int main(int argc, char **argv) {
     afm_cloud_t *cloud = nullptr;
     if (afm_cloud_load(scan, AFM_FORMAT_AUTO, nullptr, &cloud) != AFM_OK)
         die("scan");
-    if (!afm_tools::level_or_check(cloud, level, "afm-label", scan, false))
+    if (!afm_tools::level_or_check(cloud, lo, "afm-label", scan, false))
         return 1;
     afm_scene_t *scene = afm_scene_create(cloud, &sp);
     if (!scene)

@@ -10,6 +10,7 @@
 #include <getopt.h>
 
 #include <chrono>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -33,6 +34,8 @@ const char kUsage[] =
     "  <affordance>-score.png    the decision function with contours (Fig. 3.10)\n"
     "  skeletons.ply             skeletons as 3D line segments with the scan\n"
     "                            (MeshLab, CloudCompare; Fig. 3.11)\n"
+    "  level.json                the scan's up axis, floor tilt and the transform\n"
+    "                            from the scan's frame to the map's (--up, --level)\n"
     "\n"
     "options:\n"
     "  -m, --model FILE       the model (e.g. data/models/default.afm; required)\n"
@@ -51,6 +54,7 @@ const char kUsage[] =
     "      --level            first rotate the scan so that its floor is level (for\n"
     "                         reconstructions made without gravity; the map is then\n"
     "                         in the levelled frame, and the transform is printed)\n"
+    AFM_TOOLS_UP_HELP
     "      --bounds-quantum M grow the scan's box to multiples of M metres, as afmd\n"
     "                         does (default 0; afmd's default is 1)\n"
     "  -q, --quiet            print nothing but errors\n"
@@ -86,11 +90,44 @@ struct Clock {
     }
 };
 
+// DIR/level.json: how the map's frame relates to the scan's (--up,
+// --level), so that results can be mapped back: map = T · scan.
+void write_level_json(const std::string &path, const char *scan, const afm_tools::Levelled &l) {
+    const std::string tmp = path + ".tmp";
+    FILE *f = std::fopen(tmp.c_str(), "w");
+    const auto fail = [&] {
+        std::fprintf(stderr, "afm-map: %s: %s\n", path.c_str(), std::strerror(errno));
+        std::exit(1);
+    };
+    if (!f)
+        fail();
+    std::string name;
+    for (const char *c = scan; *c; ++c) {
+        if (*c == '"' || *c == '\\')
+            name += '\\';
+        if (static_cast<unsigned char>(*c) >= 0x20)
+            name += *c;
+    }
+    std::fprintf(f, "{\n  \"scan\": \"%s\",\n  \"up\": \"%s\",\n  \"levelled\": %s,\n", name.c_str(),
+                 afm_up_name(l.up), l.levelled ? "true" : "false");
+    if (l.tilt >= 0)
+        std::fprintf(f, "  \"floor_tilt_degrees\": %.3f,\n", l.tilt);
+    else
+        std::fprintf(f, "  \"floor_tilt_degrees\": null,\n");
+    std::fprintf(f, "  \"transform\": [");
+    for (int i = 0; i < 16; ++i)
+        std::fprintf(f, "%s%.9g", i ? ", " : "", l.transform[i]);
+    std::fprintf(f, "],\n  \"transform_is\": \"row-major 4x4, map = T * scan\"\n}\n");
+    if (std::fclose(f) != 0 || std::rename(tmp.c_str(), path.c_str()) != 0)
+        fail();
+}
+
 } // namespace
 
 int main(int argc, char **argv) {
     const char *model_path = nullptr, *out_dir = nullptr;
-    bool quiet = false, pictures = true, region = false, level = false;
+    bool quiet = false, pictures = true, region = false;
+    afm_tools::LevelOptions lo;
     double region_min[2] = {0, 0}, region_max[2] = {0, 0};
     afm_scene_params_t sp;
     afm_scene_params_default(&sp);
@@ -98,7 +135,7 @@ int main(int argc, char **argv) {
     afm_map_params_default(&mp);
     afm_render_params_t rp;
     afm_render_params_default(&rp);
-    enum { kRegion = 256, kNms, kCheck, kDrop, kNoPictures, kPpv, kFloor, kQuantum, kLevel, kNoSeats };
+    enum { kRegion = 256, kNms, kCheck, kDrop, kNoPictures, kPpv, kFloor, kQuantum, kLevel, kNoSeats, kUp };
     static const option opts[] = {{"model", required_argument, nullptr, 'm'},
                                   {"out", required_argument, nullptr, 'o'},
                                   {"region", required_argument, nullptr, kRegion},
@@ -113,6 +150,7 @@ int main(int argc, char **argv) {
                                   {"floor", required_argument, nullptr, kFloor},
                                   {"bounds-quantum", required_argument, nullptr, kQuantum},
                                   {"level", no_argument, nullptr, kLevel},
+                                  {"up", required_argument, nullptr, kUp},
                                   {"quiet", no_argument, nullptr, 'q'},
                                   {"help", no_argument, nullptr, 'h'},
                                   {nullptr, 0, nullptr, 0}};
@@ -140,7 +178,11 @@ int main(int argc, char **argv) {
         case 'r': sp.resolution = number(optarg, "--resolution"); break;
         case kFloor: sp.floor_z = number(optarg, "--floor"); break;
         case kQuantum: sp.bounds_quantum = number(optarg, "--bounds-quantum"); break;
-        case kLevel: level = true; break;
+        case kLevel: lo.level = true; break;
+        case kUp:
+            if (!lo.parse_up(optarg))
+                usage_error(std::string("--up: ") + afm_error_detail());
+            break;
         case 'q': quiet = true; break;
         case 'h': std::fputs(kUsage, stdout); return 0;
         default: usage_error("unknown option");
@@ -169,7 +211,8 @@ int main(int argc, char **argv) {
         die(scan_path);
     say("loaded %s (%zu points) and %s (%zu affordances) in %.0f ms\n", scan_path, afm_cloud_size(cloud), model_path,
         afm_model_count(model), clock.ms());
-    if (!afm_tools::level_or_check(cloud, level, "afm-map", scan_path, quiet))
+    afm_tools::Levelled levelled;
+    if (!afm_tools::level_or_check(cloud, lo, "afm-map", scan_path, quiet, &levelled))
         return 1;
     afm_scene_t *scene = afm_scene_create(cloud, &sp);
     if (!scene)
@@ -212,6 +255,7 @@ int main(int argc, char **argv) {
     if (afm_map_save(map, out_dir) != AFM_OK)
         die(out_dir);
     const std::string dir(out_dir);
+    write_level_json(dir + "/level.json", scan_path, levelled);
     if (afm_map_save_ply(map, cloud, (dir + "/skeletons.ply").c_str()) != AFM_OK)
         die(dir + "/skeletons.ply");
     if (pictures) {

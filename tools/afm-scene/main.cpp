@@ -36,6 +36,9 @@ const char kUsage[] =
     "      --sensor X,Y,Z   sensor position: orient normals towards it\n"
     "      --level          first rotate the scan so that its floor is level (for\n"
     "                       reconstructions made without gravity; prints the transform)\n"
+    "      --up AXIS        the cloud's up axis, turned onto +z first: x, y, z, -x, -y\n"
+    "                       or -z (a depth camera's frame, x right, y down, z forward:\n"
+    "                       -y); with --level, floors pitched up to 45 degrees\n"
     "      --save-cloud FILE  write the cloud as the scene was built from it (levelled\n"
     "                       with --level): binary PCD if FILE ends in .pcd, else\n"
     "                       binary PLY\n"
@@ -76,11 +79,12 @@ int main(int argc, char **argv) {
     afm_render_params_t rp;
     afm_render_params_default(&rp);
     const char *out_dir = nullptr;
-    bool json = false, have_sensor = false, level = false;
+    bool json = false, have_sensor = false;
+    afm_tools::LevelOptions lo;
     const char *save_cloud = nullptr;
     double sensor[3] = {0, 0, 0};
 
-    enum { kMargin = 256, kMinPoints, kFloor, kSensor, kSpacing, kSlice, kJson, kLevel, kSaveCloud };
+    enum { kMargin = 256, kMinPoints, kFloor, kSensor, kSpacing, kSlice, kJson, kLevel, kSaveCloud, kUp };
     static const option opts[] = {{"resolution", required_argument, nullptr, 'r'},
                                   {"margin", required_argument, nullptr, kMargin},
                                   {"min-points", required_argument, nullptr, kMinPoints},
@@ -91,6 +95,7 @@ int main(int argc, char **argv) {
                                   {"slice", required_argument, nullptr, kSlice},
                                   {"json", no_argument, nullptr, kJson},
                                   {"level", no_argument, nullptr, kLevel},
+                                  {"up", required_argument, nullptr, kUp},
                                   {"save-cloud", required_argument, nullptr, kSaveCloud},
                                   {"help", no_argument, nullptr, 'h'},
                                   {nullptr, 0, nullptr, 0}};
@@ -110,7 +115,11 @@ int main(int argc, char **argv) {
         case 'o': out_dir = optarg; break;
         case kSlice: rp.height = parse_double(optarg, "--slice"); break;
         case kJson: json = true; break;
-        case kLevel: level = true; break;
+        case kLevel: lo.level = true; break;
+        case kUp:
+            if (!lo.parse_up(optarg))
+                usage_error("--up: %s", afm_error_detail());
+            break;
         case kSaveCloud: save_cloud = optarg; break;
         case 'h': std::fputs(kUsage, stdout); return 0;
         default: std::fputs("Try 'afm-scene --help'.\n", stderr); return 2;
@@ -132,7 +141,7 @@ int main(int argc, char **argv) {
         std::fprintf(stderr, "afm-scene: bad --sensor\n");
         return 2;
     }
-    if (!afm_tools::level_or_check(cloud, level, "afm-scene", path, false)) {
+    if (!afm_tools::level_or_check(cloud, lo, "afm-scene", path, false)) {
         afm_cloud_destroy(cloud);
         return 1;
     }

@@ -51,6 +51,12 @@ const char kUsage[] =
     "      --bar-stools       label the bar stools at kitchen islands sitting-working\n"
     "                         (seats 0.62-0.72 m, reached by the pose grid's seat\n"
     "                         levels; default: stools unlabelled)\n"
+    "      --single-view K    the cloud is camera frame K of the walk alone (0, 1, ...;\n"
+    "                         6 per stop): one RGB-D frame, the camera as sensor\n"
+    "                         origin, which room.pcd keeps (room.ply does not);\n"
+    "                         labels as for the whole walk, over this view's scene\n"
+    "      --camera-frame     with --single-view: write only room.pcd, in the camera's\n"
+    "                         frame (x right, y down, z forward), as its driver gives it\n"
     "  -q, --quiet            no progress on stderr\n"
     "  -h, --help             show this help\n"
     "\n"
@@ -98,6 +104,8 @@ struct Options {
     double swivel = 0;       // afm_synth_params_t.swivel
     bool real_heights = false; // afm_synth_params_t.real_heights
     bool bar_stools = false;   // afm_synth_params_t.bar_stools
+    int single_view = -1;      // afm_synth_params_t.single_view
+    bool camera_frame = false; // write the single view's cloud in its camera's frame
 };
 
 // Positives and all poses of the grid, per affordance, for one room.
@@ -108,6 +116,33 @@ struct Counts {
 bool fail_msg(const char *what, const std::string &path, int rc) {
     std::fprintf(stderr, "afm-synth: %s %s: %s (%s)\n", what, path.c_str(), afm_strerror(rc), afm_error_detail());
     return false;
+}
+
+// --camera-frame: the single view's cloud as its camera's driver gives it
+// (x right, y down, z forward, the camera at the origin), into
+// dir/room.pcd only: labels in that frame would mean nothing.
+bool write_camera_frame(afm_synth_room_t *room, const std::string &dir, const Options &o) {
+    double T[16];
+    afm_cloud_t *c = nullptr;
+    int rc = afm_synth_room_view_camera(room, T);
+    const afm_cloud_t *cloud = afm_synth_room_cloud(room);
+    if (rc == AFM_OK)
+        c = afm_cloud_create(afm_cloud_points(cloud), nullptr, afm_cloud_size(cloud));
+    bool ok = rc == AFM_OK && c;
+    if (!ok)
+        fail_msg("cannot make the camera-frame cloud of", dir, rc == AFM_OK ? AFM_ENOMEM : rc);
+    double eye[3]; // the camera, which the transform takes to the origin
+    if (ok && afm_cloud_sensor_origin(cloud, eye) == AFM_OK)
+        afm_cloud_set_sensor_origin(c, eye);
+    if (ok && ((rc = afm_cloud_transform(c, T)) != AFM_OK ||
+               (rc = afm_cloud_save(c, (dir + "/room.pcd").c_str(), AFM_FORMAT_PCD_BINARY)) != AFM_OK))
+        ok = fail_msg("cannot write", dir + "/room.pcd", rc);
+    if (ok && !o.quiet)
+        std::fprintf(stderr, "afm-synth: camera frame %d: %zu points in the camera's frame -> %s/room.pcd\n",
+                     o.single_view, afm_cloud_size(c), dir.c_str());
+    afm_cloud_destroy(c);
+    afm_synth_room_destroy(room);
+    return ok;
 }
 
 // Generates, labels, expands and writes one room into dir.
@@ -121,9 +156,12 @@ bool one_room(const Options &o, afm_room_kind_t kind, uint64_t seed, const std::
     p.swivel = o.swivel;
     p.real_heights = o.real_heights ? 1 : 0;
     p.bar_stools = o.bar_stools ? 1 : 0;
+    p.single_view = o.single_view;
     afm_synth_room_t *room = afm_synth_room_create(&p);
     if (!room)
         return fail_msg("cannot generate room", dir, AFM_EINVAL);
+    if (o.camera_frame)
+        return write_camera_frame(room, dir, o);
     afm_synth_info_t info;
     afm_synth_room_info(room, &info);
     const double t_gen = seconds_since(t0);
@@ -198,7 +236,7 @@ int main(int argc, char **argv) {
     Options o;
     const char *out_dir = nullptr, *bench_dir = nullptr;
     long count = 6;
-    enum { kBench = 256, kCount, kNoPly, kNoPcd, kPpm, kMaxPoints, kSwivel, kRealHeights, kBarStools };
+    enum { kBench = 256, kCount, kNoPly, kNoPcd, kPpm, kMaxPoints, kSwivel, kRealHeights, kBarStools, kSingleView, kCameraFrame };
     static const option opts[] = {{"kind", required_argument, nullptr, 'k'},
                                   {"seed", required_argument, nullptr, 's'},
                                   {"out", required_argument, nullptr, 'o'},
@@ -211,6 +249,8 @@ int main(int argc, char **argv) {
                                   {"swivel", required_argument, nullptr, kSwivel},
                                   {"real-heights", no_argument, nullptr, kRealHeights},
                                   {"bar-stools", no_argument, nullptr, kBarStools},
+                                  {"single-view", required_argument, nullptr, kSingleView},
+                                  {"camera-frame", no_argument, nullptr, kCameraFrame},
                                   {"quiet", no_argument, nullptr, 'q'},
                                   {"help", no_argument, nullptr, 'h'},
                                   {nullptr, 0, nullptr, 0}};
@@ -238,6 +278,8 @@ int main(int argc, char **argv) {
         case kPpm: o.ppm = static_cast<int>(parse_long(optarg, "--ppm", 10, 400)); break;
         case kRealHeights: o.real_heights = true; break;
         case kBarStools: o.bar_stools = true; break;
+        case kSingleView: o.single_view = static_cast<int>(parse_long(optarg, "--single-view", 0, 100000)); break;
+        case kCameraFrame: o.camera_frame = true; break;
         case kSwivel: {
             char *end = nullptr;
             o.swivel = std::strtod(optarg, &end);
@@ -253,6 +295,10 @@ int main(int argc, char **argv) {
     }
     if (optind < argc)
         usage_error("unexpected argument '%s'", argv[optind]);
+    if (o.camera_frame && o.single_view < 0)
+        usage_error("%s", "--camera-frame needs --single-view K");
+    if ((o.single_view >= 0 || o.camera_frame) && bench_dir)
+        usage_error("%s", "--single-view and --camera-frame make one room (--out), not a benchmark set");
     if (!out_dir == !bench_dir)
         usage_error("%s", "give exactly one of --out DIR and --benchmark DIR");
 

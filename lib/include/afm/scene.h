@@ -89,6 +89,13 @@ typedef struct {
  * holds the point-weighted mean of its fine cells' normals, not renormalised,
  * so its length says how much they agree (≈1 on a plane, shorter at edges).
  *
+ * The scene takes +z as up and the floor as level, and does not check
+ * either (it is built for every scan afmd receives): a cloud that may be
+ * tilted or in a camera's frame is checked first with afm_level_estimate
+ * (AFM_ENOTFOUND: no floor faces +z; else the floor's tilt) and
+ * afm_level_find_up, and fixed with afm_up_transform and afm_cloud_level
+ * (afm/level.h), as the tools' --up and --level do.
+ *
  * Returns a new scene, owned by the caller (free with afm_scene_destroy()),
  * or NULL on failure: empty cloud, bad params, or a grid over max_voxels
  * (afm_error_detail() says which). */

@@ -133,6 +133,16 @@ typedef struct {
      * instead of tucked under it. Default 0 (stools unlabelled and tucked
      * in, as in the benchmark rooms). */
     int bar_stools;
+    /* When >= 0: the room's cloud is what camera frame `single_view` of the
+     * walk (frames numbered from 0 in the order cast, views_per_stop per
+     * stop) saw, alone: a robot's one RGB-D frame instead of a fused room,
+     * its returns thinned to one point per `voxel` (min_returns does not
+     * apply), with the camera as the cloud's sensor origin. Labels are
+     * derived as for the full scan, over the scene of this view.
+     * afm_synth_room_view_camera gives the camera's pose. Default -1 (the
+     * whole walk). Range [-1, 100 000]; a frame past the walk's last is
+     * AFM_ERANGE. */
+    int single_view;
 } afm_synth_params_t;
 
 /* Fills p with the documented defaults. */
@@ -256,6 +266,13 @@ AFM_API int afm_synth_room_stop_scan(const afm_synth_room_t *room, size_t i, afm
 /* The camera positions in walking order, 3 doubles each (metres), owned by
  * the room; their number in *n. One per stop, not per view direction. */
 AFM_API const double *afm_synth_room_camera_path(const afm_synth_room_t *room, size_t *n);
+
+/* The camera of a single-view room (afm_synth_params_t.single_view): the
+ * row-major 4 × 4 transform from the room's frame into the camera's optical
+ * frame (x right, y down, z forward, origin at the camera), as a depth
+ * camera's driver gives its cloud. Returns 0, AFM_EINVAL (NULL, or not a
+ * single-view room). */
+AFM_API int afm_synth_room_view_camera(const afm_synth_room_t *room, double room_to_camera[16]);
 
 /* Derives region labels from the furniture (docs/synth.md says how):
  * sitting-relaxing for sofas, armchairs and chairs turned away from their

@@ -7,6 +7,7 @@
 // floor needs a score of its own (points under a plane count against it)
 // that a generic plane fit does not have.
 #include "afm/level.h"
+#include "scene/level_impl.h"
 
 #include "common/internal.h"
 #include "common/splitmix64.h"
@@ -60,13 +61,15 @@ void check(const afm_level_params_t &p) {
         fail(AFM_EINVAL, "levelling: iterations = %d, expected 1..1000000", p.iterations);
     if (!(p.min_share > 0 && p.min_share <= 1))
         fail(AFM_EINVAL, "levelling: min_share = %g, expected (0, 1]", p.min_share);
+    if (!(p.max_under >= 0 && p.max_under <= 1))
+        fail(AFM_EINVAL, "levelling: max_under = %g, expected [0, 1]", p.max_under);
 }
 
 // The best RANSAC candidate over the subsample, and its score's parts.
 struct Candidate {
     Plane plane{Eigen::Vector3d::UnitZ(), 0};
     long score = 0;
-    size_t inliers = 0;
+    size_t inliers = 0, under = 0;
     bool found = false;
 };
 
@@ -100,9 +103,17 @@ std::vector<Eigen::Vector3d> lowest_per_column(const afm_cloud &c) {
     return out;
 }
 
-// Candidates from three of `from`, scored on the subsample s.
+// A sensor stands at least this high over its floor (a camera on a robot
+// or in a hand); a plane with the sensor under it is a wall or a ceiling.
+constexpr double kSensorAbove = 0.2; // metres
+// A candidate whose inliers fit a plane this many degrees steeper than
+// max_tilt is a slice through a steeper surface.
+constexpr double kSteeper = 10;
+
+// Candidates from three of `from`, scored on the subsample s. When the
+// cloud has a sensor origin (`sensor`, else NULL), only planes under it.
 Candidate ransac(const std::vector<Eigen::Vector3d> &from, const std::vector<Eigen::Vector3d> &s,
-                 const afm_level_params_t &p) {
+                 const afm_level_params_t &p, const Eigen::Vector3d *sensor) {
     const double cos_max = std::cos(p.max_tilt * kPi / 180);
     Rng rng{kSeed};
     Candidate best;
@@ -119,6 +130,8 @@ Candidate ransac(const std::vector<Eigen::Vector3d> &from, const std::vector<Eig
         if (n.z() < cos_max)
             continue; // too steep to be a floor
         const Plane pl{n, -n.dot(a)};
+        if (sensor && pl.distance(*sensor) < kSensorAbove)
+            continue;
         size_t in = 0, under = 0;
         for (const Eigen::Vector3d &q : s) {
             const double dist = pl.distance(q);
@@ -130,6 +143,7 @@ Candidate ransac(const std::vector<Eigen::Vector3d> &from, const std::vector<Eig
             best.plane = pl;
             best.score = score;
             best.inliers = in;
+            best.under = under;
             best.found = true;
         }
     }
@@ -174,6 +188,11 @@ Eigen::Matrix3d onto_z(const Eigen::Vector3d &n) {
     return Eigen::AngleAxisd(std::atan2(s, c), axis / s).toRotationMatrix();
 }
 
+} // namespace
+
+namespace afm {
+namespace level {
+
 void estimate(const afm_cloud &c, const afm_level_params_t &p, afm_level_t &out) {
     const size_t n = c.xyz.size() / 3;
     if (n < 3)
@@ -189,13 +208,23 @@ void estimate(const afm_cloud &c, const afm_level_params_t &p, afm_level_t &out)
     if (from.size() < 3)
         fail(AFM_ENOTFOUND, "levelling: the cloud's points stand in %zu columns of %.2f m, a floor needs 3",
              from.size(), kColumn);
-    Candidate best = ransac(from, s, p);
+    const Eigen::Vector3d origin(c.origin[0], c.origin[1], c.origin[2]);
+    Candidate best = ransac(from, s, p, c.has_origin ? &origin : nullptr);
     const double need = p.min_share * static_cast<double>(m);
     if (!best.found || static_cast<double>(best.inliers) < need)
         fail(AFM_ENOTFOUND,
              "levelling: no plane within %g degrees of horizontal holds %.0f%% of the points (the best held %zu of "
              "%zu sampled)",
              p.max_tilt, 100 * p.min_share, best.found ? best.inliers : 0, m);
+    // A floor has the room above it. A plane with much of the cloud under
+    // it is a wall seen from inside (a camera's frame, z forward, has its
+    // far wall at the bottom) or a table top, not a floor.
+    if (static_cast<double>(best.under) > p.max_under * static_cast<double>(m))
+        fail(AFM_ENOTFOUND,
+             "levelling: no floor within %g degrees of horizontal: the best plane (%zu of %zu sampled points) has "
+             "%.0f%% of them more than %.2f m under it, a floor at most %.0f%%",
+             p.max_tilt, best.inliers, m, 100.0 * static_cast<double>(best.under) / static_cast<double>(m), p.below,
+             100 * p.max_under);
     // Each round fits the inliers of the last plane; a fit steeper than
     // max_tilt (a floor of a few points beside a ramp) is not taken.
     const double cos_max = std::cos(p.max_tilt * kPi / 180);
@@ -210,6 +239,14 @@ void estimate(const afm_cloud &c, const afm_level_params_t &p, afm_level_t &out)
             break;
         pivot = mean; // the centroid of pl's inliers: on pl within `inlier`
         count = cnt;
+        // The first fit far steeper than any floor allowed: the candidate
+        // was a slice through a steeper surface (a camera's floor seen
+        // along its optical axis, a wall), not a floor.
+        if (r == 0 && !(next.n.z() >= std::cos((p.max_tilt + kSteeper) * kPi / 180)))
+            fail(AFM_ENOTFOUND,
+                 "levelling: no floor within %g degrees of horizontal: the best plane's points lie on a surface "
+                 "%.0f degrees off it",
+                 p.max_tilt, std::acos(std::min(1.0, std::fabs(next.n.z()))) * 180 / kPi);
         if (!(next.n.z() >= cos_max))
             break;
         pl = next;
@@ -233,6 +270,11 @@ void estimate(const afm_cloud &c, const afm_level_params_t &p, afm_level_t &out)
     out.floor_z = pivot.z();
     out.inliers = count;
 }
+
+} // namespace level
+} // namespace afm
+
+namespace {
 
 void transform(afm_cloud &c, const double *T) {
     if (!T)
@@ -280,9 +322,9 @@ void transform(afm_cloud &c, const double *T) {
 
 } // namespace
 
-namespace {
+namespace afm {
+namespace level {
 
-// The parameters given, or the defaults for NULL, checked.
 afm_level_params_t checked(const afm_level_params_t *params) {
     afm_level_params_t p;
     afm_level_params_default(&p);
@@ -292,7 +334,11 @@ afm_level_params_t checked(const afm_level_params_t *params) {
     return p;
 }
 
-} // namespace
+} // namespace level
+} // namespace afm
+
+using afm::level::checked;
+using afm::level::estimate;
 
 extern "C" {
 
@@ -304,6 +350,7 @@ void afm_level_params_default(afm_level_params_t *p) {
     p->below = 0.10;
     p->iterations = 2000;
     p->min_share = 0.05;
+    p->max_under = 0.10;
 }
 
 int afm_level_estimate(const afm_cloud_t *cloud, const afm_level_params_t *params, afm_level_t *out) {

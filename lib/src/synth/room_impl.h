@@ -54,6 +54,8 @@ struct afm_synth_room {
     std::vector<double> path;                 // camera stops, 3 per stop
     afm_cloud_t *cloud = nullptr;             // owned
     std::vector<std::vector<float>> stop_scans; // per stop, when params.keep_stop_scans
+    double view_eye[3] = {0, 0, 0};           // params.single_view: its camera's position,
+    double view_yaw = 0, view_pitch = 0;      // heading and downward pitch, radians
     ~afm_synth_room();
 };
 

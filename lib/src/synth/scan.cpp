@@ -251,24 +251,36 @@ void scan_room(afm_synth_room &r) {
         for (int v = 0; v < p.views_per_stop; ++v) {
             const double yaw = yaw0 + 2 * M_PI * v / p.views_per_stop + rng.uniform(-0.1, 0.1);
             const double pitch = rng.uniform(p.pitch_min, p.pitch_max);
-            Rng pix(p.seed, 1000 + frame++); // per frame: frames could be cast in any order
-            cast_frame(r, bvh, eye, yaw, pitch, pix, raw, rays, returns);
+            Rng pix(p.seed, 1000 + frame); // per frame: frames could be cast in any order
+            if (p.single_view < 0 || static_cast<size_t>(p.single_view) == frame) {
+                cast_frame(r, bvh, eye, yaw, pitch, pix, raw, rays, returns);
+                if (p.single_view >= 0) {
+                    std::copy(eye, eye + 3, r.view_eye);
+                    r.view_yaw = yaw;
+                    r.view_pitch = pitch;
+                }
+            }
+            ++frame;
         }
         if (p.keep_stop_scans)
             r.stop_scans.push_back(thin(std::vector<float>(raw.begin() + static_cast<long>(stop_first), raw.end()),
                                         p.voxel, 1));
     }
-    std::vector<float> pts = thin(raw, p.voxel, p.min_returns);
+    if (p.single_view >= 0 && static_cast<size_t>(p.single_view) >= frame)
+        fail(AFM_ERANGE, "afm_synth_room_create: single_view %d, but the walk has frames 0-%zu", p.single_view,
+             frame - 1);
+    // One frame sees each surface once: every return counts.
+    std::vector<float> pts = thin(raw, p.voxel, p.single_view >= 0 ? 1 : p.min_returns);
     if (p.max_points > 0 && pts.size() / 3 > p.max_points)
         pts = subsample(pts, static_cast<size_t>(p.max_points), p.seed);
-    r.info.n_viewpoints = frame;
+    r.info.n_viewpoints = p.single_view >= 0 ? 1 : frame;
     r.info.n_rays = rays;
     r.info.n_returns = returns;
     r.info.n_points = pts.size() / 3;
     if (pts.empty())
         fail(AFM_EEMPTY, "afm_synth_room_create: the simulated scan returned no points");
     r.cloud = afm_cloud_create(pts.data(), nullptr, pts.size() / 3);
-    if (!r.cloud)
+    if (!r.cloud || (p.single_view >= 0 && afm_cloud_set_sensor_origin(r.cloud, r.view_eye) != AFM_OK))
         fail(AFM_ENOMEM, "afm_synth_room_create: cannot make the cloud");
 }
 

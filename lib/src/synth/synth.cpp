@@ -59,6 +59,7 @@ void check_params(const afm_synth_params_t &p) {
     range(p.swivel, 0, 1, "swivel");
     range(p.real_heights, 0, 1, "real_heights");
     range(p.bar_stools, 0, 1, "bar_stools");
+    range(p.single_view, -1, 100000, "single_view");
     if (p.max_points > 100000000)
         afm::fail(AFM_EINVAL, "afm_synth_params_t.max_points = %llu, expected at most 100 000 000",
                   static_cast<unsigned long long>(p.max_points));
@@ -123,6 +124,7 @@ void afm_synth_params_default(afm_synth_params_t *p) {
     p->swivel = 0;
     p->real_heights = 0;
     p->bar_stools = 0;
+    p->single_view = -1;
 }
 
 afm_synth_room_t *afm_synth_room_create(const afm_synth_params_t *params) {
@@ -206,6 +208,32 @@ int afm_synth_room_stop_scan(const afm_synth_room_t *room, size_t i, afm_cloud_t
             afm::fail(AFM_ENOMEM, "afm_synth_room_stop_scan: cannot make the cloud");
         }
         *out = c;
+    });
+}
+
+int afm_synth_room_view_camera(const afm_synth_room_t *room, double T[16]) {
+    return afm::guard([&] {
+        if (!room || !T)
+            afm::fail(AFM_EINVAL, "afm_synth_room_view_camera: NULL argument");
+        if (room->params.single_view < 0)
+            afm::fail(AFM_EINVAL, "afm_synth_room_view_camera: the room is not a single view");
+        // The camera's axes in the room's frame, as cast_frame casts them:
+        // forward f pitched down, right r, down = f × r.
+        const double cy = std::cos(room->view_yaw), sy = std::sin(room->view_yaw);
+        const double cp = std::cos(room->view_pitch), sp = std::sin(room->view_pitch);
+        const double f[3] = {cy * cp, sy * cp, -sp}, r[3] = {sy, -cy, 0};
+        const double d[3] = {f[1] * r[2] - f[2] * r[1], f[2] * r[0] - f[0] * r[2], f[0] * r[1] - f[1] * r[0]};
+        const double *rows[3] = {r, d, f};
+        for (int i = 0; i < 3; ++i) {
+            double t = 0;
+            for (int j = 0; j < 3; ++j) {
+                T[4 * i + j] = rows[i][j];
+                t -= rows[i][j] * room->view_eye[j];
+            }
+            T[4 * i + 3] = t;
+        }
+        T[12] = T[13] = T[14] = 0;
+        T[15] = 1;
     });
 }
 
