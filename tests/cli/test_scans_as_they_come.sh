@@ -16,7 +16,7 @@ tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 "$build/bin/afm-synth" -q --kind office --seed 11 --single-view 25 --camera-frame --out "$tmp/cam"
 cam=$tmp/cam/room.pcd
 "$build/bin/afm-map" -q --no-pictures -m "$model" -o "$tmp/m0" "$cam" 2> "$tmp/m0.err"
-grep -q "warning: no floor of .*room.pcd faces +z, but one faces -y .*run with --up -y --level" "$tmp/m0.err" ||
+grep -q "warning: no floor of .*room.pcd faces +z, but one faces -y: if the cloud is in a camera.s frame .*run with --up -y --level" "$tmp/m0.err" ||
   { echo "a camera frame should be named as such:"; cat "$tmp/m0.err"; exit 1; }
 grep -q '"floor_tilt_degrees": null' "$tmp/m0/level.json" || { echo "no floor, yet a tilt:"; cat "$tmp/m0/level.json"; exit 1; }
 

@@ -55,6 +55,9 @@ const char kUsage[] =
     "                         reconstructions made without gravity; the map is then\n"
     "                         in the levelled frame, and the transform is printed)\n"
     AFM_TOOLS_UP_HELP
+    "      --unseen-free      a scan with a sensor origin (one view, e.g. a PCD's\n"
+    "                         VIEWPOINT): count the space its rays never reached as\n"
+    "                         free, not unseen (default: no skeleton with a joint there)\n"
     "      --bounds-quantum M grow the scan's box to multiples of M metres, as afmd\n"
     "                         does (default 0; afmd's default is 1)\n"
     "  -q, --quiet            print nothing but errors\n"
@@ -135,7 +138,7 @@ int main(int argc, char **argv) {
     afm_map_params_default(&mp);
     afm_render_params_t rp;
     afm_render_params_default(&rp);
-    enum { kRegion = 256, kNms, kCheck, kDrop, kNoPictures, kPpv, kFloor, kQuantum, kLevel, kNoSeats, kUp };
+    enum { kRegion = 256, kNms, kCheck, kDrop, kNoPictures, kPpv, kFloor, kQuantum, kLevel, kNoSeats, kUp, kUnseenFree };
     static const option opts[] = {{"model", required_argument, nullptr, 'm'},
                                   {"out", required_argument, nullptr, 'o'},
                                   {"region", required_argument, nullptr, kRegion},
@@ -151,6 +154,7 @@ int main(int argc, char **argv) {
                                   {"bounds-quantum", required_argument, nullptr, kQuantum},
                                   {"level", no_argument, nullptr, kLevel},
                                   {"up", required_argument, nullptr, kUp},
+                                  {"unseen-free", no_argument, nullptr, kUnseenFree},
                                   {"quiet", no_argument, nullptr, 'q'},
                                   {"help", no_argument, nullptr, 'h'},
                                   {nullptr, 0, nullptr, 0}};
@@ -179,6 +183,7 @@ int main(int argc, char **argv) {
         case kFloor: sp.floor_z = number(optarg, "--floor"); break;
         case kQuantum: sp.bounds_quantum = number(optarg, "--bounds-quantum"); break;
         case kLevel: lo.level = true; break;
+        case kUnseenFree: sp.unseen_unknown = 0; break;
         case kUp:
             if (!lo.parse_up(optarg))
                 usage_error(std::string("--up: ") + afm_error_detail());

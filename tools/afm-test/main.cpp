@@ -64,6 +64,9 @@ const char kUsage[] =
     "                         the best score over z and theta as a heat map, the\n"
     "                         predicted cells outlined, the ground truth as skeletons\n"
     "                         (filled: found by a prediction; hollow: missed)\n"
+    "      --unseen-free      rooms with a sensor origin (one view): count the space\n"
+    "                         its rays never reached as free, as the thesis's fused\n"
+    "                         scans (default: poses with a joint there are no candidates)\n"
     "      --no-seat-levels   pose seated skeletons in the template's band of torso\n"
     "                         heights only, not also on raised seats (the thesis)\n"
     "  -q, --quiet            no progress on stderr\n"
@@ -235,6 +238,7 @@ int main(int argc, char **argv) {
     int threads = 0;
     bool quiet = false, loo = false, contributions = false;
     int seat_levels = 1;
+    bool unseen_free = false;
     static const option longs[] = {{"model", required_argument, nullptr, 'm'},
                                    {"affordance", required_argument, nullptr, 'a'},
                                    {"csv", required_argument, nullptr, 'C'},
@@ -244,6 +248,7 @@ int main(int argc, char **argv) {
                                    {"contributions", no_argument, nullptr, 'X'},
                                    {"no-seat-levels", no_argument, nullptr, 'S'},
                                    {"pictures", required_argument, nullptr, 'P'},
+                                   {"unseen-free", no_argument, nullptr, 'U'},
                                    {"help", no_argument, nullptr, 'h'},
                                    {nullptr, 0, nullptr, 0}};
     for (int c; (c = getopt_long(argc, argv, "m:a:qh", longs, nullptr)) != -1;) {
@@ -264,6 +269,7 @@ int main(int argc, char **argv) {
         case 'X': contributions = true; break;
         case 'S': seat_levels = 0; break;
         case 'P': pictures = optarg; break;
+        case 'U': unseen_free = true; break;
         case 'h': std::fputs(kUsage, stdout); return 0;
         default: usage_error("unknown option");
         }
@@ -304,7 +310,10 @@ int main(int argc, char **argv) {
             std::fprintf(stderr, "afm-test: loading %s\n", argv[i]);
         afm_scene_t *s = nullptr;
         afm_labels_t *l = nullptr;
-        if (afm_labels_load_room(argv[i], nullptr, &s, &l) != AFM_OK)
+        afm_scene_params_t sp;
+        afm_scene_params_default(&sp);
+        sp.unseen_unknown = unseen_free ? 0 : 1;
+        if (afm_labels_load_room(argv[i], &sp, &s, &l) != AFM_OK)
             die(afm_error_detail());
         Room r;
         r.dir = argv[i];

@@ -126,9 +126,9 @@ inline bool level_or_check(afm_cloud_t *cloud, const LevelOptions &o, const char
         afm_up_t up;
         if (!o.up_given && afm_level_find_up(cloud, &p, &up, &l) == AFM_OK && up != AFM_UP_Z)
             std::fprintf(stderr,
-                         "%s: warning: no floor of %s faces +z, but one faces %s (a camera's frame, x right, y "
-                         "down, z forward, has its floor at -y); poses stand on a floor under +z, so run with "
-                         "--up %s --level\n",
+                         "%s: warning: no floor of %s faces +z, but one faces %s: if the cloud is in a camera's "
+                         "frame (x right, y down, z forward: -y is up), run with --up %s --level; if +z is up, the "
+                         "scan sees too little floor to stand skeletons on\n",
                          tool, scan, afm_up_name(up), afm_up_name(up));
         else
             std::fprintf(stderr,

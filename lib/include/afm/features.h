@@ -102,6 +102,12 @@ AFM_API int afm_feature_layout_check(const afm_feature_layout_t *l);
 AFM_API int afm_features_compute(const afm_scene_t *scene, const afm_skeleton_t *skeleton,
                                  const afm_feature_layout_t *layout, const afm_pose_t *pose, float *out);
 
+/* The score the affordance map (and afm-test) give a pose with a joint in
+ * unseen space (afm_scene_unseen): below any threshold, so no skeleton is
+ * placed against space the camera never saw. Finite, so that grids and
+ * messages carry it as a number. */
+#define AFM_POSE_UNSEEN_SCORE (-1.0e30f)
+
 /* Which poses the iterator visits (thesis §3.2.6). */
 typedef struct {
     /* θ takes the values 2π·k/theta_steps, k = 0 … theta_steps−1. Default 63

@@ -96,7 +96,10 @@ AFM_API int afm_label_accepts(const afm_region_label_t *label, const afm_scene_t
 /* Expands the region labels into positive poses: for every skeleton in
  * sk[0..n_sk) and every pose of the pose grid g (NULL for the defaults) over
  * scene, the pose is positive if some label whose affordance equals the
- * skeleton's name accepts it, and ignored if only don't-care labels do. Replaces any poses expanded before for those
+ * skeleton's name accepts it, and ignored if only don't-care labels do. A
+ * pose a label accepts with a joint in unseen space (afm_scene_unseen: a
+ * single view that never saw the place) is ignored too: neither right nor
+ * wrong for a map of that view. Replaces any poses expanded before for those
  * affordances, remembering the grid they were taken on. Only poses within
  * reach of a label's hips region are tested, so this is fast.
  * Returns 0, AFM_EINVAL or AFM_ENOMEM. */

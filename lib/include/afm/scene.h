@@ -59,6 +59,13 @@ typedef struct {
      * grows scan by scan (afmd) keeps its grid, and can be updated in place,
      * while it grows inside the same blocks. Range [0, 100]. */
     double bounds_quantum;
+    /* 1 (the default): when the cloud has a sensor origin (one view: a
+     * robot's RGB-D frame), a voxel that holds no point and that no ray from
+     * the sensor to a point crossed is unseen (afm_scene_unseen), not free,
+     * and the map places no skeleton with a joint in one. 0: every voxel
+     * without points is free, as for a room fused from many views (whose
+     * clouds carry no origin, so this changes nothing for them). */
+    int unseen_unknown;
 } afm_scene_params_t;
 
 /* Fills p with the documented defaults. */
@@ -76,6 +83,7 @@ typedef struct {
     uint64_t n_points;       /* points that went in */
     uint64_t n_occupied;     /* occupied voxels */
     int normals_from_cloud;  /* 1: the cloud's own normals; 0: local PCA */
+    uint64_t n_unseen;       /* unseen voxels (0 unless afm_scene_unseen gives a mask) */
 } afm_scene_info_t;
 
 /* Builds a scene from a cloud (params NULL for the defaults).
@@ -144,6 +152,14 @@ AFM_API const float *afm_scene_normals(const afm_scene_t *scene);
  * centre to the centre of the nearest occupied voxel (0 at occupied ones).
  * Owned by the scene. */
 AFM_API const float *afm_scene_distance(const afm_scene_t *scene);
+
+/* nx·ny·nz bytes, 1 where the voxel is unseen: it holds no point and no ray
+ * from the cloud's sensor origin to one of its points crossed it (the
+ * space behind surfaces and outside the view). NULL when the scene has no
+ * such knowledge (a cloud without a sensor origin, or unseen_unknown = 0):
+ * then every voxel without points counts as free. Rays are traced with
+ * Amanatides and Woo's voxel walk from the origin to each point. */
+AFM_API const uint8_t *afm_scene_unseen(const afm_scene_t *scene);
 
 /* Which (x, y) columns differ between two scenes of the same grid:
  * mask[iy·nx + ix] = 1 where any voxel of column (ix, iy) differs in

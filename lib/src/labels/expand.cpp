@@ -6,6 +6,8 @@
 #include "labels/labels_impl.h"
 
 #include "common/internal.h"
+#include "features/pose_iter_impl.h"
+#include "features/unseen_poses.h"
 #include "scene/scene_impl.h"
 
 #include <algorithm>
@@ -107,7 +109,9 @@ int afm_labels_expand(afm_labels_t *labels, const afm_scene_t *scene, const afm_
             for (uint64_t idx : pos) {
                 afm_pose_t p;
                 afm_pose_iter_get(it.get(), idx, &p, nullptr);
-                set.poses.push_back(p);
+                // A place the view never saw is neither right nor wrong for a
+                // map of that view (afm_scene_unseen): don't care.
+                (afm::features::pose_seen(*it, idx) ? set.poses : set.ignored).push_back(p);
             }
             // Poses a positive label accepts stay positive.
             for (uint64_t idx : positives_of(*scene, it.get(), sk[i], dont_care))

@@ -2,6 +2,8 @@
 #include "learn/dataset.h"
 
 #include "afm/score.h"
+#include "features/pose_iter_impl.h"
+#include "features/unseen_poses.h"
 #include "common/internal.h"
 
 #include <cstring>
@@ -77,8 +79,12 @@ void Dataset::features(size_t s, uint64_t i, float *out) const {
 }
 
 void Dataset::score(size_t s, const float *w, float b, float *out, int nthreads) const {
+    if (scenes_[s]->count() == 0)
+        return; // a room with no pose (a view of a wall): nothing to score, out may be NULL
     if (afm_score_poses(scenes_[s]->it.get(), w, b, nthreads, out) != AFM_OK)
         fail(AFM_EINTERNAL, "dataset: scoring failed: %s", afm_error_detail());
+    // As the map does: a pose against unseen space is no candidate.
+    features::drop_unseen(*scenes_[s]->it, out);
 }
 
 Dataset Dataset::subset(const std::vector<size_t> &which) const {

@@ -21,7 +21,8 @@ SceneChanges scene_changes(const afm_scene &a, const afm_scene &b) {
         for (int y = 0; y < g.ny; ++y)
             for (int x = 0; x < g.nx; ++x) {
                 const size_t v = a.index(x, y, z), col = static_cast<size_t>(y) * g.nx + x;
-                if (a.occupancy[v] != b.occupancy[v] || a.distance[v] != b.distance[v])
+                if (a.occupancy[v] != b.occupancy[v] || a.distance[v] != b.distance[v] ||
+                    scene::unseen_at(a, v) != scene::unseen_at(b, v))
                     c.voxels.push_back({x, y, z});
                 if (std::memcmp(&a.normals[3 * v], &b.normals[3 * v], 3 * sizeof(float)) != 0) {
                     lo[col] = std::min(lo[col], z);

@@ -5,6 +5,7 @@
 
 #include "common/internal.h"
 #include "features/pose_iter_impl.h"
+#include "features/unseen_poses.h"
 #include "scene/scene_impl.h"
 #include "score/score_impl.h"
 
@@ -87,6 +88,8 @@ void score_and_reduce(afm_map &m, const afm_scene_t *scene, const std::vector<Bl
         jobs.push_back({blocks[k].it, L.model.weights, L.model.bias, scores[k].data(), blocks[k].mask});
     }
     afm::score::score_jobs(*scene, jobs, m.params.nthreads);
+    for (size_t k = 0; k < blocks.size(); ++k)
+        afm::features::drop_unseen(*blocks[k].it, scores[k].data(), blocks[k].mask);
     for (size_t k = 0; k < blocks.size(); ++k)
         afm::map::reduce(m.layers[blocks[k].layer], blocks[k].it, scores[k], m.scene, blocks[k].mask);
     for (Layer &L : m.layers) {

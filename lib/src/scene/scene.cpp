@@ -23,6 +23,8 @@ void check_params(const afm_scene_params_t &p) {
         fail(AFM_EINVAL, "scene: floor_min_share %g is outside (0, 1]", p.floor_min_share);
     if (std::isinf(p.floor_z))
         fail(AFM_EINVAL, "scene: floor_z is infinite (use NaN to estimate it)");
+    if (p.unseen_unknown != 0 && p.unseen_unknown != 1)
+        fail(AFM_EINVAL, "scene: unseen_unknown %d is not 0 or 1", p.unseen_unknown);
     if (!(p.bounds_quantum >= 0 && p.bounds_quantum <= 100))
         fail(AFM_EINVAL, "scene: bounds_quantum %g m is outside [0, 100]", p.bounds_quantum);
     if (p.max_voxels < 1)
@@ -59,6 +61,8 @@ afm_scene *create_scene(const afm_cloud &cloud, const afm_scene_params_t &p, Pca
         s->info.floor_estimated = 0;
     }
     s->seats = find_seats(*s);
+    if (p.unseen_unknown && cloud.has_origin)
+        mark_unseen(cloud, *s);
     s->distance.resize(s->occupancy.size());
     int rc = afm_edt_compute(s->occupancy.data(), s->info.nx, s->info.ny, s->info.nz,
                              static_cast<float>(s->info.resolution), p.nthreads, s->distance.data());
@@ -91,6 +95,7 @@ void afm_scene_params_default(afm_scene_params_t *p) {
     p->max_voxels = 200000000ull;
     p->nthreads = 0;
     p->bounds_quantum = 0;
+    p->unseen_unknown = 1;
 }
 
 afm_scene_t *afm_scene_create(const afm_cloud_t *cloud, const afm_scene_params_t *params) {
@@ -120,6 +125,10 @@ const uint8_t *afm_scene_occupancy(const afm_scene_t *scene) { return scene ? sc
 const float *afm_scene_normals(const afm_scene_t *scene) { return scene ? scene->normals.data() : nullptr; }
 
 const float *afm_scene_distance(const afm_scene_t *scene) { return scene ? scene->distance.data() : nullptr; }
+
+const uint8_t *afm_scene_unseen(const afm_scene_t *scene) {
+    return scene && !scene->unseen.empty() ? scene->unseen.data() : nullptr;
+}
 
 int afm_scene_voxel_of(const afm_scene_t *scene, const double p[3], int ijk[3]) {
     if (!scene || !p || !ijk || !std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))

@@ -29,7 +29,8 @@ extern "C" int afm_scene_changed_columns(const afm_scene_t *a, const afm_scene_t
             for (size_t c = 0; c < columns; ++c) {
                 const size_t v = base + c;
                 if (a->occupancy[v] != b->occupancy[v] || a->distance[v] != b->distance[v] ||
-                    std::memcmp(&a->normals[3 * v], &b->normals[3 * v], 3 * sizeof(float)) != 0)
+                    std::memcmp(&a->normals[3 * v], &b->normals[3 * v], 3 * sizeof(float)) != 0 ||
+                    afm::scene::unseen_at(*a, v) != afm::scene::unseen_at(*b, v))
                     mask[c] = 1;
             }
         }

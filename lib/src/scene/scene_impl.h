@@ -18,6 +18,7 @@ struct afm_scene {
     // skeleton map's 3D check, where a whole voxel is too coarse a body.
     std::vector<float> surface;
     std::vector<afm_seat_t> seats; // raised seats (seats.cpp), found once per scene
+    std::vector<uint8_t> unseen;   // nx·ny·nz, 1: never seen (unseen.cpp); empty: all seen
 
     size_t index(int ix, int iy, int iz) const {
         return static_cast<size_t>(ix) +
@@ -108,6 +109,14 @@ afm_scene *create_scene(const afm_cloud &cloud, const afm_scene_params_t &p, Pca
 // The raised seats of a built scene (occupancy, normals, floor), as
 // afm_scene_seats documents them (seats.cpp).
 std::vector<afm_seat_t> find_seats(const afm_scene &s);
+
+// s.unseen for a cloud with a sensor origin: every voxel is unseen but
+// those holding a point and those a ray from the origin to a point
+// crosses (unseen.cpp). Needs s.occupancy.
+void mark_unseen(const afm_cloud &cloud, afm_scene &s);
+
+// Whether voxel v of s is unseen (false for a scene without the mask).
+inline bool unseen_at(const afm_scene &s, size_t v) { return !s.unseen.empty() && s.unseen[v]; }
 
 // Estimates the floor height from upward-facing fine cells or voxels
 // (floor.cpp).
