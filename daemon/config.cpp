@@ -68,6 +68,9 @@ const char kUsage[] =
     "      --bounds-quantum M     grow the map's box in blocks of M metres, so that a\n"
     "                             growing map is updated in place (default 1)\n"
     "      --floor Z              the floor's height, metres (default: estimated)\n"
+    "      --floor-check DEG      count and log scans whose floor is more than DEG off\n"
+    "                             level, or level 0.1 m from the map's: a wrong sensor\n"
+    "                             pose (default 5; 0: no check)\n"
     "      --write-map DIR        write the map as afm-map does (skeletons.json,\n"
     "                             <affordance>.grid, ...) after each change and at exit\n"
     "  -j, --threads N            inference threads (default 0: every core)\n"
@@ -96,7 +99,7 @@ const Option kOptions[] = {
     {"publish-period", true}, {"scan-queue", true}, {"request-queue", true}, {"max-scan-points", true},
     {"max-range", true}, {"max-extent", true}, {"octree-resolution", true},
     {"occupancy-hysteresis", true}, {"surface-margin", true}, {"margin-miss-scale", true},
-    {"robot-radius", true}, {"bounds-quantum", true}, {"social-cost", true}, {"floor", true},
+    {"robot-radius", true}, {"bounds-quantum", true}, {"social-cost", true}, {"floor", true}, {"floor-check", true},
     {"threads", true}, {"write-map", true}, {"dds", false}, {"dds-domain", true}, {"quiet", false},
     {"help", false}};
 
@@ -171,6 +174,7 @@ bool apply(Config &c, const std::string &name, const std::string &value, std::st
     }
     else if (name == "bounds-quantum") { if (!num(0, 100)) return false; c.bounds_quantum = v; }
     else if (name == "floor") { if (!num(-1e4, 1e4)) return false; c.floor_z = v; }
+    else if (name == "floor-check") { if (!num(0, 45)) return false; c.floor_check = v; }
     else if (name == "threads") { if (!whole(0, 256)) return false; c.threads = static_cast<int>(v); }
     else if (name == "dds-domain") { if (!whole(0, 232)) return false; c.dds_domain = static_cast<int>(v); }
     else if (name == "dds") return flag(c.dds);

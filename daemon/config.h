@@ -32,6 +32,7 @@ struct Config {
     std::string social_cost = "proxemic"; // or "affordance" (eq. 7.1 on the likelihood grids)
     double bounds_quantum = 1.0;        // metres: the map's box grows in blocks this big
     double floor_z = NAN;               // metres; NaN: estimated from the scans
+    double floor_check = 5;             // degrees: scans whose floor is more off level are counted, logged (0: off)
     int threads = 0;                    // inference threads (0: every core)
     bool dds = false;                   // publish grids to ROS 2 over Cyclone DDS
     int dds_domain = 0;

@@ -3,6 +3,7 @@
 
 #include "convert.h"
 #include "dds.h"
+#include "floor_check.h"
 #include "log.h"
 
 #include "afm/afm.h"
@@ -246,6 +247,7 @@ void Daemon::integrate(ScanJob &job) {
         note_error("rejected a scan: " + why);
         return;
     }
+    check_scan_floor(scan);
     Update u;
     try {
         u = world_->integrate(scan);
@@ -269,6 +271,21 @@ void Daemon::integrate(ScanJob &job) {
     scan_to_grid_.add(ms);
     log_info("scan %lld: %s update in %.1f ms (octree %.1f, scene %.1f, map %.1f)",
               static_cast<long long>(scan.utime), u.full ? "full" : "region", ms, u.ms_octree, u.ms_scene, u.ms_map);
+}
+
+void Daemon::check_scan_floor(const Scan &scan) {
+    FloorCheckParams p;
+    p.max_tilt = cfg_.floor_check;
+    double map_floor = NAN;
+    afm_scene_info_t info;
+    if (world_->scene() && afm_scene_info(world_->scene(), &info) == AFM_OK)
+        map_floor = info.floor_z;
+    const FloorVerdict v = check_floor(scan, map_floor, p);
+    if (!v.disagrees)
+        return;
+    ++scans_floor_off_;
+    note_error("scan " + std::to_string(scan.utime) + ": " + v.why + " (integrated all the same; " +
+               std::to_string(scans_floor_off_.load()) + " such scans)");
 }
 
 void Daemon::publish_map(int64_t utime) {
@@ -454,9 +471,9 @@ int Daemon::run() {
     requests_.close();
     requester_.join();
     publish_status(afm::status_t::STATE_STOPPING);
-    log_info("stopped: %lld scans integrated, %lld dropped, %lld rejected",
+    log_info("stopped: %lld scans integrated, %lld dropped, %lld rejected, %lld with a floor off level",
              static_cast<long long>(scans_processed_.load()), static_cast<long long>(scans_dropped_.load()),
-             static_cast<long long>(scans_rejected_.load()));
+             static_cast<long long>(scans_rejected_.load()), static_cast<long long>(scans_floor_off_.load()));
     return 0;
 }
 

@@ -95,6 +95,8 @@ class Daemon {
     void worker_loop();
     void request_loop();
     void integrate(ScanJob &job);
+    // Counts and logs a scan whose floor disagrees with the map's (floor_check.h).
+    void check_scan_floor(const Scan &scan);
     void publish_map(int64_t utime);
     void publish_status(int8_t state);
     void snapshot(const char *why);
@@ -126,6 +128,9 @@ class Daemon {
     std::atomic<int64_t> scans_received_{0}, scans_processed_{0}, scans_dropped_{0}, scans_rejected_{0},
         points_rejected_{0}, requests_received_{0}, replies_ok_{0}, replies_error_{0}, detections_received_{0},
         messages_rejected_{0}, map_updates_{0}, map_utime_{0}, errors_{0};
+    // Scans whose floor disagreed with level or with the map's (floor_check.h):
+    // each is also an error (status_t.errors, last_error); this says how many.
+    std::atomic<int64_t> scans_floor_off_{0};
     Latency scan_to_grid_, plan_ms_, search_ms_;
     std::mutex error_mu_;
     std::string last_error_;
