@@ -19,6 +19,7 @@ cam=$tmp/cam/room.pcd
 grep -q "warning: no floor of .*room.pcd faces +z, but one faces -y: if the cloud is in a camera.s frame .*run with --up -y --level" "$tmp/m0.err" ||
   { echo "a camera frame should be named as such:"; cat "$tmp/m0.err"; exit 1; }
 grep -q '"floor_tilt_degrees": null' "$tmp/m0/level.json" || { echo "no floor, yet a tilt:"; cat "$tmp/m0/level.json"; exit 1; }
+"$build/bin/afm-scene" "$cam" 2> /dev/null | grep -q "floor .*no floor plane found" || { echo "afm-scene reports a floor plane"; exit 1; }
 
 # --up -y --level: turned, levelled, no warning, and the transform written.
 "$build/bin/afm-map" --no-pictures --up -y --level -m "$model" -o "$tmp/m1" "$cam" > "$tmp/m1.out" 2> "$tmp/m1.err"
@@ -69,4 +70,6 @@ grep -q '"floor_tilt_degrees": 16.3' "$tmp/r0/level.json"
 "$build/bin/afm-map" -q --no-pictures --level -m "$model" -o "$tmp/r1" "$scan" 2> "$tmp/r1.err"
 ! grep -q warning "$tmp/r1.err" || { echo "scene0004_00 with --level still warns:"; cat "$tmp/r1.err"; exit 1; }
 grep -q '"levelled": true' "$tmp/r1/level.json"
+"$build/bin/afm-scene" --json "$scan" 2> /dev/null | grep -q '"floor_tilt_degrees": 16.3[0-9]*, "up": "z", "levelled": false' ||
+  { echo "afm-scene --json does not report scene0004_00's tilt"; exit 1; }
 echo "camera frame, no floor, --up and scene0004_00 checked"

@@ -141,7 +141,8 @@ int main(int argc, char **argv) {
         std::fprintf(stderr, "afm-scene: bad --sensor\n");
         return 2;
     }
-    if (!afm_tools::level_or_check(cloud, lo, "afm-scene", path, false)) {
+    afm_tools::Levelled levelled;
+    if (!afm_tools::level_or_check(cloud, lo, "afm-scene", path, false, &levelled)) {
         afm_cloud_destroy(cloud);
         return 1;
     }
@@ -201,17 +202,28 @@ int main(int argc, char **argv) {
         seats_json += one;
     }
 
+    // The floor plane's tilt as loaded (after --up), before any levelling.
+    char tilt_buf[96];
+    std::string tilt_json = "null", tilt_text = "no floor plane found (afm/level.h)";
+    if (levelled.tilt >= 0) {
+        std::snprintf(tilt_buf, sizeof tilt_buf, "%.3f", levelled.tilt);
+        tilt_json = tilt_buf;
+        std::snprintf(tilt_buf, sizeof tilt_buf, "its plane was %.2f degrees off level%s", levelled.tilt,
+                      levelled.levelled ? ", levelled" : "");
+        tilt_text = tilt_buf;
+    }
     if (json) {
         std::printf("{\"file\": \"%s\", \"points\": %llu, \"normals\": \"%s\", "
                     "\"bounds_min\": [%.4f, %.4f, %.4f], \"bounds_max\": [%.4f, %.4f, %.4f], "
                     "\"resolution\": %.4f, \"grid\": [%d, %d, %d], \"origin\": [%.4f, %.4f, %.4f], "
-                    "\"occupied\": %llu, \"floor_z\": %.4f, \"floor_estimated\": %s, "
+                    "\"occupied\": %llu, \"floor_z\": %.4f, \"floor_estimated\": %s, \"floor_tilt_degrees\": %s, "
+                    "\"up\": \"%s\", \"levelled\": %s, "
                     "\"load_s\": %.4f, \"scene_s\": %.4f, \"poses\": {%s}, \"seats\": [%s]}\n",
                     path, static_cast<unsigned long long>(in.n_points), in.normals_from_cloud ? "cloud" : "pca",
                     in.bounds_min[0], in.bounds_min[1], in.bounds_min[2], in.bounds_max[0], in.bounds_max[1],
                     in.bounds_max[2], in.resolution, in.nx, in.ny, in.nz, in.origin[0], in.origin[1], in.origin[2],
                     static_cast<unsigned long long>(in.n_occupied), in.floor_z, in.floor_estimated ? "true" : "false",
-                    t_load, t_scene, poses_json.c_str(), seats_json.c_str());
+                    tilt_json.c_str(), afm_up_name(levelled.up), levelled.levelled ? "true" : "false", t_load, t_scene, poses_json.c_str(), seats_json.c_str());
     } else {
         std::printf("%s\n", path);
         std::printf("  points     %llu (normals from %s), loaded in %.3f s\n",
@@ -222,7 +234,8 @@ int main(int argc, char **argv) {
         std::printf("  grid       %d x %d x %d voxels of %.3f m, origin (%.2f, %.2f, %.2f), %llu occupied\n", in.nx,
                     in.ny, in.nz, in.resolution, in.origin[0], in.origin[1], in.origin[2],
                     static_cast<unsigned long long>(in.n_occupied));
-        std::printf("  floor      z = %.3f m (%s)\n", in.floor_z, in.floor_estimated ? "estimated" : "given");
+        std::printf("  floor      z = %.3f m (%s); %s\n", in.floor_z, in.floor_estimated ? "estimated" : "given",
+                    tilt_text.c_str());
         std::printf("  built in   %.3f s (voxels, normals, floor, distance transform)\n", t_scene);
         std::printf("  seats      %zu raised (small up-facing surfaces 0.30-0.85 m high)\n%s", n_seats,
                     seats_text.c_str());
