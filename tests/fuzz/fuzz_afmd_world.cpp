@@ -2,7 +2,8 @@
 // through all that afmd does with a buffer received on AFM_SCAN —
 // afm_lcm_check, the generated C++ decoder, afmd::scan_from_message
 // (daemon/convert.h), and, when the scan passes, afmd::World::integrate
-// (daemon/world.h) followed by what afmd publishes after a change: every
+// (daemon/world.h), with afmd's check of the scan's own floor
+// (daemon/floor_check.h) before it, followed by what afmd publishes after a change: every
 // affordance's grid, the skeleton map and a new View (daemon/view.h).
 // fuzz_afmd_scan.cpp fuzzes the same receive path up to the OctoMap alone,
 // a hundred times faster; this one is slow because every input builds a
@@ -39,6 +40,7 @@
 #include "fuzz_afmd_common.h"
 
 #include "convert.h"
+#include "floor_check.h"
 #include "view.h"
 #include "world.h"
 
@@ -121,6 +123,14 @@ void check_occupied(const octomap::OcTree &tree, const KeySet &keys) {
 bool g_verbose = false;
 
 void integrate(afmd::World &world, const afmd::Scan &scan, KeySet &keys) {
+    // Daemon::check_scan_floor: the scan's own floor against the map's.
+    double map_floor = NAN;
+    afm_scene_info_t info;
+    if (world.scene() && afm_scene_info(world.scene(), &info) == AFM_OK)
+        map_floor = info.floor_z;
+    const afmd::FloorVerdict fv = afmd::check_floor(scan, map_floor, afmd::FloorCheckParams{});
+    if (fv.disagrees && fv.why.empty())
+        die("a scan's floor disagrees with no reason given");
     afmd::Update u;
     add_keys(world.octree(), scan, keys);
     try {
