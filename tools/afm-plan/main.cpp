@@ -2,7 +2,7 @@
 // shortest path P_S and the Global Path with Minimal Distractions P_A over
 // the social cost of the affordance map (eq. 7.1) or a proxemic cost, which
 // of the two Alg. 3 follows and why, and pictures like Figs. 7.3–7.6.
-#include "plan_common.h"
+#include "../common/plan_common.h"
 
 #include <getopt.h>
 

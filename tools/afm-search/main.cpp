@@ -2,7 +2,7 @@
 // robot should stand and look to see an object people use (eq. 6.1-6.4),
 // the best viewpoints, a tour from the robot that visits them, and a
 // picture like Figs. 6.5-6.7.
-#include "../afm-plan/plan_common.h"
+#include "../common/plan_common.h"
 
 #include <getopt.h>
 

@@ -1,9 +1,9 @@
-// What afm-plan and afm-search share (afm-search includes this header from
-// here): usage and input errors, parsing X,Y, the scan's scene, the
-// affordance map of a model or of an afm-map directory, the obstacle grid,
-// checking a start or goal against it, and small JSON output helpers.
-#ifndef AFM_TOOLS_PLAN_COMMON_H
-#define AFM_TOOLS_PLAN_COMMON_H
+// What afm-plan and afm-search share: usage and input errors, parsing X,Y,
+// the scan's scene, the affordance map of a model or of an afm-map
+// directory, the obstacle grid, checking a start or goal against it, and
+// small JSON output helpers.
+#ifndef AFM_TOOLS_COMMON_PLAN_COMMON_H
+#define AFM_TOOLS_COMMON_PLAN_COMMON_H
 
 #include "afm/afm.h"
 
