@@ -2,7 +2,7 @@
 # afm-scan2cad --cloud: labels from per-point classes and object instances.
 # On a small made-up room whose answer is known (a chair turned away from a
 # table, a chair on its own, a chair pushed under the table, a counter, a
-# cabinet with a sink in its top and one without),
+# cabinet with a sink in its top and one without, a chair at a side table),
 # the rule of docs/labels.md; bad input; and — when the shared ScanNet
 # scans are present — that data/labels/scannet-rooms/ holds exactly what
 # scripts/label-real-rooms.sh makes now.
@@ -40,6 +40,10 @@ awk 'function p(x, y, z, l, i) { pts[n++] = sprintf("%.3f %.3f %.3f %d %d", x, y
     box(2.6, 3.6, -0.9, -0.3, 0.90, 0.90, 0.05, 3, 6); box(3.0, 3.3, -0.7, -0.5, 0.75, 0.75, 0.05, 34, 7)
     # cabinet 8: top 0.90 m, no sink: a chest of drawers, no work surface
     box(-0.8, 0.0, 1.2, 1.7, 0.90, 0.90, 0.05, 3, 8)
+    # table 9: a 0.5 x 0.4 m top at 0.65 m (a side table), and chair 10 at
+    # it, backrest on its +y side: it faces the table, its seat centre 0.3 m from the top
+    box(-0.8, -0.3, -0.9, -0.5, 0.65, 0.65, 0.05, 7, 9); box(-0.8, -0.8, -0.9, -0.9, 0.0, 0.60, 0.05, 7, 9)
+    box(-0.75, -0.35, -0.4, 0.0, 0.45, 0.45, 0.04, 5, 10); box(-0.75, -0.35, 0.02, 0.02, 0.57, 0.89, 0.04, 5, 10)
     print "ply\nformat ascii 1.0\nelement vertex " n
     print "property float x\nproperty float y\nproperty float z\nproperty int label\nproperty int instance\nend_header"
     for (k = 0; k < n; ++k) print pts[k]
@@ -53,9 +57,10 @@ expect "chair 4 .*don't care .*under the top of table 1"
 expect "counter 5 .*standing-working .*top 0.95 m above the floor: 4 edges"
 expect "cabinet 6 .*standing-working .*a counter (sink 7 in it), top 0.90 m above the floor: 4 edges"
 ! grep -q "cabinet 8" "$tmp/report.txt" || { echo "cabinet 8 (no sink) was taken for a work surface"; cat "$tmp/report.txt"; exit 1; }
-# 1 + 1 seats, 4 + 4 counter edges, and chair 4's two don't-care labels.
-[ "$(grep -c '{"affordance":' "$tmp/regions.json")" -eq 12 ] || { echo "expected 12 regions"; cat "$tmp/regions.json"; exit 1; }
-[ "$(grep -c '"dont_care": true' "$tmp/regions.json")" -eq 2 ] || { echo "expected 2 don't-care regions"; exit 1; }
+expect "chair 10 .*don't care .*0.30 m from table 9, a top of 0.20 m^2 (under 0.30: a side table?)"
+# 1 + 1 seats, 4 + 4 counter edges, and chairs 4's and 10's two don't-care labels each.
+[ "$(grep -c '{"affordance":' "$tmp/regions.json")" -eq 14 ] || { echo "expected 14 regions"; cat "$tmp/regions.json"; exit 1; }
+[ "$(grep -c '"dont_care": true' "$tmp/regions.json")" -eq 4 ] || { echo "expected 4 don't-care regions"; exit 1; }
 grep -B4 '"dont_care": true' "$tmp/regions.json" | grep -q '"source": "chair 4"' || { echo "chair 4 is not the don't-care one"; exit 1; }
 # Chair 2's label faces the table (+x, yaw 0), not its backrest's way (+y);
 # chair 3's faces away from its backrest (-x).

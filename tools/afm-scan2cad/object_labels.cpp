@@ -168,6 +168,19 @@ std::vector<afm_region_label_t> object_labels(const ObjectRoom &room, const Rule
         for (const Near &n : near)
             if (!nearest || n.distance < nearest->distance)
                 nearest = &n;
+        if (nearest && !nearest->under && !two_ways &&
+            room.surfaces[nearest->surface].top.length * room.surfaces[nearest->surface].top.width < p.min_work_area) {
+            // A seat beside a top too small to work at (an end table by an
+            // armchair, a nightstand): one may rest there or work; neither a
+            // positive nor a negative.
+            const Surface &su = room.surfaces[nearest->surface];
+            std::snprintf(why, sizeof why, "%.2f m from %s, a top of %.2f m^2 (under %.2f: a side table?)",
+                          nearest->distance, object_name(su.cls, su.instance).c_str(), su.top.length * su.top.width,
+                          p.min_work_area);
+            decisions.push_back({name, "sitting-working", true, why});
+            add_dont_care(st0, su, nearest->heading, name, out);
+            continue;
+        }
         if (nearest && (nearest->under || two_ways)) {
             // Pushed under a table, or between two desks: a person might sit
             // there to work, or might not; neither a positive nor a negative.

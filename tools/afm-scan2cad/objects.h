@@ -77,6 +77,7 @@ struct RuleParams {
     double under = 0.10;               // a seat centre this far inside a top's edge is pushed under it
     double beside = 1.20;              // a chair this near a work surface but out of reach: ambiguous
     double min_edge = 0.40;            // standing places along edges at least this long, metres
+    double min_work_area = 0.30;       // m²: a smaller top (a side table, a nightstand) makes the seat at it ambiguous
 };
 
 // One decision of the rules, for the report and the picture.
