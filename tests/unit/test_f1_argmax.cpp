@@ -130,3 +130,26 @@ TEST(F1Argmax, EdgeCases) {
     EXPECT_DOUBLE_EQ(r.value, 1.0);
     EXPECT_DOUBLE_EQ(r.loss, 1.0);
 }
+
+TEST(F1Argmax, LargeInputsChooseTheSameRowsAsAComparisonSort) {
+    // Above a few thousand candidates the argmax sorts by radix: the rows it
+    // labels must be exactly those of a stable comparison sort by
+    // descending score, ties (many here, and −0 beside +0) by index.
+    std::mt19937 rng(13);
+    const size_t p = 40, n = 30000;
+    std::vector<float> pos(p), neg(n);
+    std::uniform_int_distribution<int> q(-60, 20);
+    for (float &v : pos)
+        v = static_cast<float>(q(rng)) * 1e-4f + 2e-3f;
+    for (size_t i = 0; i < n; ++i)
+        neg[i] = i % 97 == 0 ? (i % 2 ? -0.0f : 0.0f) : static_cast<float>(q(rng)) * 1e-5f;
+    const auto r = f1_argmax(pos.data(), p, neg.data(), n);
+    std::vector<uint32_t> order(n);
+    for (uint32_t i = 0; i < n; ++i)
+        order[i] = i;
+    std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return neg[a] > neg[b]; });
+    ASSERT_GT(r.chosen.size(), 100u);
+    ASSERT_LT(r.chosen.size(), n);
+    for (size_t i = 0; i < r.chosen.size(); ++i)
+        ASSERT_EQ(r.chosen[i], order[i]) << i;
+}

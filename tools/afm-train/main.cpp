@@ -5,8 +5,11 @@
 // every C is reported, and the model keeps the one that scores best on the
 // validation rooms (§5.3).
 //
-// A command line over the library's learning API (afm/learn.h).
+// With --svmlight it trains the same S-SVM on any feature matrix instead
+// (svmlight_mode.h). A command line over the library's learning API
+// (afm/learn.h).
 #include "afm/afm.h"
+#include "svmlight_mode.h"
 
 #include <getopt.h>
 
@@ -23,6 +26,7 @@ namespace {
 
 const char kUsage[] =
     "usage: afm-train [options] --out MODEL ROOM_DIR...\n"
+    "       afm-train --svmlight FILE [-c C] [-e EPS] [--b B] [--valid FILE] --out MODEL\n"
     "\n"
     "Trains one linear classifier per affordance on labelled rooms and writes a\n"
     "model file. Each ROOM_DIR holds room.ply (or room.pcd) and labels.json with\n"
@@ -63,6 +67,16 @@ const char kUsage[] =
     "                           stalls, docs/results.md)\n"
     "      --valid-every K      hold out every K-th room (default 4)\n"
     "      --threads N          threads for scoring rooms (default 0 = all cores)\n"
+    "\n"
+    "the S-SVM on an SVM-light file (SVM^perf's problem, svm_perf_learn -l 1 -w 3;\n"
+    "from w = 0, until the duality gap is at most C*EPS; a linear model for\n"
+    "afm-predict, docs/formats.md):\n"
+    "      --svmlight FILE      train on FILE (\"<+1|-1> INDEX:VALUE ...\" lines)\n"
+    "  -c, --c C                SVM^perf's -c (default 0.01)\n"
+    "  -e, --epsilon EPS        SVM^perf's -e, in percent F1 loss (default 0.1)\n"
+    "      --b B                the bias feature's value, 0 for none (default 1)\n"
+    "      --valid FILE         tune the model's threshold for F1 on FILE (else 0)\n"
+    "      --iterations N       at most N cutting planes (default 1000)\n"
     "  -q, --quiet              no progress on stderr\n"
     "  -h, --help               show this help\n"
     "\n"
@@ -90,6 +104,14 @@ std::vector<double> parse_list(const char *s) {
         out.push_back(v);
     }
     return out;
+}
+
+double number(const char *s, const char *option) {
+    char *end = nullptr;
+    const double v = std::strtod(s, &end);
+    if (end == s || *end || !std::isfinite(v))
+        usage_error(std::string(option) + " needs a number, got '" + s + "'");
+    return v;
 }
 
 struct Room {
@@ -120,7 +142,9 @@ int main(int argc, char **argv) {
     afm_train_params_t tp;
     afm_train_params_default(&tp);
     enum { kIterations = 256, kValidEvery, kThreads, kCv, kSsvmInit, kSsvmThreshold, kSsvmPlain, kSsvmOffset,
-           kSsvmEpsilon };
+           kSsvmEpsilon, kSvmlight, kValid, kBias };
+    SvmlightOptions sl;
+    bool iterations_given = false, epsilon_given = false;
     static const option opts[] = {{"out", required_argument, nullptr, 'o'},
                                   {"affordance", required_argument, nullptr, 'a'},
                                   {"learner", required_argument, nullptr, 'l'},
@@ -135,11 +159,15 @@ int main(int argc, char **argv) {
                                   {"ssvm-plain", no_argument, nullptr, kSsvmPlain},
                                   {"ssvm-offset", required_argument, nullptr, kSsvmOffset},
                                   {"ssvm-epsilon", required_argument, nullptr, kSsvmEpsilon},
+                                  {"svmlight", required_argument, nullptr, kSvmlight},
+                                  {"valid", required_argument, nullptr, kValid},
+                                  {"epsilon", required_argument, nullptr, 'e'},
+                                  {"b", required_argument, nullptr, kBias},
                                   {"quiet", no_argument, nullptr, 'q'},
                                   {"help", no_argument, nullptr, 'h'},
                                   {nullptr, 0, nullptr, 0}};
     int ch;
-    while ((ch = getopt_long(argc, argv, "o:a:l:c:f:qh", opts, nullptr)) != -1) {
+    while ((ch = getopt_long(argc, argv, "o:a:l:c:f:e:qh", opts, nullptr)) != -1) {
         switch (ch) {
         case 'o': out = optarg; break;
         case 'a': affordances.push_back(optarg); break;
@@ -155,7 +183,19 @@ int main(int argc, char **argv) {
             else
                 usage_error(std::string("--features is raw, squares or choose, got '") + optarg + "'");
             break;
-        case kIterations: iterations = std::atoi(optarg); break;
+        case kIterations:
+            iterations = std::atoi(optarg);
+            iterations_given = true;
+            break;
+        case kSvmlight: sl.train = optarg; break;
+        case kValid: sl.valid = optarg; break;
+        case 'e':
+            sl.epsilon = number(optarg, "--epsilon");
+            epsilon_given = true;
+            if (!(sl.epsilon > 0))
+                usage_error("--epsilon must be positive");
+            break;
+        case kBias: sl.bias = number(optarg, "--b"); break;
         case kValidEvery: valid_every = std::atoi(optarg); break;
         case kThreads: threads = std::atoi(optarg); break;
         case kCv:
@@ -187,6 +227,24 @@ int main(int argc, char **argv) {
     }
     if (!out)
         usage_error("--out is required");
+    if (!sl.train.empty()) {
+        if (optind < argc)
+            usage_error("--svmlight trains on its file: no ROOM_DIR");
+        if (cs.size() > 1)
+            usage_error("--svmlight takes one C");
+        if (iterations_given && iterations < 1)
+            usage_error("--iterations must be at least 1");
+        sl.out = out;
+        if (!cs.empty())
+            sl.c = cs[0];
+        if (iterations_given)
+            sl.max_iterations = iterations;
+        sl.threads = threads;
+        sl.quiet = quiet;
+        return run_svmlight(sl);
+    }
+    if (!sl.valid.empty() || epsilon_given)
+        usage_error("--valid and --epsilon are for --svmlight (rooms validate on every --valid-every-th room)");
     if (optind >= argc)
         usage_error("give at least one ROOM_DIR");
     if (iterations < 1 || valid_every < 2)

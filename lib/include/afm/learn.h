@@ -127,6 +127,107 @@ AFM_API int afm_train(const afm_trainset_t *train, const afm_trainset_t *valid, 
  * model's features or pose grid are not the set's). */
 AFM_API int afm_evaluate(const afm_model_t *model, const afm_trainset_t *set, int nthreads, afm_eval_t *out);
 
+
+/* ---- The S-SVM for F1 on any feature matrix ----------------------------
+ *
+ * SVM^perf's problem (`svm_perf_learn -l 1 -w 3`: F1 loss, 1-slack cutting
+ * planes) on a dense matrix with ±1 labels, e.g. an SVM-light file: min
+ * ½‖w‖² + C·ξ with the loss in percent and ψ = (50/n) Σ y_i x_i, so that
+ * c, epsilon and bias mean SVM^perf's -c, -e and --b. Features are
+ * standardised inside (the model is over raw features); training starts
+ * from w = 0 and stops when the duality gap certifies the model within
+ * C·epsilon of the optimum. */
+
+typedef struct afm_matrix afm_matrix_t;
+
+/* Reads an SVM-light file ("<±1> <index>:<value> ... [# comment]", indices
+ * 1-based ascending). dims > 0 fixes the column count (a larger index is an
+ * error: a test file for a model); 0 takes the largest index. NULL on
+ * failure, afm_error_detail() naming the file, line and what was wrong. */
+AFM_API afm_matrix_t *afm_matrix_read_svmlight(const char *path, int dims);
+
+/* A matrix from rows × dims floats (row-major) and rows labels (+1/-1),
+ * copied. NULL on bad arguments (afm_error_detail() says which). */
+AFM_API afm_matrix_t *afm_matrix_create(uint64_t rows, int dims, const float *x, const int8_t *labels);
+
+/* Frees a matrix. A no-op on NULL. */
+AFM_API void afm_matrix_destroy(afm_matrix_t *m);
+
+/* Rows, columns and positive rows (0 for NULL). */
+AFM_API uint64_t afm_matrix_rows(const afm_matrix_t *m);
+AFM_API int afm_matrix_dims(const afm_matrix_t *m);
+AFM_API uint64_t afm_matrix_positives(const afm_matrix_t *m);
+
+/* One cutting-plane iteration, for progress. */
+typedef struct {
+    int iteration;
+    double primal;      /* J of this iteration's model */
+    double best_primal; /* the lowest J so far: the model training returns */
+    double dual;        /* the dual optimum of the working set that gave this model: a lower bound on min J */
+    double gap;         /* primal − dual: the model is within it of min J */
+    double loss;        /* Δ (percent) of the most violated labelling */
+    double seconds;     /* since training started */
+} afm_ssvm_iteration_t;
+
+typedef struct {
+    double c;           /* default 0.01 (SVM^perf's) */
+    double epsilon;     /* stop at a gap of c·epsilon; default 0.1 */
+    double bias;        /* the bias feature's value, 0 for none; default 1 */
+    int max_iterations; /* default 1000 */
+    int nthreads;       /* 0: every core; the model is the same for any */
+    void (*progress)(const afm_ssvm_iteration_t *it, void *user);
+    void *user;
+} afm_ssvm_params_t;
+
+/* Fills p with the defaults above. */
+AFM_API void afm_ssvm_params_default(afm_ssvm_params_t *p);
+
+/* A linear model over a matrix's raw features: positive when
+ * w·x + b > threshold. */
+typedef struct afm_linear afm_linear_t;
+
+/* The training's outcome. */
+typedef struct {
+    int iterations;
+    int converged;      /* 1: gap ≤ c·epsilon */
+    double primal, dual, gap; /* of the model returned */
+    double seconds;
+} afm_ssvm_report_t;
+
+/* Trains on m with p (NULL: defaults). *out receives the model (the caller
+ * frees it with afm_linear_destroy), *report (may be NULL) the outcome.
+ * Returns 0, AFM_EINVAL (bad parameters, no positive or no negative row)
+ * or AFM_ENOMEM. A model that did not converge is still returned (report
+ * says so). */
+AFM_API int afm_ssvm_train_matrix(const afm_matrix_t *m, const afm_ssvm_params_t *p, afm_linear_t **out,
+                                  afm_ssvm_report_t *report);
+
+/* Loads / saves the text format of docs/formats.md ("afm-linear 1"); save
+ * is atomic. NULL / AFM_EIO or AFM_EFORMAT with afm_error_detail(). */
+AFM_API afm_linear_t *afm_linear_load(const char *path);
+AFM_API int afm_linear_save(const afm_linear_t *model, const char *path);
+AFM_API void afm_linear_destroy(afm_linear_t *model);
+
+/* The model's columns, j-th weight, bias and threshold (0 / NaN for NULL
+ * or j out of range). */
+AFM_API int afm_linear_dims(const afm_linear_t *model);
+AFM_API double afm_linear_weight(const afm_linear_t *model, int j);
+AFM_API double afm_linear_bias(const afm_linear_t *model);
+AFM_API double afm_linear_threshold(const afm_linear_t *model);
+AFM_API int afm_linear_set_threshold(afm_linear_t *model, double threshold);
+
+/* w·x + b of every row into scores (afm_matrix_rows floats). Returns 0,
+ * AFM_EINVAL or AFM_EMISMATCH (columns differ). */
+AFM_API int afm_linear_score(const afm_linear_t *model, const afm_matrix_t *m, float *scores, int nthreads);
+
+/* P, R and F1 on m at the model's threshold (afm_eval_t: predicted,
+ * true_positives, truth = positive rows, found = true_positives).
+ * *tuned_threshold (may be NULL) receives the F1-best threshold on m and
+ * *tuned (may be NULL) the counts there. Returns 0, AFM_EINVAL or
+ * AFM_EMISMATCH. */
+AFM_API int afm_linear_evaluate(const afm_linear_t *model, const afm_matrix_t *m, int nthreads, afm_eval_t *out,
+                                double *tuned_threshold, afm_eval_t *tuned);
+
 #ifdef __cplusplus
 }
 #endif

@@ -2,16 +2,52 @@
 #include "learn/f1_argmax.h"
 
 #include <algorithm>
+#include <cstring>
 #include <numeric>
 
 namespace afm {
 namespace learn {
 namespace {
 
+// A key whose unsigned order is the descending order of the float (−0 and
+// +0 equal, as they compare).
+uint32_t descending_key(float f) {
+    if (f == 0.0f)
+        f = 0.0f;
+    uint32_t u;
+    std::memcpy(&u, &f, sizeof u);
+    u = (u & 0x80000000u) ? ~u : (u | 0x80000000u); // ascending
+    return ~u;
+}
+
 // Indices of v sorted by descending score, ties by ascending index (so the
-// result is deterministic).
+// result is deterministic). idx arrives in ascending order. An LSD radix
+// sort (stable, so ties keep that order): when the classifier does not
+// separate yet, every negative is a candidate and a comparison sort of a
+// million indices took 0.2 s per argmax.
 std::vector<uint32_t> order_desc(const float *v, std::vector<uint32_t> idx) {
-    std::sort(idx.begin(), idx.end(), [v](uint32_t a, uint32_t b) { return v[a] != v[b] ? v[a] > v[b] : a < b; });
+    if (idx.size() < 4096) {
+        std::sort(idx.begin(), idx.end(), [v](uint32_t a, uint32_t b) { return v[a] != v[b] ? v[a] > v[b] : a < b; });
+        return idx;
+    }
+    struct Item {
+        uint32_t key, index;
+    };
+    std::vector<Item> a(idx.size()), b(idx.size());
+    for (size_t i = 0; i < idx.size(); ++i)
+        a[i] = {descending_key(v[idx[i]]), idx[i]};
+    for (int shift = 0; shift < 32; shift += 8) {
+        size_t count[257] = {0};
+        for (const Item &it : a)
+            ++count[((it.key >> shift) & 0xffu) + 1];
+        for (int k = 0; k < 256; ++k)
+            count[k + 1] += count[k];
+        for (const Item &it : a)
+            b[count[(it.key >> shift) & 0xffu]++] = it;
+        a.swap(b);
+    }
+    for (size_t i = 0; i < idx.size(); ++i)
+        idx[i] = a[i].index;
     return idx;
 }
 
