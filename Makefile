@@ -147,6 +147,7 @@ test: deps
 
 bench: deps
 	@$(MAKE) --no-print-directory -j$(NPROC) lib tools $(BENCH_BINS)
+	@BUILD=$(BUILD) scripts/peer-data.sh
 	@BUILD=$(BUILD) bench/run $(BENCH_BINS)
 
 fuzz: deps

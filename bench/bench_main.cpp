@@ -112,6 +112,8 @@ bool counter_higher_is_better(const std::string &key, const benchmark::Counter &
         return false;
     if (c.flags & benchmark::Counter::kIsRate)
         return true;
+    if (key.compare(0, 2, "f1") == 0) // a learner's F1
+        return true;
     return key.size() >= 2 && key.compare(key.size() - 2, 2, "/s") == 0;
 }
 

@@ -34,7 +34,7 @@ constexpr int kMaxSvmlightDims = 1 << 20;
 // naming name:line, AFM_EEMPTY for no rows, AFM_ERANGE beyond max_cells
 // rows × dims.
 FeatureMatrix parse_svmlight(const char *text, size_t len, const std::string &name, int dims = 0,
-                             uint64_t max_cells = uint64_t(1) << 34);
+                             uint64_t max_cells = uint64_t(1) << 31);
 
 // Reads and parses a file (AFM_EIO when it cannot be read).
 FeatureMatrix read_svmlight(const std::string &path, int dims = 0);

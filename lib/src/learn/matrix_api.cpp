@@ -5,12 +5,11 @@
 #include "common/file_io.h"
 #include "common/internal.h"
 #include "learn/feature_matrix.h"
+#include "learn/linear_model_io.h"
 #include "learn/ssvm_matrix.h"
 
-#include <charconv>
 #include <cmath>
 #include <cstring>
-#include <sstream>
 
 using afm::fail;
 using namespace afm::learn;
@@ -48,54 +47,6 @@ afm_eval_t to_eval(const BinaryCounts &c) {
     e.recall = c.recall();
     e.f1 = c.f1();
     return e;
-}
-
-// "afm-linear 1\ndims D\nbias B\nthreshold T\nw W1 ... WD\n"
-std::string serialise(const MatrixModel &m) {
-    std::string out = afm::format("afm-linear 1\ndims %zu\nbias %.17g\nthreshold %.17g\nw", m.w.size(), m.b, m.threshold);
-    for (double v : m.w)
-        out += afm::format(" %.17g", v);
-    out += "\n";
-    return out;
-}
-
-MatrixModel parse_model(const std::string &text, const std::string &path) {
-    std::istringstream in(text);
-    std::string key;
-    int version = 0;
-    MatrixModel m;
-    auto bad = [&](const char *what) { fail(AFM_EFORMAT, "%s: %s (an afm-linear model file?)", path.c_str(), what); };
-    if (!(in >> key) || key != "afm-linear" || !(in >> version))
-        bad("no 'afm-linear VERSION' header");
-    if (version != 1)
-        fail(AFM_EUNSUPPORTED, "%s: afm-linear version %d; this afm reads version 1", path.c_str(), version);
-    long dims = -1;
-    if (!(in >> key) || key != "dims" || !(in >> dims) || dims < 1 || dims > kMaxSvmlightDims)
-        bad("bad 'dims' line");
-    auto number = [&](const char *name) {
-        std::string tok;
-        if (!(in >> tok))
-            bad(afm::format("'%s' missing", name).c_str());
-        double v = 0;
-        auto [p, ec] = std::from_chars(tok.data(), tok.data() + tok.size(), v);
-        if (ec != std::errc() || p != tok.data() + tok.size() || !std::isfinite(v))
-            bad(afm::format("'%s' is not a finite number", name).c_str());
-        return v;
-    };
-    if (!(in >> key) || key != "bias")
-        bad("no 'bias' line");
-    m.b = number("bias");
-    if (!(in >> key) || key != "threshold")
-        bad("no 'threshold' line");
-    m.threshold = number("threshold");
-    if (!(in >> key) || key != "w")
-        bad("no 'w' line");
-    m.w.resize(static_cast<size_t>(dims));
-    for (double &v : m.w)
-        v = number("w");
-    if (in >> key)
-        bad("text after the weights");
-    return m;
 }
 
 } // namespace
@@ -201,7 +152,8 @@ afm_linear_t *afm_linear_load(const char *path) {
     return afm::guard_ptr<afm_linear_t>([&] {
         if (!path)
             fail(AFM_EINVAL, "afm_linear_load: NULL path");
-        MatrixModel m = parse_model(afm::io::read_file(path), path);
+        const std::string text = afm::io::read_file(path);
+        MatrixModel m = parse_linear_model(text.data(), text.size(), path);
         auto *out = new afm_linear_t;
         out->model = std::move(m);
         return out;
@@ -212,7 +164,7 @@ int afm_linear_save(const afm_linear_t *model, const char *path) {
     return afm::guard([&] {
         if (!model || !path)
             fail(AFM_EINVAL, "afm_linear_save: NULL argument");
-        afm::io::write_file_atomic(path, serialise(model->model));
+        afm::io::write_file_atomic(path, serialise_linear_model(model->model));
     });
 }
 
