@@ -31,9 +31,9 @@
 //     afm_bench::rate(state, "poses/s", kPoses);   // kPoses per iteration
 // gives {"name": "features/afm/room", "value": 1.2e6, "unit": "poses/s"}.
 // A counter whose flags include kIsRate (and not kInvert), whose key ends
-// in "/s", or whose key starts with "f1" (a learner's F1), counts as higher-is-better when a ratio is formed; pair two
-// benchmarks with afm_bench::peer() and their counters with the same key
-// are paired too.
+// in "/s", or whose key starts with "f1" (a learner's F1) counts as
+// higher-is-better when a ratio is formed; pair two benchmarks with
+// afm_bench::peer() and their counters with the same key are paired too.
 //
 // Output. Besides the console table, each program appends one JSON object
 // per result line to $AFM_BENCH_OUT (default $BUILD/bench/results.jsonl,
