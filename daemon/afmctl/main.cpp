@@ -1,5 +1,6 @@
 // afmctl: talk to a running afmd over LCM, and make scan logs for it.
 #include "commands.h"
+#include "../../tools/common/cli.h"
 
 #include <getopt.h>
 
@@ -9,6 +10,10 @@
 #include <cstring>
 #include <exception>
 #include <string>
+
+using afm_tools::usage_error;
+using afm_tools::die;
+using afm_tools::number;
 
 namespace {
 
@@ -56,19 +61,6 @@ const char kUsage[] =
     "\n"
     "exit status: 0 on success, 1 when afmd refuses or does not answer, 2 on bad usage.\n";
 
-[[noreturn]] void usage_error(const std::string &msg) {
-    std::fprintf(stderr, "afmctl: %s\nTry 'afmctl --help'.\n", msg.c_str());
-    std::exit(2);
-}
-
-double number(const char *s, const char *flag) {
-    char *end = nullptr;
-    const double v = std::strtod(s, &end);
-    if (end == s || *end || !std::isfinite(v))
-        usage_error(std::string(flag) + " needs a number, got '" + s + "'");
-    return v;
-}
-
 void point(const char *s, const char *flag, double out[2]) {
     char extra;
     if (std::sscanf(s, "%lf,%lf%c", &out[0], &out[1], &extra) != 2 || !std::isfinite(out[0]) || !std::isfinite(out[1]))
@@ -78,6 +70,7 @@ void point(const char *s, const char *flag, double out[2]) {
 } // namespace
 
 int main(int argc, char **argv) {
+    afm_tools::program = "afmctl";
     afmctl::Options o;
     enum { kUrl = 256, kPrefix, kFrame, kScans, kStart, kGoal, kStrategy, kMaxVp, kPng, kKind, kSeed, kStops, kPeriod, kVoxel, kSize };
     static const option opts[] = {{"url", required_argument, nullptr, kUrl},

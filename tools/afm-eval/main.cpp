@@ -23,6 +23,7 @@
 #include "learn/ssvm.h"
 
 #include "../common/room_dirs.h"
+#include "../common/cli.h"
 
 #include <getopt.h>
 #include <sys/stat.h>
@@ -44,6 +45,9 @@
 using namespace afm::learn;
 using afm_eval::CurveRow;
 using afm_eval::SweepPoint;
+
+using afm_tools::usage_error;
+using afm_tools::die;
 
 namespace {
 
@@ -115,16 +119,6 @@ const char kUsage[] =
     "  -h, --help               show this help\n"
     "\n"
     "exit status: 0 on success, 1 when evaluation fails, 2 on bad usage.\n";
-
-[[noreturn]] void usage_error(const std::string &msg) {
-    std::fprintf(stderr, "afm-eval: %s\nTry 'afm-eval --help'.\n", msg.c_str());
-    std::exit(2);
-}
-
-[[noreturn]] void die(const std::string &msg) {
-    std::fprintf(stderr, "afm-eval: %s\n", msg.c_str());
-    std::exit(1);
-}
 
 std::vector<std::string> split(const std::string &s) {
     std::vector<std::string> out;
@@ -490,6 +484,7 @@ double secs_since(std::chrono::steady_clock::time_point t0) {
 } // namespace
 
 int main(int argc, char **argv) {
+    afm_tools::program = "afm-eval";
     int folds = 4, valid_every = 4, sweep = -1;
     bool valid_stratified = false;
     std::vector<int> only_folds;

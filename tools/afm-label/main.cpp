@@ -4,6 +4,7 @@
 #include "afm/afm.h"
 
 #include "../common/level_option.h"
+#include "../common/cli.h"
 
 #include <getopt.h>
 
@@ -13,6 +14,10 @@
 #include <cstdlib>
 #include <string>
 #include <vector>
+
+using afm_tools::usage_error;
+using afm_tools::die_detail;
+using afm_tools::number;
 
 namespace {
 
@@ -42,27 +47,10 @@ const char kUsage[] =
     "\n"
     "exit status: 0 on success, 1 when an input cannot be used, 2 on bad usage.\n";
 
-[[noreturn]] void usage_error(const std::string &msg) {
-    std::fprintf(stderr, "afm-label: %s\nTry 'afm-label --help'.\n", msg.c_str());
-    std::exit(2);
-}
-
-double number(const char *s, const char *flag) {
-    char *end = nullptr;
-    double v = std::strtod(s, &end);
-    if (end == s || *end || !std::isfinite(v))
-        usage_error(std::string(flag) + " needs a number, got '" + s + "'");
-    return v;
-}
-
-[[noreturn]] void die(const char *what) {
-    std::fprintf(stderr, "afm-label: %s: %s\n", what, afm_error_detail());
-    std::exit(1);
-}
-
 } // namespace
 
 int main(int argc, char **argv) {
+    afm_tools::program = "afm-label";
     const char *labels_path = nullptr, *out_path = nullptr, *plan_path = nullptr, *templates_path = nullptr;
     afm_scene_params_t sp;
     afm_scene_params_default(&sp);
@@ -112,7 +100,7 @@ int main(int argc, char **argv) {
     int n_templates = 0;
     if (templates_path) {
         if (afm_skeleton_load(templates_path, templates.data(), static_cast<int>(templates.size()), &n_templates) != AFM_OK)
-            die("templates");
+            die_detail("templates");
     } else {
         n_templates = afm_skeleton_builtin_count();
         for (int i = 0; i < n_templates; ++i)
@@ -121,18 +109,18 @@ int main(int argc, char **argv) {
 
     afm_labels_t *labels = nullptr;
     if (afm_labels_load(labels_path, &labels) != AFM_OK)
-        die("labels");
+        die_detail("labels");
     afm_cloud_t *cloud = nullptr;
     if (afm_cloud_load(scan, AFM_FORMAT_AUTO, nullptr, &cloud) != AFM_OK)
-        die("scan");
+        die_detail("scan");
     if (!afm_tools::level_or_check(cloud, lo, "afm-label", scan, false))
         return 1;
     afm_scene_t *scene = afm_scene_create(cloud, &sp);
     if (!scene)
-        die(scan);
+        die_detail(scan);
     std::fprintf(stderr, "afm-label: expanding %zu region labels over %s\n", afm_labels_region_count(labels), scan);
     if (afm_labels_expand(labels, scene, templates.data(), n_templates, &grid) != AFM_OK)
-        die("expanding labels");
+        die_detail("expanding labels");
 
     // Table 4.1 of the thesis: positive and negative poses per affordance.
     std::printf("%-18s %8s %10s %12s %10s %8s\n", "affordance", "regions", "positive", "negative", "neg:pos",

@@ -6,6 +6,7 @@
 #include "afm/render.h"
 
 #include "../common/level_option.h"
+#include "../common/cli.h"
 
 #include <getopt.h>
 
@@ -16,6 +17,10 @@
 #include <cstdlib>
 #include <cstring>
 #include <string>
+
+using afm_tools::usage_error;
+using afm_tools::die_detail;
+using afm_tools::number;
 
 namespace {
 
@@ -65,24 +70,6 @@ const char kUsage[] =
     "\n"
     "exit status: 0 on success, 1 when an input cannot be used, 2 on bad usage.\n";
 
-[[noreturn]] void usage_error(const std::string &msg) {
-    std::fprintf(stderr, "afm-map: %s\nTry 'afm-map --help'.\n", msg.c_str());
-    std::exit(2);
-}
-
-double number(const char *s, const char *flag) {
-    char *end = nullptr;
-    const double v = std::strtod(s, &end);
-    if (end == s || *end || !std::isfinite(v))
-        usage_error(std::string(flag) + " needs a number, got '" + s + "'");
-    return v;
-}
-
-[[noreturn]] void die(const std::string &what) {
-    std::fprintf(stderr, "afm-map: %s: %s\n", what.c_str(), afm_error_detail());
-    std::exit(1);
-}
-
 struct Clock {
     std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
     double ms() {
@@ -128,6 +115,7 @@ void write_level_json(const std::string &path, const char *scan, const afm_tools
 } // namespace
 
 int main(int argc, char **argv) {
+    afm_tools::program = "afm-map";
     const char *model_path = nullptr, *out_dir = nullptr;
     bool quiet = false, pictures = true, region = false;
     afm_tools::LevelOptions lo;
@@ -210,10 +198,10 @@ int main(int argc, char **argv) {
     Clock clock;
     afm_model_t *model = nullptr;
     if (afm_model_load(model_path, &model) != AFM_OK)
-        die(model_path);
+        die_detail(model_path);
     afm_cloud_t *cloud = nullptr;
     if (afm_cloud_load(scan_path, AFM_FORMAT_AUTO, nullptr, &cloud) != AFM_OK)
-        die(scan_path);
+        die_detail(scan_path);
     say("loaded %s (%zu points) and %s (%zu affordances) in %.0f ms\n", scan_path, afm_cloud_size(cloud), model_path,
         afm_model_count(model), clock.ms());
     afm_tools::Levelled levelled;
@@ -221,7 +209,7 @@ int main(int argc, char **argv) {
         return 1;
     afm_scene_t *scene = afm_scene_create(cloud, &sp);
     if (!scene)
-        die(scan_path);
+        die_detail(scan_path);
     afm_scene_info_t info;
     afm_scene_info(scene, &info);
     say("scene %d x %d x %d voxels, floor at z = %.3f m, in %.0f ms\n", info.nx, info.ny, info.nz, info.floor_z,
@@ -229,7 +217,7 @@ int main(int argc, char **argv) {
     afm_map_t *map = nullptr;
     if (afm_map_infer(model, scene, region ? region_min : nullptr, region ? region_max : nullptr, &mp, &map) !=
         AFM_OK)
-        die("inference");
+        die_detail("inference");
     const double infer_ms = clock.ms();
     uint64_t poses = 0;
     for (size_t a = 0; a < afm_map_count(map); ++a) {
@@ -258,18 +246,18 @@ int main(int argc, char **argv) {
         say("\n");
     }
     if (afm_map_save(map, out_dir) != AFM_OK)
-        die(out_dir);
+        die_detail(out_dir);
     const std::string dir(out_dir);
     write_level_json(dir + "/level.json", scan_path, levelled);
     if (afm_map_save_ply(map, cloud, (dir + "/skeletons.ply").c_str()) != AFM_OK)
-        die(dir + "/skeletons.ply");
+        die_detail(dir + "/skeletons.ply");
     if (pictures) {
         if (afm_render_map_png(scene, map, -1, AFM_MAP_VIEW_SKELETONS, &rp, (dir + "/skeletons.png").c_str()) != AFM_OK)
-            die(dir + "/skeletons.png");
+            die_detail(dir + "/skeletons.png");
         for (size_t a = 0; a < afm_map_count(map); ++a) {
             const std::string path = dir + "/" + afm_map_name(map, a) + "-score.png";
             if (afm_render_map_png(scene, map, static_cast<int>(a), AFM_MAP_VIEW_SCORE, &rp, path.c_str()) != AFM_OK)
-                die(path);
+                die_detail(path);
         }
     }
     say("wrote %s/ in %.0f ms\n", out_dir, clock.ms());

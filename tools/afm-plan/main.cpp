@@ -130,7 +130,7 @@ std::string path_json(const afm_path_t &p) {
 } // namespace
 
 int main(int argc, char **argv) {
-    prog() = "afm-plan";
+    afm_tools::program = "afm-plan";
     const char *model_path = nullptr, *map_dir = nullptr, *scan_opt = nullptr, *out_dir = ".";
     bool quiet = false, have_start = false, have_goal = false, proxemic = false;
     long free_count = 0;

@@ -3,6 +3,7 @@
 // threshold (and at a threshold tuned on a validation file), optionally
 // writing every score.
 #include "afm/afm.h"
+#include "../common/cli.h"
 
 #include <getopt.h>
 
@@ -12,6 +13,9 @@
 #include <cstdlib>
 #include <string>
 #include <vector>
+
+using afm_tools::usage_error;
+using afm_tools::die_detail;
 
 namespace {
 
@@ -32,16 +36,6 @@ const char kUsage[] =
     "\n"
     "exit status: 0 on success, 1 when reading or scoring fails, 2 on bad usage.\n";
 
-[[noreturn]] void usage_error(const std::string &msg) {
-    std::fprintf(stderr, "afm-predict: %s\nTry 'afm-predict --help'.\n", msg.c_str());
-    std::exit(2);
-}
-
-[[noreturn]] void die(const std::string &what) {
-    std::fprintf(stderr, "afm-predict: %s: %s\n", what.c_str(), afm_error_detail());
-    std::exit(1);
-}
-
 double seconds_since(std::chrono::steady_clock::time_point t) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
@@ -50,7 +44,7 @@ afm_matrix_t *load(const std::string &path, int dims, bool quiet) {
     const auto t = std::chrono::steady_clock::now();
     afm_matrix_t *m = afm_matrix_read_svmlight(path.c_str(), dims);
     if (!m)
-        die("reading " + path);
+        die_detail("reading " + path);
     if (!quiet)
         std::fprintf(stderr, "afm-predict: read %s: %llu rows (%llu positive) in %.2f s\n", path.c_str(),
                      static_cast<unsigned long long>(afm_matrix_rows(m)),
@@ -67,6 +61,7 @@ void print(const char *what, double threshold, const afm_eval_t &e) {
 } // namespace
 
 int main(int argc, char **argv) {
+    afm_tools::program = "afm-predict";
     std::string valid, scores_out;
     double threshold = NAN;
     int threads = 0;
@@ -101,19 +96,19 @@ int main(int argc, char **argv) {
         usage_error("give a MODEL and a FILE");
     afm_linear_t *model = afm_linear_load(argv[optind]);
     if (!model)
-        die("loading " + std::string(argv[optind]));
+        die_detail("loading " + std::string(argv[optind]));
     if (std::isfinite(threshold))
         afm_linear_set_threshold(model, threshold);
     afm_matrix_t *test = load(argv[optind + 1], afm_linear_dims(model), quiet);
     afm_eval_t e;
     if (afm_linear_evaluate(model, test, threads, &e, nullptr, nullptr) != AFM_OK)
-        die("scoring " + std::string(argv[optind + 1]));
+        die_detail("scoring " + std::string(argv[optind + 1]));
     print(argv[optind + 1], afm_linear_threshold(model), e);
     if (!valid.empty()) {
         afm_matrix_t *v = load(valid, afm_linear_dims(model), quiet);
         double t = 0;
         if (afm_linear_evaluate(model, v, threads, nullptr, &t, nullptr) != AFM_OK)
-            die("scoring " + valid);
+            die_detail("scoring " + valid);
         afm_linear_set_threshold(model, t);
         afm_linear_evaluate(model, test, threads, &e, nullptr, nullptr);
         print((std::string(argv[optind + 1]) + " (tuned on --valid)").c_str(), t, e);
@@ -124,11 +119,11 @@ int main(int argc, char **argv) {
         afm_linear_score(model, test, s.data(), threads);
         FILE *f = std::fopen(scores_out.c_str(), "w");
         if (!f)
-            die("writing " + scores_out);
+            die_detail("writing " + scores_out);
         for (float v : s)
             std::fprintf(f, "%.9g\n", v);
         if (std::fclose(f) != 0)
-            die("writing " + scores_out);
+            die_detail("writing " + scores_out);
     }
     afm_matrix_destroy(test);
     afm_linear_destroy(model);

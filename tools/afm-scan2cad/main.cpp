@@ -9,6 +9,7 @@
 // three affordances.
 #include "objects.h"
 #include "scan2cad.h"
+#include "../common/cli.h"
 
 #include <getopt.h>
 
@@ -19,6 +20,9 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+using afm_tools::usage_error;
+using afm_tools::die;
 
 namespace {
 
@@ -79,11 +83,6 @@ using scan2cad::kPi;
 constexpr double kHipsInset = 0.03, kHipsBelow = 0.05, kHipsAbove = 0.20;
 constexpr double kFeetUnder = 0.10, kFeetAhead = 0.70, kFeetWider = 0.20, kFeetBelow = 0.05, kFeetAbove = 0.25;
 constexpr double kWorkBelow = 0.05, kWorkAbove = 0.30;
-
-[[noreturn]] void usage_error(const std::string &msg) {
-    std::fprintf(stderr, "afm-scan2cad: %s\nTry 'afm-scan2cad --help'.\n", msg.c_str());
-    std::exit(2);
-}
 
 double deg(double rad) { return rad * 180 / kPi; }
 
@@ -241,6 +240,7 @@ void label_objects(const std::string &cloud, bool level, bool report, afm_labels
 } // namespace
 
 int main(int argc, char **argv) {
+    afm_tools::program = "afm-scan2cad";
     std::string mesh = "../shared/data/scannet-scene0470_00/scene0470_00_vh_clean_2.labels.ply";
     std::string annotation, out, scene, cloud;
     bool report = false, mesh_given = false, level = false;

@@ -6,6 +6,7 @@
 #include "afm/render.h"
 
 #include "../common/level_option.h"
+#include "../common/cli.h"
 
 #include <cerrno>
 #include <getopt.h>
@@ -18,6 +19,10 @@
 #include <cstdlib>
 #include <cstring>
 #include <string>
+
+using afm_tools::usage_error;
+using afm_tools::die;
+using afm_tools::number;
 
 namespace {
 
@@ -50,21 +55,6 @@ const char kUsage[] =
     "\n"
     "exit status: 0 on success, 1 when the scan cannot be used, 2 on bad usage.\n";
 
-[[noreturn]] void usage_error(const char *fmt, const char *arg) {
-    std::fprintf(stderr, "afm-scene: ");
-    std::fprintf(stderr, fmt, arg);
-    std::fprintf(stderr, "\nTry 'afm-scene --help'.\n");
-    std::exit(2);
-}
-
-double parse_double(const char *s, const char *what) {
-    char *end = nullptr;
-    double v = std::strtod(s, &end);
-    if (end == s || *end != '\0' || !std::isfinite(v))
-        usage_error("%s needs a number", what);
-    return v;
-}
-
 double seconds_since(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -72,6 +62,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 } // namespace
 
 int main(int argc, char **argv) {
+    afm_tools::program = "afm-scene";
     afm_scene_params_t sp;
     afm_scene_params_default(&sp);
     afm_load_params_t lp;
@@ -102,18 +93,18 @@ int main(int argc, char **argv) {
     int c;
     while ((c = getopt_long(argc, argv, "r:o:h", opts, nullptr)) != -1) {
         switch (c) {
-        case 'r': sp.resolution = parse_double(optarg, "--resolution"); break;
-        case kMargin: sp.margin = parse_double(optarg, "--margin"); break;
-        case kMinPoints: sp.min_points = static_cast<int>(parse_double(optarg, "--min-points")); break;
-        case kFloor: sp.floor_z = parse_double(optarg, "--floor"); break;
+        case 'r': sp.resolution = number(optarg, "--resolution"); break;
+        case kMargin: sp.margin = number(optarg, "--margin"); break;
+        case kMinPoints: sp.min_points = static_cast<int>(number(optarg, "--min-points")); break;
+        case kFloor: sp.floor_z = number(optarg, "--floor"); break;
         case kSensor:
             if (std::sscanf(optarg, "%lf,%lf,%lf", &sensor[0], &sensor[1], &sensor[2]) != 3)
                 usage_error("--sensor needs X,Y,Z, got '%s'", optarg);
             have_sensor = true;
             break;
-        case kSpacing: lp.mesh_sample_spacing = parse_double(optarg, "--spacing"); break;
+        case kSpacing: lp.mesh_sample_spacing = number(optarg, "--spacing"); break;
         case 'o': out_dir = optarg; break;
-        case kSlice: rp.height = parse_double(optarg, "--slice"); break;
+        case kSlice: rp.height = number(optarg, "--slice"); break;
         case kJson: json = true; break;
         case kLevel: lo.level = true; break;
         case kUp:

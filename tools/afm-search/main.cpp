@@ -81,7 +81,7 @@ double degrees(double rad) { return rad * 180.0 / M_PI; }
 } // namespace
 
 int main(int argc, char **argv) {
-    prog() = "afm-search";
+    afm_tools::program = "afm-search";
     const char *model_path = nullptr, *map_dir = nullptr, *scan_opt = nullptr, *out_dir = ".";
     const char *object = "monitor";
     std::string affordance = "sitting-working";

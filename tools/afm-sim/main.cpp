@@ -7,6 +7,7 @@
 #include "afm/plan.h"
 #include "afm/search.h"
 #include "afm/search_eval.h"
+#include "../common/cli.h"
 
 #include <getopt.h>
 
@@ -20,6 +21,10 @@
 #include <memory>
 #include <string>
 #include <vector>
+
+using afm_tools::usage_error;
+using afm_tools::die_detail;
+using afm_tools::number;
 
 namespace {
 
@@ -59,24 +64,6 @@ const char kUsage[] =
     "  -h, --help            show this help\n"
     "\n"
     "exit status: 0 on success, 1 when an input cannot be used, 2 on bad usage.\n";
-
-[[noreturn]] void usage_error(const std::string &msg) {
-    std::fprintf(stderr, "afm-sim: %s\nTry 'afm-sim --help'.\n", msg.c_str());
-    std::exit(2);
-}
-
-[[noreturn]] void die(const std::string &what) {
-    std::fprintf(stderr, "afm-sim: %s: %s\n", what.c_str(), afm_error_detail());
-    std::exit(1);
-}
-
-double number(const char *s, const char *flag) {
-    char *end = nullptr;
-    const double v = std::strtod(s, &end);
-    if (end == s || *end || !std::isfinite(v))
-        usage_error(std::string(flag) + ": not a number: " + s);
-    return v;
-}
 
 struct Options {
     std::string mode, model = "data/models/default.afm", affordance = "sitting-working", people = "predicted";
@@ -134,36 +121,36 @@ void build_office(const Options &o, const afm_model_t *model, int seed, Office &
     sp.seed = uint64_t(seed);
     of.room.reset(afm_synth_room_create(&sp));
     if (!of.room)
-        die("office " + std::to_string(seed));
+        die_detail("office " + std::to_string(seed));
     of.scene.reset(afm_scene_create(afm_synth_room_cloud(of.room.get()), nullptr));
     if (!of.scene)
-        die("scene of office " + std::to_string(seed));
+        die_detail("scene of office " + std::to_string(seed));
     afm_map_params_t mp;
     afm_map_params_default(&mp);
     mp.nthreads = o.threads;
     afm_map_t *map = nullptr;
     const auto t0 = std::chrono::steady_clock::now();
     if (afm_map_infer(model, of.scene.get(), nullptr, nullptr, &mp, &map) != AFM_OK)
-        die("map of office " + std::to_string(seed));
+        die_detail("map of office " + std::to_string(seed));
     of.map_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     of.map.reset(map);
     if (afm_plan_occupancy(of.scene.get(), nullptr, &of.raw.g) != AFM_OK ||
         afm_plan_inflate(&of.raw.g, o.radius, &of.obstacles.g) != AFM_OK)
-        die("obstacles of office " + std::to_string(seed));
+        die_detail("obstacles of office " + std::to_string(seed));
     const char *names[1] = {o.affordance.c_str()};
     if (afm_plan_social_from_map(of.map.get(), names, 1, AFM_PLAN_COMBINE_MAX, AFM_PLAN_SOCIAL_MAX, &of.obstacles.g,
                                  &of.social.g) != AFM_OK)
-        die("social cost of office " + std::to_string(seed));
+        die_detail("social cost of office " + std::to_string(seed));
     size_t a = 0;
     while (a < afm_map_count(of.map.get()) && o.affordance != afm_map_name(of.map.get(), a))
         ++a;
     const afm_map_skeleton_t *sk = nullptr;
     size_t ns = 0;
     if (afm_map_skeletons(of.map.get(), a, &sk, &ns) != AFM_OK)
-        die("skeletons of office " + std::to_string(seed));
+        die_detail("skeletons of office " + std::to_string(seed));
     of.skeletons.assign(sk, sk + ns);
     if (afm_plan_proxemic_cost(of.skeletons.data(), ns, nullptr, &of.obstacles.g, &of.proxemic.g) != AFM_OK)
-        die("proxemic cost of office " + std::to_string(seed));
+        die_detail("proxemic cost of office " + std::to_string(seed));
 }
 
 // A free cell's centre, drawn uniformly.
@@ -198,7 +185,7 @@ size_t reachable(const afm_grid_t &obst, const double from[2], GridOwner *out) {
     size_t n = 0;
     if (out && afm_grid_create(&out->g, obst.nx, obst.ny, obst.resolution, obst.origin_x, obst.origin_y, 1.0f) !=
                    AFM_OK)
-        die("reachable grid");
+        die_detail("reachable grid");
     for (size_t k = 0; k < idx.size(); ++k)
         if (std::isfinite(cost[k])) {
             ++n;
@@ -273,7 +260,7 @@ int run_nav(const Options &o, const afm_model_t *model) {
         Planner pl(afm_planner_create(&of.obstacles.g, &of.social.g));
         Planner plp(afm_planner_create(&of.obstacles.g, &of.proxemic.g));
         if (!nav || !navp || !pl || !plp)
-            die("planners of office " + std::to_string(seed));
+            die_detail("planners of office " + std::to_string(seed));
         int done = 0;
         for (int attempt = 0; done < o.tasks && attempt < 100 * o.tasks; ++attempt) {
             double s[2], g[2];
@@ -295,12 +282,12 @@ int run_nav(const Options &o, const afm_model_t *model) {
                                        &m2, &d2) != AFM_OK ||
                 afm_navigator_simulate(navp.get(), s, g, people.data(), people.size(), AFM_NAV_REVEAL_PERSON,
                                        &e3.p, &m3, &d3) != AFM_OK)
-                die("task in office " + std::to_string(seed));
+                die_detail("task in office " + std::to_string(seed));
             const afm_path_t *paths[kCount] = {&ps.p, &pa.p, &pp.p, &e1.p, &e2.p, &e3.p};
             for (int k = 0; k < kCount; ++k) {
                 afm_nav_measures_t m;
                 if (afm_nav_measure(paths[k], people.data(), people.size(), nullptr, &m) != AFM_OK)
-                    die("measures");
+                    die_detail("measures");
                 t[k].add(m, ps.p.length);
             }
             (mode == AFM_NAV_GPMD ? chose_gpmd : chose_shortest)++;
@@ -362,25 +349,25 @@ int run_search(const Options &o, const afm_model_t *model) {
             }
         }
         if (best == 0)
-            die("office " + std::to_string(seed) + ": no stop of the walk is on free floor");
+            die_detail("office " + std::to_string(seed) + ": no stop of the walk is on free floor");
         GridOwner floor;
         reachable(of.obstacles.g, start, &floor);
         GridOwner L, H;
         if (afm_search_likelihood(of.skeletons.data(), of.skeletons.size(), &floor.g, &sp, &L.g, &H.g) != AFM_OK)
-            die("likelihood of office " + std::to_string(seed));
+            die_detail("likelihood of office " + std::to_string(seed));
         afm_viewpoint_params_t vpp;
         afm_viewpoint_params_default(&vpp);
         std::vector<afm_viewpoint_t> vp(vpp.max_count), cov(vpp.max_count);
         size_t nv = 0, nc = 0;
         if (afm_search_viewpoints(&L.g, &H.g, &vpp, vp.data(), &nv) != AFM_OK)
-            die("viewpoints");
+            die_detail("viewpoints");
         if (nv > 0 && afm_search_coverage_viewpoints(&floor.g, &of.raw.g, nv, 0.5, nullptr, cov.data(),
                                                      &nc) != AFM_OK)
-            die("coverage views");
+            die_detail("coverage views");
         afm_search_eval_t ea{}, eb{};
         if (afm_search_eval_synth(of.room.get(), AFM_ITEM_MONITOR, vp.data(), nv, nullptr, &ea, nullptr) != AFM_OK ||
             afm_search_eval_synth(of.room.get(), AFM_ITEM_MONITOR, cov.data(), nc, nullptr, &eb, nullptr) != AFM_OK)
-            die("evaluation");
+            die_detail("evaluation");
         Planner pl(afm_planner_create(&floor.g, nullptr));
         std::vector<size_t> order(std::max(nv, nc) + 1);
         size_t no = 0;
@@ -389,9 +376,9 @@ int run_search(const Options &o, const afm_model_t *model) {
         size_t no2 = 0;
         if (afm_search_tour(pl.get(), start, vp.data(), nv, 0.0, nullptr, order.data(), &no, &ta) != AFM_OK ||
             afm_search_tour(pl.get(), start, cov.data(), nc, 0.0, nullptr, order.data(), &no2, &tb) != AFM_OK)
-            die("tours");
+            die_detail("tours");
         if (no != nv || no2 != nc)
-            die("office " + std::to_string(seed) + ": a view is unreachable");
+            die_detail("office " + std::to_string(seed) + ": a view is unreachable");
         aff.objects += ea.n_objects, aff.views += ea.n_views, aff.with += ea.views_with_object,
             aff.seen += ea.objects_seen, aff.tour += ta;
         base.objects += eb.n_objects, base.views += eb.n_views, base.with += eb.views_with_object,
@@ -423,6 +410,7 @@ int run_search(const Options &o, const afm_model_t *model) {
 } // namespace
 
 int main(int argc, char **argv) {
+    afm_tools::program = "afm-sim";
     Options o;
     static const option longs[] = {{"model", required_argument, nullptr, 'm'},
                                    {"seeds", required_argument, nullptr, 1},
@@ -477,7 +465,7 @@ int main(int argc, char **argv) {
         usage_error("--radius, --occupancy or --tasks out of range");
     afm_model_t *model = nullptr;
     if (afm_model_load(o.model.c_str(), &model) != AFM_OK)
-        die(o.model);
+        die_detail(o.model);
     std::unique_ptr<afm_model_t, Deleter<afm_model_t, afm_model_destroy>> owner(model);
     if (afm_model_find(model, o.affordance.c_str()) < 0) {
         std::fprintf(stderr, "afm-sim: the model has no affordance '%s'\n", o.affordance.c_str());

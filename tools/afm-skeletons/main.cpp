@@ -6,6 +6,7 @@
 #include "afm/body.h"
 #include "cad60.h"
 #include "frame.h"
+#include "../common/cli.h"
 
 #include <algorithm>
 #include <cerrno>
@@ -19,6 +20,10 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+using afm_tools::usage_error;
+using afm_tools::die;
+using afm_tools::number;
 
 namespace {
 
@@ -60,11 +65,6 @@ struct Options {
     bool print_c = false;
     bool check = false;
 };
-
-[[noreturn]] void usage_error(const std::string &msg) {
-    std::fprintf(stderr, "afm-skeletons: %s\n(see afm-skeletons --help)\n", msg.c_str());
-    std::exit(2);
-}
 
 template <typename T> T parse_number(const char *flag, const char *s) {
     T v{};
@@ -473,6 +473,7 @@ int run(const Options &o) {
 } // namespace
 
 int main(int argc, char **argv) {
+    afm_tools::program = "afm-skeletons";
     Options o = parse_options(argc, argv);
     try {
         return run(o);

@@ -5,6 +5,7 @@
 // Table 4.1 does for its real scans.
 #include "afm/afm.h"
 #include "afm/synth.h"
+#include "../common/cli.h"
 
 #include <getopt.h>
 #include <sys/stat.h>
@@ -17,6 +18,10 @@
 #include <cstdlib>
 #include <cstring>
 #include <string>
+
+using afm_tools::usage_error;
+using afm_tools::die;
+using afm_tools::integer;
 
 namespace {
 
@@ -61,22 +66,6 @@ const char kUsage[] =
     "  -h, --help             show this help\n"
     "\n"
     "exit status: 0 on success, 1 when generation or writing fails, 2 on bad usage.\n";
-
-[[noreturn]] void usage_error(const char *fmt, const char *arg) {
-    std::fprintf(stderr, "afm-synth: ");
-    std::fprintf(stderr, fmt, arg);
-    std::fprintf(stderr, "\nTry 'afm-synth --help'.\n");
-    std::exit(2);
-}
-
-long parse_long(const char *s, const char *what, long lo, long hi) {
-    char *end = nullptr;
-    errno = 0;
-    long v = std::strtol(s, &end, 10);
-    if (end == s || *end != '\0' || errno || v < lo || v > hi)
-        usage_error("%s needs an integer in range", what);
-    return v;
-}
 
 // mkdir -p.
 bool make_dir(const std::string &d) {
@@ -233,6 +222,7 @@ std::string ratio(uint64_t pos, uint64_t neg) {
 } // namespace
 
 int main(int argc, char **argv) {
+    afm_tools::program = "afm-synth";
     Options o;
     const char *out_dir = nullptr, *bench_dir = nullptr;
     long count = 6;
@@ -272,13 +262,13 @@ int main(int argc, char **argv) {
         }
         case 'o': out_dir = optarg; break;
         case kBench: bench_dir = optarg; break;
-        case kCount: count = parse_long(optarg, "--count", 1, 1000); break;
+        case kCount: count = integer(optarg, "--count", 1, 1000); break;
         case kNoPly: o.ply = false; break;
         case kNoPcd: o.pcd = false; break;
-        case kPpm: o.ppm = static_cast<int>(parse_long(optarg, "--ppm", 10, 400)); break;
+        case kPpm: o.ppm = static_cast<int>(integer(optarg, "--ppm", 10, 400)); break;
         case kRealHeights: o.real_heights = true; break;
         case kBarStools: o.bar_stools = true; break;
-        case kSingleView: o.single_view = static_cast<int>(parse_long(optarg, "--single-view", 0, 100000)); break;
+        case kSingleView: o.single_view = static_cast<int>(integer(optarg, "--single-view", 0, 100000)); break;
         case kCameraFrame: o.camera_frame = true; break;
         case kSwivel: {
             char *end = nullptr;
@@ -287,7 +277,7 @@ int main(int argc, char **argv) {
                 usage_error("--swivel needs a probability in [0, 1], not '%s'", optarg);
             break;
         }
-        case kMaxPoints: o.max_points = static_cast<uint64_t>(parse_long(optarg, "--max-points", 1000, 100000000)); break;
+        case kMaxPoints: o.max_points = static_cast<uint64_t>(integer(optarg, "--max-points", 1000, 100000000)); break;
         case 'q': o.quiet = true; break;
         case 'h': std::fputs(kUsage, stdout); return 0;
         default: usage_error("%s", "bad option"); // getopt printed which

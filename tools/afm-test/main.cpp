@@ -11,6 +11,7 @@
 
 #include "../common/room_dirs.h"
 #include "picture.h"
+#include "../common/cli.h"
 
 #include <getopt.h>
 
@@ -26,6 +27,9 @@
 #include <vector>
 
 #include <sys/stat.h>
+
+using afm_tools::usage_error;
+using afm_tools::die;
 
 namespace {
 
@@ -73,16 +77,6 @@ const char kUsage[] =
     "  -h, --help             show this help\n"
     "\n"
     "exit status: 0 on success, 1 when a file cannot be used, 2 on bad usage.\n";
-
-[[noreturn]] void usage_error(const std::string &msg) {
-    std::fprintf(stderr, "afm-test: %s\n(afm-test --help for usage)\n", msg.c_str());
-    std::exit(2);
-}
-
-[[noreturn]] void die(const std::string &msg) {
-    std::fprintf(stderr, "afm-test: %s\n", msg.c_str());
-    std::exit(1);
-}
 
 struct SceneDeleter {
     void operator()(afm_scene_t *s) const { afm_scene_destroy(s); }
@@ -233,6 +227,7 @@ std::string base_name(const std::string &dir) {
 } // namespace
 
 int main(int argc, char **argv) {
+    afm_tools::program = "afm-test";
     std::string model_path, csv_path, pictures;
     std::vector<std::string> only;
     int threads = 0;

@@ -10,6 +10,7 @@
 // (afm/learn.h).
 #include "afm/afm.h"
 #include "svmlight_mode.h"
+#include "../common/cli.h"
 
 #include <getopt.h>
 
@@ -21,6 +22,10 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+using afm_tools::usage_error;
+using afm_tools::die;
+using afm_tools::number;
 
 namespace {
 
@@ -82,16 +87,6 @@ const char kUsage[] =
     "\n"
     "exit status: 0 on success, 1 when training or writing fails, 2 on bad usage.\n";
 
-[[noreturn]] void usage_error(const std::string &msg) {
-    std::fprintf(stderr, "afm-train: %s\nTry 'afm-train --help'.\n", msg.c_str());
-    std::exit(2);
-}
-
-[[noreturn]] void die(const std::string &msg) {
-    std::fprintf(stderr, "afm-train: %s\n", msg.c_str());
-    std::exit(1);
-}
-
 std::vector<double> parse_list(const char *s) {
     std::vector<double> out;
     std::stringstream ss(s);
@@ -104,14 +99,6 @@ std::vector<double> parse_list(const char *s) {
         out.push_back(v);
     }
     return out;
-}
-
-double number(const char *s, const char *option) {
-    char *end = nullptr;
-    const double v = std::strtod(s, &end);
-    if (end == s || *end || !std::isfinite(v))
-        usage_error(std::string(option) + " needs a number, got '" + s + "'");
-    return v;
 }
 
 struct Room {
@@ -133,6 +120,7 @@ void print_progress(const char *line, void *) { std::fprintf(stderr, "  %s\n", l
 } // namespace
 
 int main(int argc, char **argv) {
+    afm_tools::program = "afm-train";
     const char *out = nullptr;
     std::vector<std::string> affordances;
     std::string learner = "ssvm";

@@ -6,6 +6,7 @@
 #define AFM_TOOLS_COMMON_PLAN_COMMON_H
 
 #include "afm/afm.h"
+#include "cli.h"
 
 #include <dirent.h>
 
@@ -25,37 +26,14 @@
 
 namespace afmtool {
 
-// The program's name in messages; set by main.
-inline const char *&prog() {
-    static const char *name = "afm-tool";
-    return name;
-}
-
-[[noreturn]] inline void usage_error(const std::string &msg) {
-    std::fprintf(stderr, "%s: %s\nTry '%s --help'.\n", prog(), msg.c_str(), prog());
-    std::exit(2);
-}
+using afm_tools::number;
+using afm_tools::usage_error;
 
 // An input that cannot be used: exit 1 with the message as given.
-[[noreturn]] inline void input_error(const std::string &msg) {
-    std::fprintf(stderr, "%s: %s\n", prog(), msg.c_str());
-    std::exit(1);
-}
+[[noreturn]] inline void input_error(const std::string &msg) { afm_tools::die(msg); }
 
 // A failed afm call: exit 1 naming what, with the library's detail.
-// (Without repeating what when the detail already starts with it.)
-[[noreturn]] inline void die(const std::string &what) {
-    const std::string detail = afm_error_detail();
-    input_error(detail.compare(0, what.size() + 1, what + ":") == 0 ? detail : what + ": " + detail);
-}
-
-inline double number(const char *s, const char *flag) {
-    char *end = nullptr;
-    const double v = std::strtod(s, &end);
-    if (end == s || *end || !std::isfinite(v))
-        usage_error(std::string(flag) + " needs a number, got '" + s + "'");
-    return v;
-}
+[[noreturn]] inline void die(const std::string &what) { afm_tools::die_detail(what); }
 
 inline void parse_point(const char *s, const char *flag, double xy[2]) {
     char extra;
