@@ -3,6 +3,7 @@
 #ifndef AFMD_CONFIG_H
 #define AFMD_CONFIG_H
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -13,7 +14,7 @@ struct Config {
     std::string model;                  // model file (required)
     std::string lcm_url;                // "" = LCM's default, udpm://239.255.76.67:7667?ttl=0
     int recv_buf_size = 8 << 20;        // bytes; the kernel's default loses scans near 1 MB
-    int lcm_queue = 64;                 // messages LCM holds per subscription before it drops
+    int lcm_queue = 64;                 // scans LCM holds before it drops (requests: request_lcm_queue_capacity)
     std::string channel_prefix = "AFM_";
     std::string frame = "map";          // the one frame scans and requests must be in
     std::string state_dir;              // where snapshots live ("" = no persistence)
@@ -47,6 +48,14 @@ extern const char kUsage[];
 // 0 to run, 1 when --help was asked (usage printed), 2 on a bad option or
 // file (message in err).
 int parse_config(int argc, char **argv, Config &c, std::string &err);
+
+// Messages LCM holds per request channel (plans, searches, detections):
+// max(lcm_queue, 32 × request_queue, 1024). Requests are ~100 bytes, so a
+// burst of tens of times the request queue waits to be answered (most
+// STATUS_BUSY) instead of vanishing in LCM.
+inline int request_lcm_queue_capacity(const Config &c) {
+    return std::max({c.lcm_queue, 32 * c.request_queue, 1024});
+}
 
 } // namespace afmd
 

@@ -1,5 +1,6 @@
 // afmd's bus, worker and request threads (daemon.h).
 #include "daemon.h"
+#include "lcm_url.h"
 
 #include "convert.h"
 #include "dds.h"
@@ -28,15 +29,6 @@ namespace {
 
 double ms_between(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
     return std::chrono::duration<double, std::milli>(b - a).count();
-}
-
-// The LCM URL with a receive buffer large enough for scans: udpm's default
-// (the kernel's, ~200 kB) drops anything near 1 MB.
-std::string url_with_buffer(const std::string &url, int bytes) {
-    const std::string u = url.empty() ? "udpm://239.255.76.67:7667?ttl=0" : url;
-    if (u.rfind("udpm://", 0) != 0 || bytes <= 0 || u.find("recv_buf_size=") != std::string::npos)
-        return u;
-    return u + (u.find('?') == std::string::npos ? "?" : "&") + "recv_buf_size=" + std::to_string(bytes);
 }
 
 // Removes temporary files a killed snapshot left behind (name.tmp.PID.N).
@@ -112,12 +104,17 @@ Daemon::Daemon(const Config &c)
         throw std::runtime_error("LCM: cannot open '" + url + "'");
     // LCM's C API: its C++ raw-handler subscription casts in a way UBSan
     // rejects (lcm-cpp-impl.hpp, LCMMHUntypedSubscription, LCM 1.3.1).
+    // LCM drops what a subscription's queue cannot hold, silently. Scans
+    // are large and superseded by the next: --lcm-queue of them. Requests
+    // are small and each must be answered: room for a burst far beyond the
+    // request queue (the excess is answered STATUS_BUSY, not lost).
+    const int request_lcm_queue = request_lcm_queue_capacity(c);
     const char *subs[] = {"SCAN", "PLAN_REQUEST", "SEARCH_REQUEST", "HUMANS"};
     for (const char *s : subs) {
         lcm_subscription_t *sub = lcm_subscribe(lcm_->getUnderlyingLCM(), channel(s).c_str(), &Daemon::on_raw, this);
         if (!sub)
             throw std::runtime_error("LCM: cannot subscribe to " + channel(s));
-        lcm_subscription_set_queue_capacity(sub, c.lcm_queue);
+        lcm_subscription_set_queue_capacity(sub, std::string(s) == "SCAN" ? c.lcm_queue : request_lcm_queue);
     }
     log_info("listening on %s with model %s (%zu affordances)", url.c_str(), c.model.c_str(),
              afm_model_count(model_.get()));

@@ -30,8 +30,10 @@ class Subscriptions {
 
     // Calls fn with each message of type T (an lcm-gen C++ type of package
     // afm) received on channels matching the regular expression channel.
-    // Returns false when LCM refuses the subscription.
-    template <typename T> bool add(const std::string &channel, std::function<void(const T &)> fn) {
+    // queue > 0: LCM holds up to that many undelivered messages for it
+    // (its default, 30, drops the rest of a burst). Returns false when LCM
+    // refuses the subscription.
+    template <typename T> bool add(const std::string &channel, std::function<void(const T &)> fn, int queue = 0) {
         auto s = std::make_unique<Sub>();
         s->deliver = [fn = std::move(fn)](const lcm_recv_buf_t *rbuf) {
             const std::string type = std::string("afm.") + T::getTypeName();
@@ -45,6 +47,8 @@ class Subscriptions {
         s->sub = lcm_subscribe(lcm_, channel.c_str(), &Subscriptions::trampoline, s.get());
         if (!s->sub)
             return false;
+        if (queue > 0)
+            lcm_subscription_set_queue_capacity(s->sub, queue);
         subs_.push_back(std::move(s));
         return true;
     }

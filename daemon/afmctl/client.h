@@ -17,6 +17,9 @@ namespace afmctl {
 
 class Client {
   public:
+    // LCM's queue for the reply channels, in messages.
+    static constexpr int kReplyQueue = 100000;
+
     // Opens LCM at url ("" = LCM's default) and subscribes to afmd's
     // outputs on channels with the given prefix. Throws std::runtime_error.
     Client(const std::string &url, const std::string &prefix);
@@ -41,6 +44,7 @@ class Client {
     std::optional<afm::skeleton_map_t> skeletons;
     std::optional<afm::obstacle_grid_t> obstacles;
     std::map<int64_t, afm::plan_reply_t> plan_replies;
+    std::map<int64_t, int> plan_reply_count; // replies seen per request id
     std::map<int64_t, afm::search_reply_t> search_replies;
 
   private:

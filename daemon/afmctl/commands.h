@@ -32,6 +32,8 @@ struct Options {
     double w = -1;
     std::string png;              // picture of the answer over the map
     int max_viewpoints = -1;
+    // burst
+    int count = 320;
 };
 
 int synth_log(const Options &o);
@@ -39,6 +41,7 @@ int status(const Options &o);
 int wait(const Options &o);
 int plan(const Options &o);
 int search(const Options &o);
+int burst(const Options &o);
 
 } // namespace afmctl
 

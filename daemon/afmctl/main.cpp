@@ -13,6 +13,7 @@
 
 using afm_tools::usage_error;
 using afm_tools::die;
+using afm_tools::integer;
 using afm_tools::number;
 
 namespace {
@@ -28,6 +29,9 @@ const char kUsage[] =
     "  plan                    ask for a path from --start to --goal; print it\n"
     "  search                  ask for viewpoints to find an object (monitors by\n"
     "                          default) and a tour from --start; print them\n"
+    "  burst                   publish --count plan requests from --start to --goal at\n"
+    "                          once; exit 0 when each got exactly one reply (OK or\n"
+    "                          BUSY), else 1: a load test of afmd's queues\n"
     "  synth-log               write an LCM log (--out) of the scans a robot walking\n"
     "                          through an afm-synth room would stream, one per\n"
     "                          camera stop, for lcm-logplayer or afmd\n"
@@ -48,6 +52,7 @@ const char kUsage[] =
     "                          search: weight of the tour's path costs (default 0)\n"
     "      --max-viewpoints N  search: most viewpoints (default 20)\n"
     "      --png FILE          plan, search: draw the answer over the grid\n"
+    "      --count N           burst: requests (default 320, 10x afmd's queue)\n"
     "      --kind K            synth-log: office, living, workshop, kitchen (default office)\n"
     "      --seed N            synth-log: room seed (default 7)\n"
     "      --stops N           synth-log: at most N scans (default every stop)\n"
@@ -72,7 +77,7 @@ void point(const char *s, const char *flag, double out[2]) {
 int main(int argc, char **argv) {
     afm_tools::program = "afmctl";
     afmctl::Options o;
-    enum { kUrl = 256, kPrefix, kFrame, kScans, kStart, kGoal, kStrategy, kMaxVp, kPng, kKind, kSeed, kStops, kPeriod, kVoxel, kSize };
+    enum { kUrl = 256, kPrefix, kFrame, kScans, kStart, kGoal, kStrategy, kMaxVp, kPng, kKind, kSeed, kStops, kPeriod, kVoxel, kSize, kCount };
     static const option opts[] = {{"url", required_argument, nullptr, kUrl},
                                   {"prefix", required_argument, nullptr, kPrefix},
                                   {"frame", required_argument, nullptr, kFrame},
@@ -91,6 +96,7 @@ int main(int argc, char **argv) {
                                   {"period", required_argument, nullptr, kPeriod},
                                   {"voxel", required_argument, nullptr, kVoxel},
                                   {"size", required_argument, nullptr, kSize},
+                                  {"count", required_argument, nullptr, kCount},
                                   {"out", required_argument, nullptr, 'o'},
                                   {"quiet", no_argument, nullptr, 'q'},
                                   {"help", no_argument, nullptr, 'h'},
@@ -120,6 +126,7 @@ int main(int argc, char **argv) {
         case kPeriod: o.period = number(optarg, "--period"); break;
         case kVoxel: o.voxel = number(optarg, "--voxel"); break;
         case kSize: o.size = number(optarg, "--size"); break;
+        case kCount: o.count = static_cast<int>(integer(optarg, "--count", 1, 1000000)); break;
         case 'o': o.out = optarg; break;
         case 'q': o.quiet = true; break;
         case 'h': std::fputs(kUsage, stdout); return 0;
@@ -134,6 +141,7 @@ int main(int argc, char **argv) {
         if (cmd == "wait") return afmctl::wait(o);
         if (cmd == "plan") return afmctl::plan(o);
         if (cmd == "search") return afmctl::search(o);
+        if (cmd == "burst") return afmctl::burst(o);
         if (cmd == "synth-log") {
             if (o.out.empty())
                 usage_error("synth-log needs --out FILE");

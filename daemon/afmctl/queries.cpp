@@ -3,6 +3,7 @@
 #include "commands.h"
 #include "picture.h"
 
+#include <chrono>
 #include <cstdio>
 #include <stdexcept>
 
@@ -135,6 +136,59 @@ int plan(const Options &o) {
         std::printf("  drew %s\n", o.png.c_str());
     }
     return 0;
+}
+
+// count plan requests published back to back; every one must get exactly
+// one reply (OK, BUSY or an error), whatever the daemon's queues hold.
+int burst(const Options &o) {
+    if (!o.have_start || !o.have_goal) {
+        std::fprintf(stderr, "afmctl: burst needs --start X,Y and --goal X,Y\n");
+        return 2;
+    }
+    Client c(o.url, o.prefix);
+    const int64_t base = new_request_id();
+    afm::plan_request_t r{};
+    r.frame = o.frame;
+    r.start_x = o.start[0];
+    r.start_y = o.start[1];
+    r.goal_x = o.goal[0];
+    r.goal_y = o.goal[1];
+    r.strategy = afm::plan_request_t::STRATEGY_SHORTEST;
+    r.naffordances = 0;
+    r.combine = afm::plan_request_t::COMBINE_MAX;
+    r.w = -1;
+    r.path_threshold = -1;
+    r.robot_radius = -1;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int i = 0; i < o.count; ++i) {
+        r.request_id = base + i;
+        c.lcm().publish(c.channel("PLAN_REQUEST"), &r);
+    }
+    auto answered = [&] {
+        int n = 0;
+        for (int i = 0; i < o.count; ++i)
+            n += c.plan_reply_count.count(base + i) > 0;
+        return n;
+    };
+    c.wait_until([&] { return answered() == o.count; }, o.timeout);
+    // Late duplicates would arrive right after: listen a little longer.
+    c.wait_until([] { return false; }, 0.3);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    int ok = 0, busy = 0, other = 0, missing = 0, duplicated = 0;
+    for (int i = 0; i < o.count; ++i) {
+        const auto n = c.plan_reply_count.find(base + i);
+        if (n == c.plan_reply_count.end()) {
+            ++missing;
+            continue;
+        }
+        duplicated += n->second > 1;
+        const int st = c.plan_replies[base + i].status;
+        (st == afm::plan_reply_t::STATUS_OK ? ok : st == afm::plan_reply_t::STATUS_BUSY ? busy : other)++;
+    }
+    std::printf("burst: %d plan requests, %d answered in %.2f s (%d ok, %d busy, %d other), %d missing, "
+                "%d answered more than once\n",
+                o.count, o.count - missing, seconds, ok, busy, other, missing, duplicated);
+    return missing == 0 && duplicated == 0 ? 0 : 1;
 }
 
 int search(const Options &o) {
