@@ -70,7 +70,7 @@ DDS_GEN_OBJ := $(BUILD)/obj/ros2/occupancy_grid.o
 
 $(DDS_GEN_SRC) $(DDS_GEN_HDR) &: $(DDS_IDL) daemon/daemon.mk
 	@mkdir -p $(DDS_GEN_DIR)
-	$(IDLC) -x final -o $(DDS_GEN_DIR) $(DDS_IDL)
+	$(IDLC) -x final -t -o $(DDS_GEN_DIR) $(DDS_IDL)
 
 $(DDS_GEN_OBJ): $(DDS_GEN_SRC) $(DDS_GEN_HDR)
 	@mkdir -p $(dir $@)
