@@ -10,6 +10,7 @@
 #   make eval-real  leave-one-room-out F1 on them (trains; about an hour)
 #   make install PREFIX=/usr/local
 #   make fuzz FUZZ_SECONDS=30    run the libFuzzer harnesses (clang)
+#   make soak SOAK_MINUTES=30    afmd under load for that long (not in make test)
 #   SAN=1           build with AddressSanitizer + UndefinedBehaviorSanitizer
 #                   (into build/san/ so it never mixes with the normal build)
 #   SAN=thread      build with ThreadSanitizer into build/tsan/ (the daemon's
@@ -90,7 +91,7 @@ include daemon/bench.mk
 # --- the fuzz harnesses as seed-replay programs (needs the daemon above) ---
 include tests/fuzz/fuzz.mk
 
-.PHONY: all lib tools tests test bench demo deps install uninstall fuzz clean model experiments labels-real eval-real
+.PHONY: all lib tools tests test bench demo deps install uninstall fuzz soak clean model experiments labels-real eval-real
 # Keep every object: pattern-rule intermediates are otherwise deleted.
 .SECONDARY:
 .DEFAULT_GOAL := all
@@ -152,6 +153,11 @@ bench: deps
 
 fuzz: deps
 	@BUILD=$(BUILD) FUZZ_SECONDS=$(FUZZ_SECONDS) FUZZ_RUNS=$(FUZZ_RUNS) tests/fuzz/run
+
+SOAK_MINUTES ?= 30
+soak: deps
+	@$(MAKE) --no-print-directory -j$(NPROC) all
+	@BUILD=$(BUILD) SOAK_MINUTES=$(SOAK_MINUTES) scripts/soak.sh
 
 demo: deps
 	@$(MAKE) --no-print-directory -j$(NPROC) all

@@ -12,6 +12,8 @@
 # Writes $OUT/{synthetic,real,both}.txt and .csv (default build/eval-real);
 # docs/results.md quotes them. Not part of make test: (b) and (c) train.
 #   LEARNERS=ssvm,logreg-f1 (default)  ITERATIONS=20  PARTS="a b c"
+#   FEATURES=raw (default), squares or choose (afm-eval --features; the
+#       default model's recipe is choose)
 #   AFFORDANCES="standing-working ..." (default: every affordance)
 #   VALID_EVERY=2: every 2nd training room validates, counted apart among
 #       the rooms with positives of the affordance and those without
@@ -50,7 +52,7 @@ for scan in "$DATA"/scene*.ply; do
   dirs+=("$dir")
 done
 nrooms=$(ls "$rooms" | wc -l)
-args=("${only[@]}" -k "$nrooms" --group-by-parent --learner "$LEARNERS" --iterations "$ITERATIONS" --ssvm-init logreg-f1 --valid-every "$VALID_EVERY" --valid-stratified)
+args=("${only[@]}" --features "${FEATURES:-raw}" -k "$nrooms" --group-by-parent --learner "$LEARNERS" --iterations "$ITERATIONS" --ssvm-init logreg-f1 --valid-every "$VALID_EVERY" --valid-stratified)
 for part in $PARTS; do
   case $part in
   a)

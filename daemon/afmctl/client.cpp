@@ -26,10 +26,15 @@ Client::Client(const std::string &url, const std::string &prefix)
         [this](const afm::plan_reply_t &m) {
             plan_replies[m.request_id] = m;
             ++plan_reply_count[m.request_id];
+            reply_time.emplace(m.request_id, std::chrono::steady_clock::now());
         },
         kReplyQueue);
     subs_->add<afm::search_reply_t>(
-        prefix + "SEARCH_REPLY", [this](const afm::search_reply_t &m) { search_replies[m.request_id] = m; },
+        prefix + "SEARCH_REPLY",
+        [this](const afm::search_reply_t &m) {
+            search_replies[m.request_id] = m;
+            reply_time.emplace(m.request_id, std::chrono::steady_clock::now());
+        },
         kReplyQueue);
 }
 

@@ -45,6 +45,8 @@ class Client {
     std::optional<afm::obstacle_grid_t> obstacles;
     std::map<int64_t, afm::plan_reply_t> plan_replies;
     std::map<int64_t, int> plan_reply_count; // replies seen per request id
+    // When the first reply to each request id (plan or search) arrived.
+    std::map<int64_t, std::chrono::steady_clock::time_point> reply_time;
     std::map<int64_t, afm::search_reply_t> search_replies;
 
   private:

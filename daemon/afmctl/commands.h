@@ -34,6 +34,9 @@ struct Options {
     int max_viewpoints = -1;
     // burst
     int count = 320;
+    // load
+    double seconds = 60;
+    double rate = 20;              // requests per second
 };
 
 int synth_log(const Options &o);
@@ -42,6 +45,7 @@ int wait(const Options &o);
 int plan(const Options &o);
 int search(const Options &o);
 int burst(const Options &o);
+int load(const Options &o);
 
 } // namespace afmctl
 

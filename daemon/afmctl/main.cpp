@@ -32,6 +32,10 @@ const char kUsage[] =
     "  burst                   publish --count plan requests from --start to --goal at\n"
     "                          once; exit 0 when each got exactly one reply (OK or\n"
     "                          BUSY), else 1: a load test of afmd's queues\n"
+    "  load                    for --seconds, --rate requests a second (plans from\n"
+    "                          --start to --goal, searches, human detections);\n"
+    "                          print replies, losses and latency percentiles;\n"
+    "                          exit 1 when any was lost (scripts/soak.sh)\n"
     "  synth-log               write an LCM log (--out) of the scans a robot walking\n"
     "                          through an afm-synth room would stream, one per\n"
     "                          camera stop, for lcm-logplayer or afmd\n"
@@ -53,6 +57,8 @@ const char kUsage[] =
     "      --max-viewpoints N  search: most viewpoints (default 20)\n"
     "      --png FILE          plan, search: draw the answer over the grid\n"
     "      --count N           burst: requests (default 320, 10x afmd's queue)\n"
+    "      --seconds S         load: how long (default 60)\n"
+    "      --rate R            load: requests a second (default 20)\n"
     "      --kind K            synth-log: office, living, workshop, kitchen (default office)\n"
     "      --seed N            synth-log: room seed (default 7)\n"
     "      --stops N           synth-log: at most N scans (default every stop)\n"
@@ -77,7 +83,7 @@ void point(const char *s, const char *flag, double out[2]) {
 int main(int argc, char **argv) {
     afm_tools::program = "afmctl";
     afmctl::Options o;
-    enum { kUrl = 256, kPrefix, kFrame, kScans, kStart, kGoal, kStrategy, kMaxVp, kPng, kKind, kSeed, kStops, kPeriod, kVoxel, kSize, kCount };
+    enum { kUrl = 256, kPrefix, kFrame, kScans, kStart, kGoal, kStrategy, kMaxVp, kPng, kKind, kSeed, kStops, kPeriod, kVoxel, kSize, kCount, kSeconds, kRate };
     static const option opts[] = {{"url", required_argument, nullptr, kUrl},
                                   {"prefix", required_argument, nullptr, kPrefix},
                                   {"frame", required_argument, nullptr, kFrame},
@@ -97,6 +103,8 @@ int main(int argc, char **argv) {
                                   {"voxel", required_argument, nullptr, kVoxel},
                                   {"size", required_argument, nullptr, kSize},
                                   {"count", required_argument, nullptr, kCount},
+                                  {"seconds", required_argument, nullptr, kSeconds},
+                                  {"rate", required_argument, nullptr, kRate},
                                   {"out", required_argument, nullptr, 'o'},
                                   {"quiet", no_argument, nullptr, 'q'},
                                   {"help", no_argument, nullptr, 'h'},
@@ -127,6 +135,16 @@ int main(int argc, char **argv) {
         case kVoxel: o.voxel = number(optarg, "--voxel"); break;
         case kSize: o.size = number(optarg, "--size"); break;
         case kCount: o.count = static_cast<int>(integer(optarg, "--count", 1, 1000000)); break;
+        case kSeconds:
+            o.seconds = number(optarg, "--seconds");
+            if (!(o.seconds > 0))
+                usage_error("--seconds must be positive");
+            break;
+        case kRate:
+            o.rate = number(optarg, "--rate");
+            if (!(o.rate > 0 && o.rate <= 10000))
+                usage_error("--rate is in (0, 10000] requests a second");
+            break;
         case 'o': o.out = optarg; break;
         case 'q': o.quiet = true; break;
         case 'h': std::fputs(kUsage, stdout); return 0;
@@ -142,6 +160,7 @@ int main(int argc, char **argv) {
         if (cmd == "plan") return afmctl::plan(o);
         if (cmd == "search") return afmctl::search(o);
         if (cmd == "burst") return afmctl::burst(o);
+        if (cmd == "load") return afmctl::load(o);
         if (cmd == "synth-log") {
             if (o.out.empty())
                 usage_error("synth-log needs --out FILE");
