@@ -12,6 +12,7 @@ pkgs=(
   cyclonedds-dev cyclonedds-tools
   libgtest-dev libbenchmark-dev
   clang libclang-rt-14-dev
+  python3-venv python3-numpy # pip's cyclonedds for test_afmd_dds_outside; gen_imbalanced.py for make bench
 )
 missing=()
 for p in "${pkgs[@]}"; do
