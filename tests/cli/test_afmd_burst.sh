@@ -3,7 +3,8 @@
 # (tests/cli/netns.sh; skipped where namespaces are not permitted): afmd
 # takes the committed log, then `afmctl burst` publishes 10x afmd's
 # request queue (320) plan requests at once and every one must get exactly
-# one reply, OK or STATUS_BUSY; then a burst of 1 000 with a queue of 4.
+# one reply, OK or STATUS_BUSY; then 1 000 (31x), some of which must be
+# refused busy. One daemon for both: under SAN=1 its map takes minutes.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
@@ -26,25 +27,20 @@ ctl() { "$bin/afmctl" --url "$url" "$@"; }
 stops=$("$bin/afmctl" synth-log --kind office --seed 3 --size 4.5 --stops 5 --out "$tmp/same.lcmlog" | sed -n 's/^camera stops: //p')
 start=$(echo "$stops" | awk '{print $1}'); goal=$(echo "$stops" | awk '{print $NF}')
 
-run() { # request-queue
-  "$bin/afmd" --model "$model" --lcm-url "$url" --state-dir "$tmp/state$1" --publish-period 1 --robot-radius 0.1 \
-    --request-queue "$1" > "$tmp/afmd$1.log" 2>&1 &
-  pid=$!
-  ctl status -t 10 > /dev/null
-  lcm-logplayer --lcm-url="$url" --speed=4 "$log"
-  ctl wait --scans 5 -t 900 -q
-}
+"$bin/afmd" --model "$model" --lcm-url "$url" --state-dir "$tmp/state" --publish-period 1 --robot-radius 0.1 \
+  > "$tmp/afmd.log" 2>&1 &
+pid=$!
+ctl status -t 10 > /dev/null
+lcm-logplayer --lcm-url="$url" --speed=4 "$log"
+ctl wait --scans 5 -t 900 -q
 
-run 32
 ctl burst --count 320 --start "$start" --goal "$goal" -t 120 | tee "$tmp/burst.txt" || true
+ctl burst --count 1000 --start "$start" --goal "$goal" -t 120 | tee "$tmp/burst1000.txt" || true
 ctl status | tee "$tmp/status.txt"
 grep -q "320 answered" "$tmp/burst.txt"
-kill -TERM "$pid"; wait "$pid" || { echo "afmd exited $? on SIGTERM"; tail "$tmp/afmd32.log"; exit 1; }; pid=
-
-run 4
-ctl burst --count 1000 --start "$start" --goal "$goal" -t 120 | tee "$tmp/burst4.txt" || true
-ctl status
-grep -q "1000 answered" "$tmp/burst4.txt"
-grep -Eq "[1-9][0-9]* busy" "$tmp/burst4.txt" || { echo "a queue of 4 should have refused some of 1 000"; exit 1; }
-kill -TERM "$pid"; wait "$pid" || { echo "afmd exited $? on SIGTERM"; exit 1; }; pid=
+grep -q "1000 answered" "$tmp/burst1000.txt"
+grep -Eq "[1-9][0-9]* busy" "$tmp/burst1000.txt" || { echo "a queue of 32 should have refused some of 1 000"; exit 1; }
+grep -q "requests: 1320 received" "$tmp/status.txt"
+kill -TERM "$pid"; rc=0; wait "$pid" || rc=$?; pid=
+[ $rc -eq 0 ] || { echo "afmd exited $rc on SIGTERM"; tail "$tmp/afmd.log"; exit 1; }
 echo "afmd burst: ok"
