@@ -1,5 +1,6 @@
 /* afm/learn.h — training and evaluating the affordance classifiers of the
- * thesis (chapters 3–5) on labelled rooms.
+ * thesis (chapters 3–5) on labelled rooms; and, in its second part, the
+ * S-SVM for F1 on any feature matrix (SVM^perf's problem, SVM-light files).
  *
  * A training set holds, for one affordance, the scenes of labelled rooms and
  * which of their poses are positive: the labels' expanded poses of that
