@@ -28,3 +28,23 @@ cat "$tmp/out"
 grep -Eq "^standing-working +logreg-f1 +(raw|squares) " "$tmp/out"
 if grep -q '"squares": 1, "n_features": 6045' "$tmp/c.afm"; then grep -q "squares" "$tmp/out"
 else grep -q '"squares": 0, "n_features": 3030' "$tmp/c.afm"; grep -q " raw " "$tmp/out"; fi
+
+# One recipe per affordance: --base keeps the affordances not trained now,
+# --group-by-parent validates a parent directory's rooms together (k3
+# alone here: the 2nd group), --train-also rooms only ever train.
+"$B/afm-train" -q -a standing-working -a sitting-working -l logreg-f1 -c 1 --valid-every 3 -o "$tmp/base.afm" \
+  "$tmp/k1" "$tmp/k2" "$tmp/k3" > /dev/null
+mkdir -p "$tmp/g1" "$tmp/g2"
+ln -s "$tmp/k1" "$tmp/g1/k1"; ln -s "$tmp/k2" "$tmp/g1/k2"; ln -s "$tmp/k3" "$tmp/g2/k3"
+"$B/afm-train" -a sitting-working -l logreg-f1 -c 2 --group-by-parent --valid-every 2 --valid-stratified \
+  --base "$tmp/base.afm" --train-also "$tmp/k2" -o "$tmp/m2.afm" "$tmp/g1/k1" "$tmp/g1/k2" "$tmp/g2/k3" \
+  > /dev/null 2> "$tmp/err"
+grep -q "sitting-working with logreg-f1: 3 training rooms .*, 1 validation" "$tmp/err" || { cat "$tmp/err"; exit 1; }
+[ "$(grep -c '"name": ' "$tmp/m2.afm")" -eq 2 ] || { echo "--base should keep standing-working"; exit 1; }
+grep -q '"c": 2' "$tmp/m2.afm"   # sitting-working trained now
+grep -q '"c": 1' "$tmp/m2.afm"   # standing-working kept from the base
+set +e
+"$B/afm-train" -q -o "$tmp/x.afm" --base "$tmp/missing.afm" "$tmp/k1" 2> "$tmp/err"; rc=$?
+set -e
+[ $rc -eq 1 ] && grep -q "base" "$tmp/err" || { echo "a missing --base should exit 1 naming it"; exit 1; }
+echo "afm-train: ok"

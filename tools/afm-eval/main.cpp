@@ -23,6 +23,7 @@
 #include "learn/ssvm.h"
 
 #include "../common/room_dirs.h"
+#include "../common/validation_split.h"
 #include "../common/cli.h"
 
 #include <getopt.h>
@@ -160,29 +161,9 @@ struct Room {
     bool train_only = false; // --train-also: never validates or tests
 };
 
+using afm_tools::assign_groups;
 using afm_tools::parent_of;
-
-// Groups: each room its own, in order; with by_parent, one per distinct
-// parent directory, numbered in order of first appearance. Returns their
-// number.
-int assign_groups(std::vector<Room> &rooms, bool by_parent) {
-    std::vector<std::string> parents;
-    int n = 0;
-    for (Room &r : rooms) {
-        if (r.train_only)
-            continue;
-        if (!by_parent) {
-            r.group = n++;
-            continue;
-        }
-        const std::string p = parent_of(r.dir);
-        const auto it = std::find(parents.begin(), parents.end(), p);
-        r.group = static_cast<int>(it - parents.begin());
-        if (it == parents.end())
-            parents.push_back(p), ++n;
-    }
-    return n;
-}
+using afm_tools::groups_with_positives;
 
 Room load_room(const std::string &dir) {
     Room r;
@@ -408,27 +389,9 @@ struct Split {
     explicit Split(const afm_skeleton_t &sk) : tr(sk, nullptr, nullptr), va(sk, nullptr, nullptr), te(sk, nullptr, nullptr) {}
 };
 
-// Whether any room of each group has an expanded positive pose of `name`.
-std::map<int, bool> groups_with_positives(const std::vector<Room> &rooms, const std::string &name) {
-    std::map<int, bool> has;
-    for (const Room &r : rooms) {
-        if (r.train_only)
-            continue; // never validates; its group number means nothing
-        const afm_pose_t *poses = nullptr;
-        size_t n = 0;
-        const bool pos = afm_labels_poses(r.labels, name.c_str(), &poses, &n) == AFM_OK && n > 0;
-        has[r.group] = has[r.group] || pos;
-    }
-    return has;
-}
 
-// Every valid_every-th training group (in group order) validates. With
-// `stratified` the count runs separately over the groups that hold
-// positives of `name` and over those that do not, and when two or more
-// training groups hold positives but the count picked none of them, the
-// last of them validates: a few real rooms, of which only some have, say,
-// a sofa, would otherwise leave an affordance's validation rooms without a
-// positive to choose C, the iteration or the threshold by.
+// The fold's training groups, every valid_every-th validating
+// (validation_split.h); the fold's own group tests.
 void fill_split(Split &s, const std::vector<Room> &rooms, int folds, int f, int valid_every, bool stratified,
                 const std::string &name) {
     std::map<int, bool> has; // group -> holds positives (stratified only)
@@ -438,18 +401,7 @@ void fill_split(Split &s, const std::vector<Room> &rooms, int folds, int f, int 
     for (const Room &r : rooms)
         if (!r.train_only && r.group % folds != f)
             training.insert(r.group);
-    std::set<int> validates;
-    int seen[2] = {0, 0};
-    int last_positive = -1;
-    for (int g : training) {
-        const int k = stratified && has[g] ? 1 : 0;
-        if (++seen[k] % valid_every == 0)
-            validates.insert(g);
-        if (k == 1)
-            last_positive = g;
-    }
-    if (stratified && seen[1] >= 2 && seen[1] < valid_every)
-        validates.insert(last_positive);
+    const std::set<int> validates = afm_tools::validating_groups(training, has, valid_every, stratified);
     try {
         for (const Room &r : rooms) {
             if (r.train_only)

@@ -11,6 +11,7 @@
 #include "afm/afm.h"
 #include "svmlight_mode.h"
 #include "../common/cli.h"
+#include "../common/validation_split.h"
 
 #include <getopt.h>
 
@@ -19,6 +20,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -71,6 +73,16 @@ const char kUsage[] =
     "                           search runs only from a warm start: from w = 0 it\n"
     "                           stalls, docs/results.md)\n"
     "      --valid-every K      hold out every K-th room (default 4)\n"
+    "      --group-by-parent    the rooms in one parent directory (the scans of one\n"
+    "                           real room) validate or train together; K counts groups\n"
+    "      --valid-stratified   count every K-th separately among the groups with\n"
+    "                           positives of the affordance and those without (as\n"
+    "                           afm-eval; for a few real rooms of which only some\n"
+    "                           hold an affordance)\n"
+    "      --train-also DIR     a room that always trains, never validates\n"
+    "                           (repeatable; e.g. synthetic rooms beside real ones)\n"
+    "      --base MODEL         start from MODEL: its affordances not trained now\n"
+    "                           are written unchanged (one recipe per affordance)\n"
     "      --threads N          threads for scoring rooms (default 0 = all cores)\n"
     "\n"
     "the S-SVM on an SVM-light file (SVM^perf's problem, svm_perf_learn -l 1 -w 3;\n"
@@ -105,11 +117,14 @@ struct Room {
     std::string dir;
     afm_scene_t *scene = nullptr;
     afm_labels_t *labels = nullptr;
+    int group = 0;           // rooms of one group validate or train together
+    bool train_only = false; // --train-also
 };
 
-Room load_room(const std::string &dir) {
+Room load_room(const std::string &dir, bool train_only) {
     Room r;
     r.dir = dir;
+    r.train_only = train_only;
     if (afm_labels_load_room(dir.c_str(), nullptr, &r.scene, &r.labels) != AFM_OK)
         die(afm_error_detail());
     return r;
@@ -130,7 +145,10 @@ int main(int argc, char **argv) {
     afm_train_params_t tp;
     afm_train_params_default(&tp);
     enum { kIterations = 256, kValidEvery, kThreads, kCv, kSsvmInit, kSsvmThreshold, kSsvmPlain, kSsvmOffset,
-           kSsvmEpsilon, kSvmlight, kValid, kBias };
+           kSsvmEpsilon, kSvmlight, kValid, kBias, kGroupByParent, kValidStratified, kTrainAlso, kBase };
+    bool group_by_parent = false, valid_stratified = false;
+    std::vector<std::string> train_also;
+    const char *base = nullptr;
     SvmlightOptions sl;
     bool iterations_given = false, epsilon_given = false;
     static const option opts[] = {{"out", required_argument, nullptr, 'o'},
@@ -148,6 +166,10 @@ int main(int argc, char **argv) {
                                   {"ssvm-offset", required_argument, nullptr, kSsvmOffset},
                                   {"ssvm-epsilon", required_argument, nullptr, kSsvmEpsilon},
                                   {"svmlight", required_argument, nullptr, kSvmlight},
+                                  {"group-by-parent", no_argument, nullptr, kGroupByParent},
+                                  {"valid-stratified", no_argument, nullptr, kValidStratified},
+                                  {"train-also", required_argument, nullptr, kTrainAlso},
+                                  {"base", required_argument, nullptr, kBase},
                                   {"valid", required_argument, nullptr, kValid},
                                   {"epsilon", required_argument, nullptr, 'e'},
                                   {"b", required_argument, nullptr, kBias},
@@ -208,6 +230,10 @@ int main(int argc, char **argv) {
             if (!(tp.ssvm_epsilon >= 0))
                 usage_error("--ssvm-epsilon is >= 0");
             break;
+        case kGroupByParent: group_by_parent = true; break;
+        case kValidStratified: valid_stratified = true; break;
+        case kTrainAlso: train_also.push_back(optarg); break;
+        case kBase: base = optarg; break;
         case 'q': quiet = true; break;
         case 'h': std::fputs(kUsage, stdout); return 0;
         default: std::fputs("Try 'afm-train --help'.\n", stderr); return 2;
@@ -268,13 +294,26 @@ int main(int argc, char **argv) {
             affordances.push_back(sk.name);
         }
 
-    std::vector<Room> rooms;
-    for (int i = optind; i < argc; ++i) {
-        if (!quiet)
-            std::fprintf(stderr, "afm-train: loading %s (%d of %d)\n", argv[i], i - optind + 1, argc - optind);
-        rooms.push_back(load_room(argv[i]));
+    afm_model_t *model = nullptr;
+    if (base) {
+        if (afm_model_load(base, &model) != AFM_OK)
+            die(std::string("--base: ") + afm_error_detail());
+    } else if (!(model = afm_model_create())) {
+        die("out of memory");
     }
-    afm_model_t *model = afm_model_create();
+    std::vector<std::string> dirs(argv + optind, argv + argc);
+    dirs.insert(dirs.end(), train_also.begin(), train_also.end());
+    std::vector<Room> rooms;
+    for (size_t i = 0; i < dirs.size(); ++i) {
+        if (!quiet)
+            std::fprintf(stderr, "afm-train: loading %s (%zu of %zu)\n", dirs[i].c_str(), i + 1, dirs.size());
+        rooms.push_back(load_room(dirs[i], i >= static_cast<size_t>(argc - optind)));
+    }
+    afm_tools::assign_groups(rooms, group_by_parent);
+    std::set<int> groups;
+    for (const Room &r : rooms)
+        if (!r.train_only)
+            groups.insert(r.group);
     const auto t0 = std::chrono::steady_clock::now();
     for (const std::string &name : affordances) {
         afm_skeleton_t sk;
@@ -284,9 +323,12 @@ int main(int argc, char **argv) {
         afm_trainset_t *train = afm_trainset_create(&sk, nullptr), *valid = afm_trainset_create(&sk, nullptr);
         if (!train || !valid)
             die(afm_error_detail());
-        for (size_t i = 0; i < rooms.size(); ++i)
-            if (afm_trainset_add((i % valid_every) == static_cast<size_t>(valid_every - 1) ? valid : train,
-                                 rooms[i].scene, rooms[i].labels, rooms[i].dir.c_str()) != AFM_OK)
+        const std::set<int> validates = afm_tools::validating_groups(
+            groups, valid_stratified ? afm_tools::groups_with_positives(rooms, name) : std::map<int, bool>(),
+            valid_every, valid_stratified);
+        for (const Room &r : rooms)
+            if (afm_trainset_add(!r.train_only && validates.count(r.group) ? valid : train, r.scene, r.labels,
+                                 r.dir.c_str()) != AFM_OK)
                 die(afm_error_detail());
         if (!quiet)
             std::fprintf(stderr, "afm-train: %s with %s: %zu training rooms (%llu poses, %llu positive), %zu validation\n",
