@@ -5,7 +5,7 @@
 #   make bench      run the benchmarks; results in build/bench/results.jsonl
 #   make demo       run the main job on bundled data
 #   make deps       install missing Debian packages (or print the command)
-#   make model      train the default model on the benchmark rooms
+#   make model      train the models (synthetic rooms, then real scans too)
 #   make labels-real  label the real ScanNet scans (../shared/data/scannet-rooms)
 #   make eval-real  leave-one-room-out F1 on them (trains; about an hour)
 #   make install PREFIX=/usr/local
@@ -163,7 +163,8 @@ demo: deps
 	@$(MAKE) --no-print-directory -j$(NPROC) all
 	@BUILD=$(BUILD) scripts/demo.sh
 
-# make model: the default model, trained reproducibly on the benchmark rooms.
+# make model: the models, trained reproducibly: data/models/synthetic.afm on
+# the benchmark rooms, data/models/default.afm on those and the real scans.
 model: deps
 	@$(MAKE) --no-print-directory -j$(NPROC) lib tools
 	@BUILD=$(BUILD) scripts/train-default-model.sh

@@ -4,9 +4,9 @@
 # (data/labels/scannet-rooms/, make labels-real), leave-one-room-out (the
 # scans of a room share a fold: afm-eval --group-by-parent), the thesis's
 # protocol; three trainings:
-#   (a) synthetic only: the model make model trains on afm-synth's benchmark
-#       rooms alone ($BUILD/models/synthetic.afm, its first stage) tested on
-#       every real scan (afm-test);
+#   (a) synthetic only: data/models/synthetic.afm (make model's first
+#       stage, trained on afm-synth's benchmark rooms alone) tested on every
+#       real scan (afm-test);
 #   (b) real only: afm-eval over the real scans;
 #   (c) both: as (b), the 24 synthetic benchmark rooms training in every
 #       fold besides the real training rooms (afm-eval --train-also).
@@ -28,7 +28,7 @@ LEARNERS=${LEARNERS:-ssvm,logreg-f1}
 ITERATIONS=${ITERATIONS:-20}
 VALID_EVERY=${VALID_EVERY:-2}
 PARTS=${PARTS:-a b c}
-SYNTHETIC_MODEL=${SYNTHETIC_MODEL:-$BUILD/models/synthetic.afm}
+SYNTHETIC_MODEL=${SYNTHETIC_MODEL:-data/models/synthetic.afm}
 only=()
 for a in ${AFFORDANCES:-}; do only+=(-a "$a"); done
 # afm-eval and afm-test read room directories: one per levelled scan,
