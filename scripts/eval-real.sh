@@ -16,6 +16,7 @@
 #   FEATURES=raw (default), squares or choose (afm-eval --features; the
 #       default model's recipe is choose)
 #   AFFORDANCES="standing-working ..." (default: every affordance)
+#   EVAL_ARGS="-c 0.001,0.01" more afm-eval options for (b) and (c)
 #   VALID_EVERY=2: every 2nd training room validates, counted apart among
 #       the rooms with positives of the affordance and those without
 #       (afm-eval --valid-stratified): only 2-5 of the 7 rooms have any
@@ -38,7 +39,9 @@ mkdir -p "$OUT"
 scripts/real-rooms.sh "$rooms" > "$OUT/scans.txt"
 mapfile -t dirs < "$OUT/scans.txt"
 nrooms=$(ls "$rooms" | wc -l)
-args=("${only[@]}" --features "${FEATURES:-raw}" -k "$nrooms" --group-by-parent --learner "$LEARNERS" --iterations "$ITERATIONS" --ssvm-init logreg-f1 --valid-every "$VALID_EVERY" --valid-stratified)
+# shellcheck disable=SC2206 # EVAL_ARGS splits into words on purpose
+extra=(${EVAL_ARGS:-})
+args=("${extra[@]}" "${only[@]}" --features "${FEATURES:-raw}" -k "$nrooms" --group-by-parent --learner "$LEARNERS" --iterations "$ITERATIONS" --ssvm-init logreg-f1 --valid-every "$VALID_EVERY" --valid-stratified)
 for part in $PARTS; do
   case $part in
   a)
