@@ -54,12 +54,21 @@ WARN := -Wall -Wextra -Werror
 # No fused multiply-adds behind our back: generated rooms and sampled meshes
 # must come out bit-identical on every machine.
 CXXFLAGS_ALL := -std=c++17 $(OPT) $(WARN) $(SANFLAGS) -ffp-contract=off -fPIC -pthread \
-	-Ilib/include -Ilib/src $(PKG_CFLAGS) $(OPENCV_CFLAGS) $(CXXFLAGS)
+	-Ilib/include -Ilib/src -Isupport/include $(PKG_CFLAGS) $(OPENCV_CFLAGS) $(CXXFLAGS)
 CFLAGS_ALL := -std=c11 $(OPT) $(WARN) $(SANFLAGS) -fPIC -pthread -Ilib/include $(CFLAGS)
 LDFLAGS_ALL := $(SANFLAGS) -pthread $(LDFLAGS)
 # FCL by hand: its fcl.pc adds -std=c++11, which would override ours.
 FCL_LIBS := -lfcl -lccd
 LIBS_ALL := $(PKG_LIBS) $(FCL_LIBS) $(OPENCV_LIBS) -llinear -lm
+
+# --- afm_support: internal C++ shared by the library and afmd --------------
+# (support/README.md). Its objects go into libafm.{a,so} too, which use
+# them; a program that includes afm_support/ links $(SUPPORT_A) itself,
+# before $(LIB_A), so that it never leans on libafm's own (hidden) copies.
+SUPPORT_SRCS := $(sort $(wildcard support/src/*.cpp))
+SUPPORT_OBJS := $(SUPPORT_SRCS:%.cpp=$(BUILD)/obj/%.o)
+SUPPORT_A := $(BUILD)/lib/libafm_support.a
+SUPPORT_INC := -Isupport/include
 
 # --- the library -----------------------------------------------------------
 LIB_SRCS := $(shell find lib/src -name '*.cpp' | sort)
@@ -98,7 +107,7 @@ include tests/fuzz/fuzz.mk
 
 all: lib tools tests
 
-lib: $(LIB_A) $(LIB_SO)
+lib: $(LIB_A) $(LIB_SO) $(SUPPORT_A)
 tools: $(TOOLS)
 tests: $(TEST_BIN)
 
@@ -106,11 +115,15 @@ $(BUILD)/obj/%.o: %.cpp
 	@mkdir -p $(dir $@)
 	$(CXX) $(CXXFLAGS_ALL) -MMD -MP -c $< -o $@
 
-$(LIB_A): $(LIB_OBJS)
+$(SUPPORT_A): $(SUPPORT_OBJS)
 	@mkdir -p $(dir $@)
 	rm -f $@ && ar rcs $@ $^
 
-$(LIB_SO): $(LIB_OBJS)
+$(LIB_A): $(LIB_OBJS) $(SUPPORT_OBJS)
+	@mkdir -p $(dir $@)
+	rm -f $@ && ar rcs $@ $^
+
+$(LIB_SO): $(LIB_OBJS) $(SUPPORT_OBJS)
 	@mkdir -p $(dir $@)
 	$(CXX) -shared -Wl,-soname,libafm.so.0 $(LDFLAGS_ALL) -o $@ $^ $(LIBS_ALL)
 

@@ -3,6 +3,6 @@
 # bench/bench_*.cpp; here are the daemon's flags and libraries it needs.
 $(BUILD)/obj/bench/bench_afmd.o: CXXFLAGS_ALL += $(LCMTYPES_CFLAGS) -Idaemon -Ibench/lcm
 $(BUILD)/obj/bench/bench_afmd.o: | $(LCMTYPES_HDRS)
-$(BUILD)/bench/bench_afmd: $(AFMD_LIB) $(LCM_ECHO_OBJS) $(BUILD)/obj/bench/lcm/netns.o $(LCMTYPES_LIB)
-$(BUILD)/bench/bench_afmd: BENCH_LIBS += $(LCM_ECHO_OBJS) $(BUILD)/obj/bench/lcm/netns.o $(AFMD_LIB) $(LIB_A) \
+$(BUILD)/bench/bench_afmd: $(AFMD_LIB) $(SUPPORT_A) $(LCM_ECHO_OBJS) $(BUILD)/obj/bench/lcm/netns.o $(LCMTYPES_LIB)
+$(BUILD)/bench/bench_afmd: BENCH_LIBS += $(LCM_ECHO_OBJS) $(BUILD)/obj/bench/lcm/netns.o $(AFMD_LIB) $(SUPPORT_A) $(LIB_A) \
 	$(LCMTYPES_LIBS) $(DDS_LIBS) $(LIBS_ALL)

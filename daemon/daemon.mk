@@ -21,13 +21,13 @@ $(AFMD_LIB): $(AFMD_OBJS)
 	@mkdir -p $(dir $@)
 	rm -f $@ && ar rcs $@ $^
 
-$(AFMD_BIN): $(BUILD)/obj/daemon/main.o $(AFMD_LIB) $(LIB_A) $(LCMTYPES_LIB)
+$(AFMD_BIN): $(BUILD)/obj/daemon/main.o $(AFMD_LIB) $(SUPPORT_A) $(LIB_A) $(LCMTYPES_LIB)
 	@mkdir -p $(dir $@)
-	$(CXX) $(LDFLAGS_ALL) -o $@ $< $(AFMD_LIB) $(LIB_A) $(LCMTYPES_LIBS) $(LIBS_ALL) $(DDS_LIBS)
+	$(CXX) $(LDFLAGS_ALL) -o $@ $< $(AFMD_LIB) $(SUPPORT_A) $(LIB_A) $(LCMTYPES_LIBS) $(LIBS_ALL) $(DDS_LIBS)
 
-$(AFMD_TEST_BIN): $(AFMD_TEST_OBJS) $(AFMD_LIB) $(LIB_A) $(LCMTYPES_LIB)
+$(AFMD_TEST_BIN): $(AFMD_TEST_OBJS) $(AFMD_LIB) $(SUPPORT_A) $(LIB_A) $(LCMTYPES_LIB)
 	@mkdir -p $(dir $@)
-	$(CXX) $(LDFLAGS_ALL) -o $@ $(AFMD_TEST_OBJS) $(AFMD_LIB) $(LIB_A) $(LCMTYPES_LIBS) $(LIBS_ALL) $(DDS_LIBS) \
+	$(CXX) $(LDFLAGS_ALL) -o $@ $(AFMD_TEST_OBJS) $(AFMD_LIB) $(SUPPORT_A) $(LIB_A) $(LCMTYPES_LIBS) $(LIBS_ALL) $(DDS_LIBS) \
 		-lgtest -lgtest_main
 
 # Experiments on afmd's World (experiments/afmd_*.cpp, see the Makefile's
@@ -36,9 +36,9 @@ AFMD_EXPERIMENTS := $(patsubst experiments/%.cpp,$(BUILD)/experiments/%,$(wildca
 AFMD_EXPERIMENT_OBJS := $(AFMD_EXPERIMENTS:$(BUILD)/experiments/%=$(BUILD)/obj/experiments/%.o)
 $(AFMD_EXPERIMENT_OBJS): CXXFLAGS_ALL += $(LCMTYPES_CFLAGS) -Idaemon
 $(AFMD_EXPERIMENT_OBJS): | $(LCMTYPES_HDRS)
-$(AFMD_EXPERIMENTS): $(BUILD)/experiments/%: $(BUILD)/obj/experiments/%.o $(AFMD_LIB) $(LIB_A) $(LCMTYPES_LIB)
+$(AFMD_EXPERIMENTS): $(BUILD)/experiments/%: $(BUILD)/obj/experiments/%.o $(AFMD_LIB) $(SUPPORT_A) $(LIB_A) $(LCMTYPES_LIB)
 	@mkdir -p $(dir $@)
-	$(CXX) $(LDFLAGS_ALL) -o $@ $< $(AFMD_LIB) $(LIB_A) $(LCMTYPES_LIBS) $(LIBS_ALL) $(DDS_LIBS)
+	$(CXX) $(LDFLAGS_ALL) -o $@ $< $(AFMD_LIB) $(SUPPORT_A) $(LIB_A) $(LCMTYPES_LIBS) $(LIBS_ALL) $(DDS_LIBS)
 
 .PHONY: afmd
 afmd: $(AFMD_BIN)
@@ -95,6 +95,6 @@ $(BUILD)/tests/afm-dds-reader: $(DDS_READER_OBJ) $(DDS_GEN_OBJ)
 	@mkdir -p $(dir $@)
 	$(CXX) $(LDFLAGS_ALL) -o $@ $^ $(DDS_LIBS)
 
-$(BUILD)/tests/afm-dds-writer: $(DDS_WRITER_OBJ) $(AFMD_LIB) $(LIB_A) $(LCMTYPES_LIB)
+$(BUILD)/tests/afm-dds-writer: $(DDS_WRITER_OBJ) $(AFMD_LIB) $(SUPPORT_A) $(LIB_A) $(LCMTYPES_LIB)
 	@mkdir -p $(dir $@)
-	$(CXX) $(LDFLAGS_ALL) -o $@ $< $(AFMD_LIB) $(LIB_A) $(LCMTYPES_LIBS) $(LIBS_ALL) $(DDS_LIBS)
+	$(CXX) $(LDFLAGS_ALL) -o $@ $< $(AFMD_LIB) $(SUPPORT_A) $(LIB_A) $(LCMTYPES_LIBS) $(LIBS_ALL) $(DDS_LIBS)

@@ -3,7 +3,7 @@
 // with optional hysteresis and surface margin.
 #include "octree_insert.h"
 
-#include "common/parallel.h"
+#include "afm_support/parallel.h"
 
 #include <algorithm>
 #include <cmath>
@@ -166,7 +166,7 @@ void update_keys(OcTree &tree, const std::vector<OcTreeKey> &keys, float delta, 
         }
     };
     std::vector<Part> parts(static_cast<size_t>(std::max(threads, 1)));
-    afm::parallel_for(keys.size(), threads, [&](size_t b, size_t e, int t) {
+    afm_support::parallel_for(keys.size(), threads, [&](size_t b, size_t e, int t) {
         Part &part = parts[static_cast<size_t>(t)];
         for (size_t i = b; i < e; ++i) {
             const OcTreeKey &k = keys[i];
@@ -266,7 +266,7 @@ void collect_dense(const OcTree &tree, const point3d &o, const std::vector<OcTre
     std::vector<Bits> free_bits(nt, Bits(0));
     std::vector<std::vector<OcTreeKey>> outside(nt); // ray voxels off the box: never expected, kept exact
     std::vector<uint8_t> hit(uniq.size(), 0);
-    afm::parallel_for(uniq.size(), threads, [&](size_t b, size_t e, int worker) {
+    afm_support::parallel_for(uniq.size(), threads, [&](size_t b, size_t e, int worker) {
         const size_t t = static_cast<size_t>(worker);
         Bits bits(box.cells());
         octomap::KeyRay &ray = thread_ray();

@@ -3,8 +3,9 @@
 
 #include "octree_insert.h"
 
+#include "afm_support/file_io.h"
+#include "afm_support/parallel.h"
 #include "common/internal.h"
-#include "common/parallel.h"
 #include "io/cloud_impl.h"
 
 #include <fcntl.h>
@@ -89,7 +90,7 @@ Update World::integrate(const Scan &scan) {
     ip.hysteresis = p_.occupancy_hysteresis;
     ip.surface_margin = p_.surface_margin;
     ip.margin_miss_scale = p_.margin_miss_scale;
-    ip.threads = afm::thread_count(p_.map.nthreads);
+    ip.threads = afm_support::thread_count(p_.map.nthreads);
     InsertStats st;
     insert_scan(*tree_, scan.xyz, scan.origin, ip, &st);
     u.flips = st.flips;
@@ -210,7 +211,7 @@ void World::save(const std::string &path) {
     std::ostringstream out;
     if (!tree_->write(out))
         throw std::runtime_error(path + ": OctoMap could not serialise the map");
-    afm::io::write_file_atomic(path, out.str());
+    afm_support::write_file_atomic(path, out.str());
 }
 
 bool World::load(const std::string &path) {
@@ -218,7 +219,7 @@ bool World::load(const std::string &path) {
         return false;
     std::string bytes;
     try {
-        bytes = afm::io::read_file(path);
+        bytes = afm_support::read_file(path);
     } catch (const std::exception &e) {
         throw std::runtime_error(e.what());
     }

@@ -22,10 +22,10 @@ tests: $(FUZZ_REPLAY_BINS)
 $(FUZZ_AFMD_OBJS): CXXFLAGS_ALL += $(LCMTYPES_CFLAGS) -Idaemon -I$(DDS_GEN_DIR)
 $(FUZZ_AFMD_OBJS): | $(LCMTYPES_HDRS) $(DDS_GEN_HDR)
 
-$(BUILD)/tests/fuzz/replay_afmd_%: $(BUILD)/obj/tests/fuzz/fuzz_afmd_%.o $(FUZZ_REPLAY_MAIN) $(AFMD_LIB) $(LIB_A) \
+$(BUILD)/tests/fuzz/replay_afmd_%: $(BUILD)/obj/tests/fuzz/fuzz_afmd_%.o $(FUZZ_REPLAY_MAIN) $(AFMD_LIB) $(SUPPORT_A) $(LIB_A) \
 		$(LCMTYPES_LIB)
 	@mkdir -p $(dir $@)
-	$(CXX) $(LDFLAGS_ALL) -o $@ $< $(FUZZ_REPLAY_MAIN) $(AFMD_LIB) $(LIB_A) $(LCMTYPES_LIBS) $(LIBS_ALL) $(DDS_LIBS)
+	$(CXX) $(LDFLAGS_ALL) -o $@ $< $(FUZZ_REPLAY_MAIN) $(AFMD_LIB) $(SUPPORT_A) $(LIB_A) $(LCMTYPES_LIBS) $(LIBS_ALL) $(DDS_LIBS)
 
 $(BUILD)/tests/fuzz/replay_%: $(BUILD)/obj/tests/fuzz/fuzz_%.o $(FUZZ_REPLAY_MAIN) $(LIB_A)
 	@mkdir -p $(dir $@)

@@ -1,6 +1,6 @@
-// Whole-file reads and atomic writes, for every part of the library that
-// reads or writes a file of its own (models, labels, maps, pictures,
-// templates, clouds): one home, with no dependency beyond POSIX.
+// Whole-file reads and atomic writes for every part of the library that
+// reads or writes a file of its own: afm_support/file_io.h, throwing the
+// library's Error.
 #ifndef AFM_SRC_COMMON_FILE_IO_H
 #define AFM_SRC_COMMON_FILE_IO_H
 

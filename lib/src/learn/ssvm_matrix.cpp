@@ -2,7 +2,7 @@
 #include "learn/ssvm_matrix.h"
 
 #include "common/internal.h"
-#include "common/parallel.h"
+#include "afm_support/parallel.h"
 #include "learn/f1_argmax.h"
 #include "learn/qp.h"
 
@@ -101,7 +101,7 @@ double dot(const std::vector<double> &a, const std::vector<double> &b) {
 std::vector<float> score_rows(const FeatureMatrix &m, const MatrixModel &model, int nthreads) {
     std::vector<float> out(m.rows);
     const size_t d = static_cast<size_t>(m.dims);
-    parallel_for(m.rows, thread_count(nthreads), [&](size_t b, size_t e, int) {
+    afm_support::parallel_for(m.rows, afm_support::thread_count(nthreads), [&](size_t b, size_t e, int) {
         for (size_t i = b; i < e; ++i) {
             const float *x = m.row(i);
             double s = model.b;

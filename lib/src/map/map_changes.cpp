@@ -3,7 +3,7 @@
 // one of them, for afm_map_update_scene.
 #include "map/map_impl.h"
 
-#include "common/parallel.h"
+#include "afm_support/parallel.h"
 #include "features/pose_iter_impl.h"
 
 #include <algorithm>
@@ -134,7 +134,8 @@ size_t mark_changed_poses(const afm_pose_iter &it, const std::vector<features::P
     const size_t plane = static_cast<size_t>(it.dims[0]) * static_cast<size_t>(it.dims[1]);
     mask.assign(plane * NT, 0);
     // Headings write their own planes: one thread per range of them.
-    parallel_for(static_cast<size_t>(NT), thread_count(nthreads), [&](size_t t0, size_t t1, int) {
+    const int workers = afm_support::thread_count(nthreads);
+    afm_support::parallel_for(static_cast<size_t>(NT), workers, [&](size_t t0, size_t t1, int) {
         std::vector<std::array<int, 2>> columns; // the changed normal columns a span of cube heights sees
         for (int t = static_cast<int>(t0); t < static_cast<int>(t1); ++t)
             mark_heading(it, t, scored_with, c, mask.data() + plane * t, columns);

@@ -30,7 +30,7 @@
 #include "afm/edt.h"
 
 #include "common/internal.h"
-#include "common/parallel.h"
+#include "afm_support/parallel.h"
 #include "scene/edt_impl.h"
 
 #include <algorithm>
@@ -171,7 +171,7 @@ void transform(const uint8_t *occ, int nx, int ny, int nz, int nthreads, uint32_
         scratch.emplace_back(len);
 
     // Pass 1, along x: rows are contiguous.
-    parallel_for(sy * sz, workers, [&](size_t b, size_t e, int) {
+    afm_support::parallel_for(sy * sz, workers, [&](size_t b, size_t e, int) {
         for (size_t r = b; r < e; ++r)
             row_x(occ + r * sx, g + r * sx, nx);
     });
@@ -180,7 +180,7 @@ void transform(const uint8_t *occ, int nx, int ny, int nz, int nthreads, uint32_
     // z slice.
     if (ny > 1) {
         const size_t bx = (sx + kBlock - 1) / kBlock;
-        parallel_for(bx * sz, workers, [&](size_t b, size_t e, int w) {
+        afm_support::parallel_for(bx * sz, workers, [&](size_t b, size_t e, int w) {
             Scratch &s = scratch[size_t(w)];
             uint32_t *blk = s.block.data();
             for (size_t u = b; u < e; ++u) {
@@ -206,7 +206,7 @@ void transform(const uint8_t *occ, int nx, int ny, int nz, int nthreads, uint32_
     // Pass 3, along z, in blocks of kBlock consecutive (x, y) positions.
     if (nz > 1 || run_sink_pass) {
         const size_t bp = (nxy + kBlock - 1) / kBlock;
-        parallel_for(bp, workers, [&](size_t b, size_t e, int w) {
+        afm_support::parallel_for(bp, workers, [&](size_t b, size_t e, int w) {
             Scratch &s = scratch[size_t(w)];
             uint32_t *blk = s.block.data();
             for (size_t u = b; u < e; ++u) {

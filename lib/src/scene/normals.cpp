@@ -10,7 +10,7 @@
 #include "scene/scene_impl.h"
 
 #include "common/internal.h"
-#include "common/parallel.h"
+#include "afm_support/parallel.h"
 #include "io/cloud_impl.h"
 
 #include <Eigen/Eigenvalues>
@@ -172,7 +172,7 @@ void compute_normals(const afm_cloud &cloud, std::vector<FineCell> &cells, afm_s
     const FineGrid g = fine_grid_of(s);
     const bool given = !cloud.normals.empty();
     const Eigen::Vector3d origin(cloud.origin[0], cloud.origin[1], cloud.origin[2]);
-    const int workers = thread_count(nthreads);
+    const int workers = afm_support::thread_count(nthreads);
 
     if (!given) {
         const CellIndex slot(cells, g);
@@ -180,7 +180,7 @@ void compute_normals(const afm_cloud &cloud, std::vector<FineCell> &cells, afm_s
         const std::vector<uint32_t> from = next && prev ? reusable_pcas(cells, g, *prev) : std::vector<uint32_t>();
         // Every cell's PCA reads its neighbours' moments only: any split
         // over threads gives the same bits.
-        parallel_for(cells.size(), workers, [&](size_t b, size_t e, int) {
+        afm_support::parallel_for(cells.size(), workers, [&](size_t b, size_t e, int) {
             for (size_t i = b; i < e; ++i) {
                 if (!from.empty() && from[i]) {
                     const double *v = &prev->pca[3 * (from[i] - 1)];
@@ -213,7 +213,7 @@ void compute_normals(const afm_cloud &cloud, std::vector<FineCell> &cells, afm_s
             next->computed = cells.size() - next->reused;
         }
         // Orient only after every PCA is done: the vote reads occupancy only.
-        parallel_for(cells.size(), workers, [&](size_t b, size_t e, int) {
+        afm_support::parallel_for(cells.size(), workers, [&](size_t b, size_t e, int) {
             for (size_t i = b; i < e; ++i) {
                 Eigen::Vector3d n = pca[i];
                 FineCell &c = cells[i];

@@ -1,8 +1,8 @@
 // parallel_for: a range split into contiguous parts, one thread each. For
 // loops whose iterations are independent; which thread runs which part
-// never changes a result.
-#ifndef AFM_SRC_COMMON_PARALLEL_H
-#define AFM_SRC_COMMON_PARALLEL_H
+// never changes a result. Header only; used by the library and by afmd.
+#ifndef AFM_SUPPORT_PARALLEL_H
+#define AFM_SUPPORT_PARALLEL_H
 
 #include <algorithm>
 #include <cstddef>
@@ -11,7 +11,7 @@
 #include <thread>
 #include <vector>
 
-namespace afm {
+namespace afm_support {
 
 // The threads to use for nthreads (<= 0: every core), at least 1.
 inline int thread_count(int nthreads) {
@@ -56,6 +56,6 @@ template <typename Fn> void parallel_for(size_t units, int workers, const Fn &fn
             std::rethrow_exception(e);
 }
 
-} // namespace afm
+} // namespace afm_support
 
 #endif
