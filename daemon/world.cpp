@@ -3,10 +3,9 @@
 
 #include "octree_insert.h"
 
+#include "afm/octomap.h"
 #include "afm_support/file_io.h"
 #include "afm_support/parallel.h"
-#include "common/internal.h"
-#include "io/cloud_impl.h"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -14,6 +13,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <iterator>
 #include <new>
@@ -46,6 +46,38 @@ size_t map_cells(const afm_map_t *map) {
             n += static_cast<size_t>(d[0]) * static_cast<size_t>(d[1]) * static_cast<size_t>(d[2]);
     }
     return n;
+}
+
+struct CloudDeleter {
+    void operator()(afm_cloud_t *c) const { afm_cloud_destroy(c); }
+};
+
+// The OcTree of a .ot or .bt file's bytes. afm checks the file first
+// (afm/octomap.h): OctoMap's readers trust their input, and only the
+// checked node bytes reach them (its readBinary and AbstractOcTree::read
+// would also print progress to stderr).
+std::unique_ptr<octomap::OcTree> read_tree(const std::string &bytes, const std::string &path) {
+    afm_octomap_info_t info;
+    if (afm_octomap_check(bytes.data(), bytes.size(), path.c_str(), &info) != AFM_OK)
+        throw std::runtime_error(afm_error_detail());
+    // A .bt holds occupancy bits alone, which any occupancy tree reads.
+    if (!info.binary && std::strcmp(info.type, "OcTree") != 0)
+        throw std::runtime_error(path + ": OcTree type '" + info.type + "', expected OcTree");
+    auto tree = std::make_unique<octomap::OcTree>(info.resolution);
+    if (info.nodes == 0)
+        return tree;
+    std::istringstream in(bytes.substr(info.data_offset, info.data_size));
+    try {
+        if (info.binary)
+            tree->readBinaryData(in);
+        else
+            tree->readData(in);
+    } catch (const std::exception &e) {
+        throw std::runtime_error(path + ": OctoMap failed: " + e.what());
+    }
+    if (!in || tree->size() != info.nodes)
+        throw std::runtime_error(path + ": OctoMap could not read the tree");
+    return tree;
 }
 
 void changed_extent(const afm_scene_info_t &g, const std::vector<uint8_t> &mask, double lo[2], double hi[2]) {
@@ -110,7 +142,7 @@ void World::apply_changes(const std::vector<octomap::OcTreeKey> &occupied, const
         std::vector<uint64_t> v;
         v.reserve(keys.size());
         for (const auto &k : keys)
-            v.push_back(afm::io::pack_key(k[0], k[1], k[2]));
+            v.push_back(afm_octomap_key(k[0], k[1], k[2]));
         std::sort(v.begin(), v.end());
         return v;
     };
@@ -140,10 +172,12 @@ void World::rebuild(Update &u) {
         throw std::runtime_error("octree: the occupied voxels (" + std::to_string(occupied_.size()) +
                                  ") are more than max_points = " + std::to_string(p_.max_points));
     // The cloud lists the voxels in key order, as afm-map reading a
-    // snapshot does (cloud_impl.h), so both build the same scene.
-    afm_cloud cloud;
-    afm::io::cloud_from_keys(occupied_, tree_->getResolution(), cloud);
-    std::unique_ptr<afm_scene_t, SceneDeleter> scene(afm_scene_builder_build(builder_.get(), &cloud));
+    // snapshot does (afm/octomap.h), so both build the same scene.
+    std::unique_ptr<afm_cloud_t, CloudDeleter> cloud(
+        afm_cloud_from_octomap_keys(occupied_.data(), occupied_.size(), tree_->getResolution()));
+    if (!cloud)
+        fail("cloud");
+    std::unique_ptr<afm_scene_t, SceneDeleter> scene(afm_scene_builder_build(builder_.get(), cloud.get()));
     if (!scene)
         fail("scene");
     size_t computed = 0, reused = 0;
@@ -223,12 +257,7 @@ bool World::load(const std::string &path) {
     } catch (const std::exception &e) {
         throw std::runtime_error(e.what());
     }
-    std::unique_ptr<octomap::OcTree> tree;
-    try {
-        tree = afm::io::read_octree({reinterpret_cast<const uint8_t *>(bytes.data()), bytes.size(), path});
-    } catch (const std::exception &e) {
-        throw std::runtime_error(e.what());
-    }
+    std::unique_ptr<octomap::OcTree> tree = read_tree(bytes, path);
     if (tree->getResolution() != p_.octree_resolution)
         throw std::runtime_error(path + ": resolution " + std::to_string(tree->getResolution()) + " m, afmd runs at " +
                                  std::to_string(p_.octree_resolution) + " m");
@@ -241,13 +270,13 @@ bool World::load(const std::string &path) {
     const bool old_stale = stale_, old_inner_stale = inner_stale_;
     inner_stale_ = false; // as read
     try {
-        try {
-            occupied_ = afm::io::occupied_keys(*tree_, path, p_.max_points);
-        } catch (const afm::Error &e) {
-            if (e.code() != AFM_EEMPTY)
-                throw std::runtime_error(std::string("octree: ") + e.what());
-            occupied_.clear();
-        }
+        uint64_t *keys = nullptr;
+        size_t n = 0;
+        const int rc = afm_octomap_occupied_keys(bytes.data(), bytes.size(), path.c_str(), p_.max_points, &keys, &n);
+        if (rc != AFM_OK && rc != AFM_EEMPTY)
+            throw std::runtime_error(std::string("octree: ") + afm_error_detail());
+        occupied_.assign(keys, keys + n); // none when empty
+        std::free(keys);
         stale_ = true;
         Update u;
         rebuild(u);

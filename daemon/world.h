@@ -122,7 +122,7 @@ class World {
     std::unique_ptr<afm_scene_t, SceneDeleter> scene_;
     std::unique_ptr<afm_map_t, MapDeleter> map_;
     uint64_t scans_ = 0;
-    // The OctoMap's occupied finest voxels, packed and sorted (cloud_impl.h),
+    // The OctoMap's occupied finest voxels, packed and sorted (afm/octomap.h),
     // kept up to date from each insertion's changes rather than found by
     // walking every leaf of the tree; and whether they changed since the
     // scene in hand was built.

@@ -7,11 +7,12 @@
 #include "octree_insert.h"
 #include "synth_scans.h"
 
-#include "io/cloud_impl.h"
+#include "afm/octomap.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <map>
 #include <random>
 #include <set>
@@ -71,11 +72,18 @@ octomap::point3d origin_of(const RandomScan &s) {
 // against the tree's own.
 void track(std::set<uint64_t> &occupied, const afmd::InsertStats &st, const octomap::OcTree &tree) {
     for (const auto &k : st.now_occupied)
-        ASSERT_TRUE(occupied.insert(afm::io::pack_key(k[0], k[1], k[2])).second) << "reported occupied twice";
+        ASSERT_TRUE(occupied.insert(afm_octomap_key(k[0], k[1], k[2])).second) << "reported occupied twice";
     for (const auto &k : st.now_free)
-        ASSERT_EQ(occupied.erase(afm::io::pack_key(k[0], k[1], k[2])), 1u) << "reported free but was not occupied";
-    const std::vector<uint64_t> keys = afm::io::occupied_keys(tree, "tree", 1u << 30);
-    ASSERT_EQ(std::vector<uint64_t>(occupied.begin(), occupied.end()), keys);
+        ASSERT_EQ(occupied.erase(afm_octomap_key(k[0], k[1], k[2])), 1u) << "reported free but was not occupied";
+    // The tree's own occupied voxels, as afm reads them from its file.
+    const std::string file = serialise(tree);
+    uint64_t *keys = nullptr;
+    size_t n = 0;
+    ASSERT_EQ(afm_octomap_occupied_keys(file.data(), file.size(), "tree", 1u << 30, &keys, &n), AFM_OK)
+        << afm_error_detail();
+    const std::vector<uint64_t> got(keys, keys + n);
+    std::free(keys);
+    ASSERT_EQ(std::vector<uint64_t>(occupied.begin(), occupied.end()), got);
 }
 
 TEST(OctreeInsert, EqualsOctoMapsInsertPointCloudOnAnyNumberOfThreads) {

@@ -8,13 +8,15 @@
  * grid.h (affordance maps), plan.h (paths), search.h and search_eval.h
  * (object search), navsim.h (simulated walks among people), level.h
  * (levelling a tilted scan), synth.h (synthetic labelled rooms) and
- * render.h (pictures). edt.h is the distance transform on its own.
+ * render.h (pictures). edt.h is the distance transform on its own;
+ * octomap.h is for programs that keep an OctoMap tree of their own.
  */
 #ifndef AFM_AFM_H
 #define AFM_AFM_H
 
 #include "afm/common.h"
 #include "afm/cloud.h"
+#include "afm/octomap.h"
 #include "afm/edt.h"
 #include "afm/scene.h"
 #include "afm/body.h"

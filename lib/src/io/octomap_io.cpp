@@ -9,6 +9,7 @@
 // Formats: OctoMap's AbstractOcTree::readHeader, OccupancyOcTreeBase::
 // readBinaryNode (2 bits per child) and OcTreeBaseImpl::readNodesRecurs
 // (node data, then a child bitmask byte), version 1.9.
+#include "afm/octomap.h"
 #include "io/cursor.h"
 
 #include <octomap/ColorOcTree.h>
@@ -18,6 +19,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <memory>
 #include <streambuf>
 
@@ -199,7 +203,7 @@ void emit_leaf(const octomap::OcTreeKey &k, unsigned depth, std::vector<uint64_t
     for (unsigned x = 0; x < side; ++x)
         for (unsigned y = 0; y < side; ++y)
             for (unsigned z = 0; z < side; ++z)
-                keys.push_back(pack_key(lo[0] + x, lo[1] + y, lo[2] + z));
+                keys.push_back(afm_octomap_key(lo[0] + x, lo[1] + y, lo[2] + z));
 }
 
 template <typename Tree, typename Occupied>
@@ -225,77 +229,35 @@ std::vector<uint64_t> collect_keys(const Tree &t, Occupied occupied, const std::
     return keys;
 }
 
-// The voxel centres of sorted packed keys, on the grid of a tree of
-// resolution res (OctoMap's keyToCoord).
-void centres_of(const std::vector<uint64_t> &keys, double res, afm_cloud &out) {
+// The voxel centres of packed keys[n], on the grid of a tree of resolution
+// res (OctoMap's keyToCoord).
+void centres_of(const uint64_t *keys, size_t n, double res, afm_cloud &out) {
     octomap::OcTree grid(res); // only its keyToCoord: no node is made
     std::vector<float> xyz;
-    xyz.reserve(keys.size() * 3);
-    for (uint64_t k : keys)
+    xyz.reserve(n * 3);
+    for (size_t i = 0; i < n; ++i)
         for (int a = 0; a < 3; ++a)
-            xyz.push_back(static_cast<float>(grid.keyToCoord(static_cast<octomap::key_type>(k >> (16 * a)))));
+            xyz.push_back(static_cast<float>(grid.keyToCoord(static_cast<octomap::key_type>(keys[i] >> (16 * a)))));
     out.xyz.swap(xyz);
     out.normals.clear();
 }
 
-template <typename Tree, typename Occupied>
-void collect(const Tree &t, Occupied occupied, const Source &src, const afm_load_params_t &p, afm_cloud &out) {
-    centres_of(collect_keys(t, occupied, src.name, p.max_points), t.getResolution(), out);
-}
+// A file's header and where its checked node data end.
+struct Checked {
+    OmHeader h;
+    size_t end = 0; // one past the last node byte (data_offset when there are none)
+};
 
-} // namespace
-
-std::vector<uint64_t> occupied_keys(const octomap::OcTree &tree, const std::string &name, uint64_t max_points) {
-    return collect_keys(tree, [](const octomap::OcTree &t, const octomap::OcTreeNode &n) { return t.isNodeOccupied(n); },
-                        name, max_points);
-}
-
-void cloud_from_keys(const std::vector<uint64_t> &keys, double resolution, afm_cloud &out) {
-    afm_cloud tmp;
-    centres_of(keys, resolution, tmp);
-    out.xyz.swap(tmp.xyz);
-    out.normals.clear();
-    out.labels.clear();
-    out.has_origin = false;
-}
-
-void cloud_from_octree(const octomap::OcTree &tree, const std::string &name, uint64_t max_points, afm_cloud &out) {
-    cloud_from_keys(occupied_keys(tree, name, max_points), tree.getResolution(), out);
-}
-
-std::unique_ptr<octomap::OcTree> read_octree(const Source &src) {
+// The header, the tree type and the whole node structure, checked before
+// OctoMap reads a byte. With allow_empty false a tree without nodes is
+// AFM_EEMPTY (a cloud needs points; a program restoring its tree takes an
+// empty one).
+Checked check_file(const Source &src, bool allow_empty) {
     const char *name = src.name.c_str();
-    OmHeader h = parse_header(src);
-    if (h.kind == Kind::ot && h.id != "OcTree")
-        fail(AFM_EUNSUPPORTED, "%s: OcTree type '%s', expected OcTree", name, excerpt(h.id).c_str());
-    StructureCheck check(src, h.data_offset, h.kind == Kind::ot ? ot_node_bytes(h.id) : 0);
-    const uint64_t nodes = h.size == 0 ? 0 : (h.kind == Kind::bt ? check.bt() : check.ot());
-    if (nodes != h.size)
-        fail(AFM_EFORMAT, "%s: the header says %llu nodes but the data holds %llu", name,
-             static_cast<unsigned long long>(h.size), static_cast<unsigned long long>(nodes));
-    auto tree = std::make_unique<octomap::OcTree>(h.res);
-    if (h.size == 0)
-        return tree;
-    MemBuf buf(src.data + h.data_offset, check.end() - h.data_offset);
-    std::istream in(&buf);
-    try {
-        if (h.kind == Kind::bt)
-            tree->readBinaryData(in);
-        else
-            tree->readData(in);
-    } catch (const std::exception &e) {
-        fail(AFM_EFORMAT, "%s: OctoMap failed: %s", name, e.what());
-    }
-    if (!in || tree->size() != h.size)
-        fail(AFM_EFORMAT, "%s: OctoMap could not read the tree", name);
-    return tree;
-}
-
-void read_octomap(const Source &src, afm_format_t fmt, const afm_load_params_t &p, afm_cloud &out) {
-    (void)fmt; // the first line says .bt or .ot; both values select this reader
-    const char *name = src.name.c_str();
-    OmHeader h = parse_header(src);
-    if (h.size == 0)
+    Checked c;
+    c.h = parse_header(src);
+    OmHeader &h = c.h;
+    if (h.size == 0 && !allow_empty)
         fail(AFM_EEMPTY, "%s: the OcTree has no nodes", name);
     size_t node_bytes = 0;
     // A .bt holds only occupancy bits, the same for every occupancy tree
@@ -307,46 +269,58 @@ void read_octomap(const Source &src, afm_format_t fmt, const afm_load_params_t &
                                    "CountingOcTree)",
                  name, excerpt(h.id).c_str());
     }
+    c.end = h.data_offset;
+    if (h.size == 0)
+        return c;
     StructureCheck check(src, h.data_offset, node_bytes);
     uint64_t nodes = h.kind == Kind::bt ? check.bt() : check.ot();
     if (nodes != h.size)
         fail(AFM_EFORMAT, "%s: the header says %llu nodes but the data holds %llu", name,
              static_cast<unsigned long long>(h.size), static_cast<unsigned long long>(nodes));
+    c.end = check.end();
+    return c;
+}
 
+// The occupied finest voxels of a tree file, packed and sorted; *res
+// receives the tree's resolution.
+std::vector<uint64_t> occupied_keys(const Source &src, uint64_t max_points, double *res) {
+    const char *name = src.name.c_str();
+    const Checked c = check_file(src, false);
+    const OmHeader &h = c.h;
+    *res = h.res;
     // OctoMap reads only the checked node bytes. The header was parsed
     // above, so its readData entry points are used rather than readBinary
     // and AbstractOcTree::read, which also print progress to stderr.
-    MemBuf buf(src.data + h.data_offset, check.end() - h.data_offset);
+    MemBuf buf(src.data + h.data_offset, c.end - h.data_offset);
     std::istream in(&buf);
-    afm_cloud tmp;
+    const std::string &nm = src.name;
     try {
         if (h.kind == Kind::bt) {
             octomap::OcTree tree(h.res);
             tree.readBinaryData(in);
             if (!in || tree.size() != h.size)
                 fail(AFM_EFORMAT, "%s: OctoMap could not read the .bt data", name);
-            collect(tree, [](const octomap::OcTree &t, const octomap::OcTreeNode &n) { return t.isNodeOccupied(n); },
-                    src, p, tmp);
-        } else {
-            std::unique_ptr<octomap::AbstractOcTree> tree(octomap::AbstractOcTree::createTree(h.id, h.res));
-            if (!tree)
-                fail(AFM_EUNSUPPORTED, "%s: OctoMap cannot create an OcTree of type '%s'", name, h.id.c_str());
-            tree->readData(in);
-            if (!in || tree->size() != h.size)
-                fail(AFM_EFORMAT, "%s: OctoMap could not read the .ot data", name);
-            auto occ = [](const auto &t, const auto &n) { return t.isNodeOccupied(n); };
-            if (auto *t = dynamic_cast<octomap::OcTree *>(tree.get()))
-                collect(*t, occ, src, p, tmp);
-            else if (auto *t = dynamic_cast<octomap::ColorOcTree *>(tree.get()))
-                collect(*t, occ, src, p, tmp);
-            else if (auto *t = dynamic_cast<octomap::OcTreeStamped *>(tree.get()))
-                collect(*t, occ, src, p, tmp);
-            else if (auto *t = dynamic_cast<octomap::CountingOcTree *>(tree.get()))
-                // Not an occupancy tree: a leaf that counted a hit is occupied.
-                collect(*t, [](const auto &, const auto &n) { return n.getCount() > 0; }, src, p, tmp);
-            else
-                fail(AFM_EUNSUPPORTED, "%s: OcTree type '%s' is not an occupancy tree", name, h.id.c_str());
+            return collect_keys(
+                tree, [](const octomap::OcTree &t, const octomap::OcTreeNode &n) { return t.isNodeOccupied(n); }, nm,
+                max_points);
         }
+        std::unique_ptr<octomap::AbstractOcTree> tree(octomap::AbstractOcTree::createTree(h.id, h.res));
+        if (!tree)
+            fail(AFM_EUNSUPPORTED, "%s: OctoMap cannot create an OcTree of type '%s'", name, h.id.c_str());
+        tree->readData(in);
+        if (!in || tree->size() != h.size)
+            fail(AFM_EFORMAT, "%s: OctoMap could not read the .ot data", name);
+        auto occ = [](const auto &t, const auto &n) { return t.isNodeOccupied(n); };
+        if (auto *t = dynamic_cast<octomap::OcTree *>(tree.get()))
+            return collect_keys(*t, occ, nm, max_points);
+        if (auto *t = dynamic_cast<octomap::ColorOcTree *>(tree.get()))
+            return collect_keys(*t, occ, nm, max_points);
+        if (auto *t = dynamic_cast<octomap::OcTreeStamped *>(tree.get()))
+            return collect_keys(*t, occ, nm, max_points);
+        if (auto *t = dynamic_cast<octomap::CountingOcTree *>(tree.get()))
+            // Not an occupancy tree: a leaf that counted a hit is occupied.
+            return collect_keys(*t, [](const auto &, const auto &n) { return n.getCount() > 0; }, nm, max_points);
+        fail(AFM_EUNSUPPORTED, "%s: OcTree type '%s' is not an occupancy tree", name, h.id.c_str());
     } catch (const Error &) {
         throw;
     } catch (const std::bad_alloc &) {
@@ -354,9 +328,76 @@ void read_octomap(const Source &src, afm_format_t fmt, const afm_load_params_t &
     } catch (const std::exception &e) {
         fail(AFM_EFORMAT, "%s: OctoMap failed: %s", name, e.what());
     }
+}
+
+} // namespace
+
+void read_octomap(const Source &src, afm_format_t fmt, const afm_load_params_t &p, afm_cloud &out) {
+    (void)fmt; // the first line says .bt or .ot; both values select this reader
+    double res = 0;
+    const std::vector<uint64_t> keys = occupied_keys(src, p.max_points, &res);
+    afm_cloud tmp;
+    centres_of(keys.data(), keys.size(), res, tmp);
     out.xyz.swap(tmp.xyz);
     out.normals.clear();
 }
 
 } // namespace io
 } // namespace afm
+
+using afm::fail;
+
+extern "C" {
+
+int afm_octomap_check(const void *data, size_t size, const char *name, afm_octomap_info_t *info) {
+    return afm::guard([&] {
+        if (!data || !info)
+            fail(AFM_EINVAL, "afm_octomap_check: NULL argument");
+        const afm::io::Source src{static_cast<const uint8_t *>(data), size, name ? name : "<buffer>"};
+        const afm::io::Checked c = afm::io::check_file(src, true);
+        afm_octomap_info_t out;
+        std::memset(&out, 0, sizeof out);
+        out.binary = c.h.kind == afm::io::Kind::bt ? 1 : 0;
+        std::snprintf(out.type, sizeof out.type, "%s", c.h.id.c_str());
+        out.nodes = c.h.size;
+        out.resolution = c.h.res;
+        out.data_offset = c.h.data_offset;
+        out.data_size = c.end - c.h.data_offset;
+        *info = out;
+    });
+}
+
+int afm_octomap_occupied_keys(const void *data, size_t size, const char *name, uint64_t max_points, uint64_t **keys,
+                              size_t *n) {
+    return afm::guard([&] {
+        if (!data || !keys || !n)
+            fail(AFM_EINVAL, "afm_octomap_occupied_keys: NULL argument");
+        const afm::io::Source src{static_cast<const uint8_t *>(data), size, name ? name : "<buffer>"};
+        double res = 0;
+        const std::vector<uint64_t> k = afm::io::occupied_keys(src, max_points, &res);
+        auto *out = static_cast<uint64_t *>(std::malloc(k.size() * sizeof(uint64_t)));
+        if (!out)
+            throw std::bad_alloc();
+        std::memcpy(out, k.data(), k.size() * sizeof(uint64_t));
+        *keys = out;
+        *n = k.size();
+    });
+}
+
+afm_cloud_t *afm_cloud_from_octomap_keys(const uint64_t *keys, size_t n, double resolution) {
+    return afm::guard_ptr<afm_cloud_t>([&]() -> afm_cloud_t * {
+        if (!keys || n == 0)
+            fail(AFM_EINVAL, "afm_cloud_from_octomap_keys: no keys");
+        if (!(resolution >= 1e-6 && resolution <= 1e3))
+            fail(AFM_EINVAL, "afm_cloud_from_octomap_keys: resolution %g is not in [1e-6, 1000] m", resolution);
+        for (size_t i = 0; i < n; ++i)
+            if (keys[i] >> 48)
+                fail(AFM_EINVAL, "afm_cloud_from_octomap_keys: key %zu (%#llx) is not a packed OctoMap key", i,
+                     static_cast<unsigned long long>(keys[i]));
+        std::unique_ptr<afm_cloud> c(new afm_cloud);
+        afm::io::centres_of(keys, n, resolution, *c);
+        return c.release();
+    });
+}
+
+} // extern "C"
