@@ -6,8 +6,6 @@
 // bias and threshold, nothing tuned on the test rooms — unless
 // --loo-threshold asks for each room's threshold to be tuned on the others.
 #include "afm/afm.h"
-#include "learn/dataset.h"
-#include "learn/metrics.h"
 
 #include "../common/room_dirs.h"
 #include "picture.h"
@@ -23,6 +21,7 @@
 #include <cstring>
 #include <map>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -96,13 +95,13 @@ struct Room {
 
 struct Row {
     std::string room, affordance;
-    afm::learn::Counts counts;
+    afm_eval_t counts{};
     // Where the ground truth ranks: the best score of a ground-truth pose,
     // and the share of all poses scoring above it (NaN without truth). A
     // model that ranks the right poses first but misses its threshold on a
     // new kind of scan shows a high best score and a small share.
     double best_truth = NAN, above = NAN;
-    std::vector<afm::learn::Counts> at; // --loo-threshold: the counts at each candidate
+    std::vector<afm_eval_t> at; // --loo-threshold: the counts at each candidate
     std::map<std::string, double> contrib; // --contributions: group -> mean w·x at the truth
     int group = 0;
 };
@@ -131,6 +130,16 @@ std::string feature_group(const afm_feature_layout_t &L, int f) {
     return std::string(ch >= 3 ? "sq" : "") + "n" + "xyz"[ch % 3] + std::to_string(cell / (C * C));
 }
 
+struct IterDeleter {
+    void operator()(afm_pose_iter_t *it) const { afm_pose_iter_destroy(it); }
+};
+
+// Throws std::runtime_error with the library's detail when rc is an error.
+void check(int rc) {
+    if (rc != AFM_OK)
+        throw std::runtime_error(afm_error_detail());
+}
+
 void test_room(const afm_model_affordance_t &a, const Room &r, int threads, int seat_levels,
                const std::vector<float> *offsets, bool contributions, const std::string &pictures, Row &row) {
     afm_pose_grid_t g;
@@ -138,28 +147,39 @@ void test_room(const afm_model_affordance_t &a, const Room &r, int threads, int 
     g.theta_steps = a.theta_steps;
     g.z_levels = a.z_levels;
     g.seat_levels = seat_levels;
-    afm::learn::Dataset d(a.skeleton, &g, &a.layout);
-    d.add(r.scene.get(), r.labels.get(), r.dir);
-    const afm::learn::SceneData &sd = d.scene(0);
-    std::vector<float> scores(sd.count());
-    d.score(0, a.weights, a.bias, scores.data(), threads);
-    int dims[4];
-    afm_pose_iter_dims(sd.it.get(), dims, nullptr);
-    row.counts = afm::learn::evaluate(dims, scores.data(), sd.positive.data(), a.threshold, M_PI / 6, sd.ignore());
+    std::unique_ptr<afm_pose_iter_t, IterDeleter> it(afm_pose_iter_create(r.scene.get(), &a.skeleton, &a.layout, &g));
+    if (!it)
+        throw std::runtime_error(r.dir + ": " + afm_error_detail());
+    const uint64_t count = afm_pose_iter_count(it.get());
+    std::vector<uint8_t> positive(count), ignore(count);
+    check(afm_labels_pose_mask(r.labels.get(), a.skeleton.name, it.get(), positive.data(), ignore.data()));
+    std::vector<uint32_t> positives; // their indices, ascending
+    for (uint64_t i = 0; i < count; ++i)
+        if (positive[i])
+            positives.push_back(static_cast<uint32_t>(i));
+    // Scored as the map scores: a pose against unseen space is no candidate.
+    std::vector<float> scores(count);
+    if (count > 0) {
+        check(afm_score_poses(it.get(), a.weights, a.bias, threads, scores.data()));
+        check(afm_score_drop_unseen(it.get(), scores.data(), nullptr));
+    }
+    check(afm_eval_scores(it.get(), scores.data(), positive.data(), ignore.data(), a.threshold, &row.counts));
     if (!pictures.empty()) {
         char title[200];
-        std::snprintf(title, sizeof title, "%s %s: F1 %.2f", row.room.c_str(), a.skeleton.name, row.counts.f1());
+        std::snprintf(title, sizeof title, "%s %s: F1 %.2f", row.room.c_str(), a.skeleton.name, row.counts.f1);
         afm_test::write_picture(pictures + "/" + row.room + "-" + a.skeleton.name + ".png", title, a.skeleton.name,
-                                {r.scene.get(), sd.it.get(), scores.data(), sd.positive.data(), a.threshold, M_PI / 6});
+                                {r.scene.get(), it.get(), scores.data(), positive.data(), a.threshold, M_PI / 6});
     }
     if (offsets)
-        for (float o : *offsets)
-            row.at.push_back(
-                afm::learn::evaluate(dims, scores.data(), sd.positive.data(), a.threshold + o, M_PI / 6, sd.ignore()));
-    if (sd.positives.empty())
+        for (float o : *offsets) {
+            afm_eval_t e;
+            check(afm_eval_scores(it.get(), scores.data(), positive.data(), ignore.data(), a.threshold + o, &e));
+            row.at.push_back(e);
+        }
+    if (positives.empty())
         return;
     float best = -INFINITY;
-    for (uint32_t i : sd.positives)
+    for (uint32_t i : positives)
         best = std::max(best, scores[i]);
     size_t above = 0;
     for (float v : scores)
@@ -169,10 +189,10 @@ void test_room(const afm_model_affordance_t &a, const Room &r, int threads, int 
     if (!contributions)
         return;
     std::vector<float> x(static_cast<size_t>(a.layout.n_features));
-    const double n = static_cast<double>(sd.positives.size());
+    const double n = static_cast<double>(positives.size());
     double score = a.bias;
-    for (uint32_t i : sd.positives) {
-        d.features(0, i, x.data());
+    for (uint32_t i : positives) {
+        check(afm_pose_iter_get(it.get(), i, nullptr, x.data()));
         for (int f = 0; f < a.layout.n_features; ++f) {
             const double v = static_cast<double>(a.weights[f]) * x[static_cast<size_t>(f)] / n;
             row.contrib[feature_group(a.layout, f)] += v;
@@ -209,11 +229,11 @@ void print_contributions(const std::string &affordance, const std::vector<Row> &
 }
 
 void print_row(const Row &r) {
-    const afm::learn::Counts &c = r.counts;
+    const afm_eval_t &c = r.counts;
     std::printf("%-24s %-17s %9llu %9llu %9llu %6.3f %6.3f %6.3f %11.4g %9.2g\n", r.room.c_str(),
                 r.affordance.c_str(), static_cast<unsigned long long>(c.predicted),
-                static_cast<unsigned long long>(c.truth), static_cast<unsigned long long>(c.found), c.precision(),
-                c.recall(), c.f1(), r.best_truth, r.above);
+                static_cast<unsigned long long>(c.truth), static_cast<unsigned long long>(c.found), c.precision,
+                c.recall, c.f1, r.best_truth, r.above);
 }
 
 std::string base_name(const std::string &dir) {
@@ -354,11 +374,11 @@ int main(int argc, char **argv) {
                 size_t best = 0;
                 double best_f1 = -1;
                 for (size_t k = 0; k < offsets.size(); ++k) {
-                    afm::learn::Counts c;
+                    afm_eval_t c{};
                     for (const Row &o : mine)
                         if (o.group != row.group)
-                            c += o.at[k];
-                    const double f = c.f1();
+                            afm_eval_add(&c, &o.at[k]);
+                    const double f = c.f1;
                     if (f > best_f1 + 1e-12 || (f > best_f1 - 1e-12 && std::fabs(offsets[k]) < std::fabs(offsets[best]))) {
                         best_f1 = std::max(best_f1, f);
                         best = k;
@@ -370,7 +390,7 @@ int main(int argc, char **argv) {
                                  a.skeleton.name, row.room.c_str(), double(a.threshold + offsets[best]), best_f1);
             }
         for (Row &row : mine) {
-            pooled.counts += row.counts;
+            afm_eval_add(&pooled.counts, &row.counts);
             print_row(row);
             rows.push_back(std::move(row));
         }
@@ -389,9 +409,10 @@ int main(int argc, char **argv) {
         for (const Row &r : rows)
             std::fprintf(f, "%s,%s,%llu,%llu,%llu,%llu,%.6f,%.6f,%.6f,%.6g,%.6g\n", r.room.c_str(), r.affordance.c_str(),
                          static_cast<unsigned long long>(r.counts.predicted),
-                         static_cast<unsigned long long>(r.counts.tp), static_cast<unsigned long long>(r.counts.truth),
-                         static_cast<unsigned long long>(r.counts.found), r.counts.precision(), r.counts.recall(),
-                         r.counts.f1(), r.best_truth, r.above);
+                         static_cast<unsigned long long>(r.counts.true_positives),
+                         static_cast<unsigned long long>(r.counts.truth),
+                         static_cast<unsigned long long>(r.counts.found), r.counts.precision, r.counts.recall,
+                         r.counts.f1, r.best_truth, r.above);
         if (std::fclose(f) != 0)
             die(csv_path + ": " + std::strerror(errno));
     }

@@ -103,13 +103,19 @@ typedef struct {
 /* Fills p with the defaults above. */
 AFM_API void afm_train_params_default(afm_train_params_t *p);
 
-/* Counts of the thesis's protocol over a set's rooms. */
+/* Counts of the thesis's protocol over a set's rooms, and the ratios of
+ * the counts: precision = true_positives / predicted, recall = found /
+ * truth, F1 = 2·P·R / (P + R), accuracy = (true_positives +
+ * true_negatives) / cells (each 0 when its denominator is). */
 typedef struct {
     uint64_t predicted;       /* predicted positive (x, y, θ) cells */
     uint64_t true_positives;  /* of those, matching a ground-truth skeleton */
     uint64_t truth;           /* ground-truth (x, y, θ) cells */
     uint64_t found;           /* of those, matched by a prediction */
     double precision, recall, f1;
+    uint64_t cells;           /* every (x, y, θ) cell */
+    uint64_t true_negatives;  /* cells neither predicted nor ground truth */
+    double accuracy;
 } afm_eval_t;
 
 /* Trains the set's affordance with p (NULL: defaults) on train, choosing on
@@ -127,6 +133,38 @@ AFM_API int afm_train(const afm_trainset_t *train, const afm_trainset_t *valid, 
  * AFM_ENOTFOUND (no such affordance in the model) or AFM_EMISMATCH (the
  * model's features or pose grid are not the set's). */
 AFM_API int afm_evaluate(const afm_model_t *model, const afm_trainset_t *set, int nthreads, afm_eval_t *out);
+
+/* ---- The protocol on one room's scores ---------------------------------
+ *
+ * What afm_evaluate does for each room, for a program that scores the
+ * poses itself (afm_score_poses, afm_score_drop_unseen) and wants to look
+ * at the scores too (afm-test: where the truth ranks, pictures). */
+
+/* Which poses of it (pose-iterator order, afm_pose_iter_count(it) of them)
+ * the labels make positive for the named affordance: positive[i] = 1 for
+ * each of its expanded poses (afm_labels_poses), else 0; ignore[i] (ignore
+ * may be NULL) likewise for its don't-care poses (afm_labels_ignored) that
+ * are not positive, those off the iterator's grid skipped. Returns 0,
+ * AFM_EINVAL (NULL argument), AFM_EMISMATCH (a positive pose is not on the
+ * grid: labels expanded at another resolution, heading count, floor or seat
+ * levels) or AFM_ENOMEM; the arrays are untouched on failure. */
+AFM_API int afm_labels_pose_mask(const afm_labels_t *labels, const char *affordance, const afm_pose_iter_t *it,
+                                 uint8_t *positive, uint8_t *ignore);
+
+/* The protocol's counts on one room: scores[i], positive[i] and ignore[i]
+ * (ignore may be NULL: no don't-care pose) per pose of it. A cell (x, y, θ)
+ * is predicted when its best score over z is above threshold; it is a true
+ * positive when a ground-truth pose stands at its x, y within ±π/6 of θ,
+ * and a ground-truth cell is found when a prediction does; a prediction
+ * with no ground truth but a don't-care pose within ±π/6 is not counted.
+ * Returns 0 or AFM_EINVAL (NULL argument). */
+AFM_API int afm_eval_scores(const afm_pose_iter_t *it, const float *scores, const uint8_t *positive,
+                            const uint8_t *ignore, float threshold, afm_eval_t *out);
+
+/* Adds x's counts to *sum and recomputes sum's ratios from the totals:
+ * counts pooled over rooms or folds (a zeroed afm_eval_t is the empty
+ * pool). A no-op when either is NULL. */
+AFM_API void afm_eval_add(afm_eval_t *sum, const afm_eval_t *x);
 
 
 /* ---- The S-SVM for F1 on any feature matrix ----------------------------

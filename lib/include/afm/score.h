@@ -39,6 +39,14 @@ AFM_API float afm_score_features(const float *w, float b, const float *x, int n)
  * depend on it. Returns 0, AFM_EINVAL or AFM_ENOMEM. */
 AFM_API int afm_score_poses(const afm_pose_iter_t *it, const float *w, float b, int nthreads, float *out);
 
+/* Gives every pose of it with a joint in unseen space (afm_scene_unseen) or
+ * outside the scene's grid the score AFM_POSE_UNSEEN_SCORE in scores[i],
+ * i in [0, afm_pose_iter_count(it)), as the affordance map and
+ * afm_evaluate do: no skeleton stands against space the camera never saw.
+ * A scene without unseen space changes nothing. *dropped (may be NULL)
+ * receives how many poses it set. Returns 0 or AFM_EINVAL. */
+AFM_API int afm_score_drop_unseen(const afm_pose_iter_t *it, float *scores, size_t *dropped);
+
 /* Which implementation afm_score_poses uses on this CPU: "avx512", "avx2"
  * or "portable" (all give the same bits). The environment variable
  * AFM_SCORE_ENGINE=avx2 or =portable, read once, picks a lesser one. */

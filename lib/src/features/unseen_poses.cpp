@@ -5,6 +5,8 @@
 // computing b + w·x for every pose (afm_score_poses' contract).
 #include "features/unseen_poses.h"
 
+#include "afm/score.h"
+#include "common/internal.h"
 #include "features/pose_iter_impl.h"
 
 namespace afm {
@@ -60,3 +62,13 @@ size_t drop_unseen(const afm_pose_iter &it, float *scores, const uint8_t *mask) 
 
 } // namespace features
 } // namespace afm
+
+extern "C" int afm_score_drop_unseen(const afm_pose_iter_t *it, float *scores, size_t *dropped) {
+    return afm::guard([&] {
+        if (!it || (!scores && it->count > 0))
+            afm::fail(AFM_EINVAL, "afm_score_drop_unseen: NULL argument");
+        const size_t n = afm::features::drop_unseen(*it, scores);
+        if (dropped)
+            *dropped = n;
+    });
+}

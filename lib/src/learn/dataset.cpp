@@ -20,42 +20,46 @@ Dataset::Dataset(const afm_skeleton_t &sk, const afm_pose_grid_t *g, const afm_f
         layout_ = *l;
 }
 
+Positives label_poses(const afm_labels_t *labels, const char *affordance, const afm_pose_iter_t *it,
+                      const std::string &name) {
+    Positives l;
+    l.positive.assign(afm_pose_iter_count(it), 0);
+    const afm_pose_t *p = nullptr;
+    size_t n = 0;
+    if (labels)
+        afm_labels_poses(labels, affordance, &p, &n);
+    for (size_t i = 0; i < n; ++i) {
+        uint64_t idx;
+        if (afm_pose_iter_index_of(it, &p[i], &idx) != AFM_OK)
+            fail(AFM_EMISMATCH,
+                 "%s: labelled pose (%.3f, %.3f, %.3f, %.4f) of %s is not on this pose grid (labels expanded "
+                 "with another resolution, heading count, floor or seat levels?)",
+                 name.c_str(), p[i].x, p[i].y, p[i].z, p[i].theta, affordance);
+        l.positive[idx] = 1;
+    }
+    for (uint64_t i = 0; i < l.positive.size(); ++i)
+        if (l.positive[i])
+            l.positives.push_back(static_cast<uint32_t>(i));
+    const afm_pose_t *q = nullptr;
+    size_t nq = 0;
+    if (labels)
+        afm_labels_ignored(labels, affordance, &q, &nq);
+    for (size_t i = 0; i < nq; ++i) {
+        uint64_t idx;
+        if (afm_pose_iter_index_of(it, &q[i], &idx) != AFM_OK || l.positive[idx])
+            continue;
+        if (l.ignore.empty())
+            l.ignore.assign(l.positive.size(), 0);
+        l.ignore[idx] = 1;
+    }
+    return l;
+}
+
 void Dataset::add(const afm_scene_t *scene, const afm_labels_t *labels, const std::string &name) {
     std::unique_ptr<afm_pose_iter_t, IterDeleter> it(afm_pose_iter_create(scene, &sk_, &layout_, &grid_));
     if (!it)
         fail(AFM_EINVAL, "%s: %s", name.c_str(), afm_error_detail());
-    auto l = std::make_shared<Positives>();
-    l->positive.assign(afm_pose_iter_count(it.get()), 0);
-    const afm_pose_t *p = nullptr;
-    size_t n = 0;
-    if (labels)
-        afm_labels_poses(labels, sk_.name, &p, &n);
-    for (size_t i = 0; i < n; ++i) {
-        uint64_t idx;
-        if (afm_pose_iter_index_of(it.get(), &p[i], &idx) != AFM_OK)
-            fail(AFM_EMISMATCH,
-                 "%s: labelled pose (%.3f, %.3f, %.3f, %.4f) of %s is not on this pose grid (labels expanded "
-                 "with another resolution, heading count, floor or seat levels?)",
-                 name.c_str(), p[i].x, p[i].y, p[i].z, p[i].theta, sk_.name);
-        l->positive[idx] = 1;
-    }
-    for (uint64_t i = 0; i < l->positive.size(); ++i)
-        if (l->positive[i])
-            l->positives.push_back(static_cast<uint32_t>(i));
-    // Don't-care poses off this grid are skipped: they mark a place, and
-    // nothing is learned from them.
-    const afm_pose_t *q = nullptr;
-    size_t nq = 0;
-    if (labels)
-        afm_labels_ignored(labels, sk_.name, &q, &nq);
-    for (size_t i = 0; i < nq; ++i) {
-        uint64_t idx;
-        if (afm_pose_iter_index_of(it.get(), &q[i], &idx) != AFM_OK || l->positive[idx])
-            continue;
-        if (l->ignore.empty())
-            l->ignore.assign(l->positive.size(), 0);
-        l->ignore[idx] = 1;
-    }
+    auto l = std::make_shared<Positives>(label_poses(labels, sk_.name, it.get(), name));
     scenes_.push_back(std::make_shared<SceneData>(name, scene, it.release(), std::move(l)));
 }
 

@@ -29,6 +29,13 @@ struct Positives {
     std::vector<uint8_t> ignore;     // per pose index: 1 = don't care; empty when none is
 };
 
+// The Positives of the poses of it for `affordance` in labels (NULL:
+// none). A positive pose off the grid throws Error(AFM_EMISMATCH) naming
+// `name`; don't-care poses off it are skipped: they mark a place, and
+// nothing is learned from them.
+Positives label_poses(const afm_labels_t *labels, const char *affordance, const afm_pose_iter_t *it,
+                      const std::string &name);
+
 struct SceneData {
     SceneData(std::string n, const afm_scene_t *s, afm_pose_iter_t *i, std::shared_ptr<const Positives> l)
         : name(std::move(n)), scene(s), it(i), labels(std::move(l)), positive(labels->positive),

@@ -37,7 +37,9 @@ void check_model(const afm_linear_t *l, const afm_matrix_t *m, const char *fn) {
         fail(AFM_EMISMATCH, "%s: the model has %zu features, the matrix %d", fn, l->model.w.size(), m->m.dims);
 }
 
-afm_eval_t to_eval(const BinaryCounts &c) {
+// The counts of `rows` rows as afm_eval_t: every row is a cell, and a
+// positive row found is a true positive.
+afm_eval_t to_eval(const BinaryCounts &c, uint64_t rows) {
     afm_eval_t e{};
     e.predicted = c.tp + c.fp;
     e.true_positives = c.tp;
@@ -46,6 +48,9 @@ afm_eval_t to_eval(const BinaryCounts &c) {
     e.precision = c.precision();
     e.recall = c.recall();
     e.f1 = c.f1();
+    e.cells = rows;
+    e.true_negatives = rows - c.tp - c.fp - c.fn;
+    e.accuracy = rows ? static_cast<double>(c.tp + e.true_negatives) / static_cast<double>(rows) : 0.0;
     return e;
 }
 
@@ -200,13 +205,13 @@ int afm_linear_evaluate(const afm_linear_t *model, const afm_matrix_t *m, int nt
         check_model(model, m, "afm_linear_evaluate");
         const std::vector<float> s = score_rows(m->m, model->model, nthreads);
         if (out)
-            *out = to_eval(count_at(s, m->m.y, model->model.threshold));
+            *out = to_eval(count_at(s, m->m.y, model->model.threshold), m->m.rows);
         if (tuned_threshold || tuned) {
             const double t = best_threshold(s, m->m.y, nullptr);
             if (tuned_threshold)
                 *tuned_threshold = t;
             if (tuned)
-                *tuned = to_eval(count_at(s, m->m.y, t));
+                *tuned = to_eval(count_at(s, m->m.y, t), m->m.rows);
         }
     });
 }

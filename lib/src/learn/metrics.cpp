@@ -64,5 +64,31 @@ Counts evaluate(const int dims[4], const float *scores, const uint8_t *positive,
     return c;
 }
 
+afm_eval_t to_eval(const Counts &c) {
+    afm_eval_t e{};
+    e.predicted = c.predicted;
+    e.true_positives = c.tp;
+    e.truth = c.truth;
+    e.found = c.found;
+    e.precision = c.precision();
+    e.recall = c.recall();
+    e.f1 = c.f1();
+    e.cells = c.cells;
+    e.true_negatives = c.tn;
+    e.accuracy = c.accuracy();
+    return e;
+}
+
+Counts from_eval(const afm_eval_t &e) {
+    Counts c;
+    c.predicted = e.predicted;
+    c.tp = e.true_positives;
+    c.truth = e.truth;
+    c.found = e.found;
+    c.cells = e.cells;
+    c.tn = e.true_negatives;
+    return c;
+}
+
 } // namespace learn
 } // namespace afm

@@ -5,6 +5,8 @@
 #ifndef AFM_SRC_LEARN_METRICS_H
 #define AFM_SRC_LEARN_METRICS_H
 
+#include "afm/learn.h"
+
 #include <cstdint>
 #include <vector>
 
@@ -35,6 +37,10 @@ struct Counts {
 // no ground truth but a don't-care pose within the tolerance is not counted.
 Counts evaluate(const int dims[4], const float *scores, const uint8_t *positive, float threshold,
                 double tolerance, const uint8_t *ignore = nullptr);
+
+// The C API's form of counts (afm/learn.h), and back.
+afm_eval_t to_eval(const Counts &c);
+Counts from_eval(const afm_eval_t &e);
 
 } // namespace learn
 } // namespace afm

@@ -195,15 +195,8 @@ std::string now_utc() {
 }
 
 void fill_eval(const Counts &c, afm_eval_t *out) {
-    if (!out)
-        return;
-    out->predicted = c.predicted;
-    out->true_positives = c.tp;
-    out->truth = c.truth;
-    out->found = c.found;
-    out->precision = c.precision();
-    out->recall = c.recall();
-    out->f1 = c.f1();
+    if (out)
+        *out = to_eval(c);
 }
 
 } // namespace
