@@ -3,7 +3,7 @@
 #ifndef AFM_TOOLS_AFM_EVAL_EVAL_H
 #define AFM_TOOLS_AFM_EVAL_EVAL_H
 
-#include "learn/metrics.h"
+#include "afm/learn.h"
 
 #include <string>
 #include <vector>
@@ -16,7 +16,7 @@ struct SweepPoint {
     double log2_ratio = 0;   // log2(#neg/#pos) the learner trained at (mean over folds)
     bool full = false;       // the training set's own ratio
     int folds = 0;
-    afm::learn::Counts counts;
+    afm_eval_t counts{};  // pooled over the folds that ran it
 };
 
 // One cutting-plane iteration of one S-SVM training, with its model's F1 on
@@ -29,6 +29,7 @@ struct CurveRow {
     double risk = 0, dual = 0, gap = 0, lambda = 0; // R(w), the QP's dual, J − dual, the step taken
     double train_f1 = 0, valid_f1 = 0, test_f1 = 0;
     double seconds = 0;
+    int kept = 0;          // the iteration kept so far at this C (afm_train_iteration_t)
     bool selected = false;
 };
 

@@ -13,14 +13,10 @@
 // `valid_every` is held out of training for validation (model and threshold
 // selection), and the fold's rooms test. --train-also rooms only ever train.
 //
-// Uses the library's internal C++ learning interface, like afm-train.
+// Trains with afm_classifier_train (afm/learn.h), which takes every learner
+// of the thesis, the naive Bayes baselines too.
 #include "afm/afm.h"
-#include "common/internal.h"
 #include "eval.h"
-#include "learn/classifier.h"
-#include "learn/liblinear_learners.h"
-#include "learn/naive_bayes.h"
-#include "learn/ssvm.h"
 
 #include "../common/room_dirs.h"
 #include "../common/cli.h"
@@ -33,16 +29,17 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstdarg>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
-#include <set>
 #include <memory>
+#include <set>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
-using namespace afm::learn;
 using afm_eval::CurveRow;
 using afm_eval::SweepPoint;
 
@@ -50,6 +47,29 @@ using afm_tools::usage_error;
 using afm_tools::die;
 
 namespace {
+
+// printf-style formatting into a std::string.
+std::string format(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+std::string format(const char *fmt, ...) {
+    va_list ap, again;
+    va_start(ap, fmt);
+    va_copy(again, ap);
+    const int n = std::vsnprintf(nullptr, 0, fmt, ap);
+    va_end(ap);
+    std::string out(n > 0 ? static_cast<size_t>(n) : 0, '\0');
+    std::vsnprintf(&out[0], out.size() + 1, fmt, again);
+    va_end(again);
+    return out;
+}
+
+struct SetDeleter {
+    void operator()(afm_trainset_t *s) const { afm_trainset_destroy(s); }
+};
+using Set = std::unique_ptr<afm_trainset_t, SetDeleter>;
+struct ClassifierDeleter {
+    void operator()(afm_classifier_t *c) const { afm_classifier_destroy(c); }
+};
+using Classifier = std::unique_ptr<afm_classifier_t, ClassifierDeleter>;
 
 const char kUsage[] =
     "usage: afm-eval [options] ROOM_DIR...\n"
@@ -210,25 +230,12 @@ std::string label(const std::string &learner, const Options &o) {
     return learner + (o.squares > 0 ? "+squares" : o.squares < 0 ? "+choose" : "");
 }
 
-// The split's sets with features of the given map.
-afm_feature_layout_t layout_with(int squares) {
-    afm_feature_layout_t l;
-    afm_feature_layout_default(&l);
-    afm_feature_layout_set_squares(&l, squares);
-    return l;
-}
-
-Counts test(const Classifier &c, const Dataset &d, int threads) {
-    Counts total;
-    std::vector<float> scores;
-    for (size_t s = 0; s < d.size(); ++s) {
-        scores.resize(d.scene(s).count());
-        c.score_scene(d, s, scores.data(), threads);
-        int dims[4];
-        afm_pose_iter_dims(d.scene(s).it.get(), dims, nullptr);
-        total += evaluate(dims, scores.data(), d.scene(s).positive.data(), c.threshold, M_PI / 6, d.scene(s).ignore());
-    }
-    return total;
+// The classifier's counts on a set's rooms at its threshold.
+afm_eval_t test(const afm_classifier_t *c, const afm_trainset_t *d, int threads) {
+    afm_eval_t out;
+    if (afm_classifier_evaluate(c, d, threads, &out) != AFM_OK)
+        die(afm_error_detail());
+    return out;
 }
 
 void say(const Options &o, const std::string &msg) {
@@ -239,152 +246,157 @@ void say(const Options &o, const std::string &msg) {
 // What one training gave: the classifier and, for the S-SVM with --curve,
 // every iteration of the C that was kept.
 struct Trained {
-    std::unique_ptr<Classifier> classifier;
+    Classifier classifier;
+    afm_train_report_t report{};
     double c = 0;
     std::vector<CurveRow> curve;
     std::string note; // one line for the progress output
-    afm_feature_layout_t layout{}; // the features it was trained on
 };
 
-std::unique_ptr<Classifier> train_baseline(const std::string &learner, const Dataset &tr, const Dataset &va,
-                                           const Options &o, double imbalance, LinearLearnerReport *rep) {
-    if (learner == "nb-gauss" || learner == "nb-kde") {
-        NaiveBayesParams p;
-        p.nthreads = 1;
-        p.tune = va.size() ? &va : nullptr;
-        if (imbalance > 0) {
-            const double want = std::ceil(imbalance * static_cast<double>(tr.positives()));
-            p.max_negatives = static_cast<size_t>(std::min(want, static_cast<double>(o.sweep_cap)));
-            if (rep) {
-                rep->rows = tr.positives() + p.max_negatives;
-                rep->positives = tr.positives();
-                rep->imbalance = static_cast<double>(p.max_negatives) / static_cast<double>(tr.positives());
-            }
-        }
-        return learner == "nb-gauss" ? fit_nb_gauss(tr, p) : fit_nb_kde(tr, p);
-    }
-    LinearLearnerParams p;
+// The parameters of learner on the feature map of --features.
+afm_train_params_t params_of(const std::string &learner, const Options &o) {
+    afm_train_params_t p;
+    afm_train_params_default(&p);
+    p.learner = learner.c_str();
     p.nthreads = o.threads;
-    if (!o.cs.empty())
-        p.c_grid = o.cs;
+    p.squares = o.squares;
+    if (!o.cs.empty() && learner.rfind("nb-", 0) != 0) {
+        p.c = o.cs.data();
+        p.n_c = o.cs.size();
+    }
+    return p;
+}
+
+// Trains with p; throws std::runtime_error with the library's detail (the
+// callers name the affordance and learner).
+Classifier train_or_throw(const afm_trainset_t *tr, const afm_trainset_t *va, const afm_train_params_t &p,
+                          afm_train_report_t *rep) {
+    afm_classifier_t *c = nullptr;
+    if (afm_classifier_train(tr, va, &p, &c, rep) != AFM_OK)
+        throw std::runtime_error(afm_error_detail());
+    return Classifier(c);
+}
+
+// A baseline, at `imbalance` negatives per positive when > 0 (the sweep).
+Classifier train_baseline(const std::string &learner, const afm_trainset_t *tr, const afm_trainset_t *va,
+                          const Options &o, double imbalance, afm_train_report_t *rep) {
+    afm_train_params_t p = params_of(learner, o);
     if (imbalance > 0) {
         p.imbalance = imbalance;
         p.max_negatives = o.sweep_cap;
     }
-    return train_linear_learner(learner, tr, va, p, rep);
+    return train_or_throw(tr, va, p, rep);
 }
 
-Trained train(const std::string &learner, const Dataset &tr, const Dataset &va, const Dataset &te, int fold,
-              const Options &o) {
+// The S-SVM's iterations as they come: the progress line, and the rows of
+// every C and feature map trained (a C's run starts at iteration 0).
+struct Curve {
+    const Options *o;
+    std::vector<std::pair<int, CurveRow>> rows; // (feature map, row)
+};
+
+void on_iteration(const afm_train_iteration_t *it, void *user) {
+    Curve &cv = *static_cast<Curve *>(user);
+    const Options &o = *cv.o;
+    CurveRow row;
+    row.c = it->c;
+    row.iteration = it->iteration;
+    row.objective = it->objective;
+    row.slack = it->slack;
+    row.risk = it->risk;
+    row.dual = it->dual;
+    row.gap = it->gap;
+    row.lambda = it->lambda;
+    row.violation = it->violation;
+    row.loss = it->loss;
+    row.norm = it->norm;
+    row.train_f1 = it->train.f1;
+    row.valid_f1 = it->valid.f1;
+    row.test_f1 = it->monitor.f1;
+    row.seconds = it->seconds;
+    row.kept = it->kept;
+    cv.rows.emplace_back(it->squares, row);
+    if (!o.quiet)
+        std::fprintf(stderr,
+                     "  C %-6g it %3d  objective %.5g  gap %.3g  slack %.4f  |w-w0| %.4g  lambda %.4f  "
+                     "F1 train %.3f  valid %.3f%s  %6.1f s\n",
+                     it->c, it->iteration, it->objective, it->gap, it->slack, it->norm, it->lambda, it->train.f1,
+                     it->valid.f1, o.curve ? format("  test %.3f", it->monitor.f1).c_str() : "", it->seconds);
+}
+
+// The S-SVM: each C, the iteration with the best validation F1 (§5.3);
+// with --ssvm-threshold tune, the threshold then tuned on the validation
+// rooms.
+Trained train_ssvm(const afm_trainset_t *tr, const afm_trainset_t *va, const afm_trainset_t *te, int fold,
+                   const Options &o) {
     Trained out;
-    if (learner != "ssvm") {
-        LinearLearnerReport rep;
-        out.classifier = train_baseline(learner, tr, va, o, 0, &rep);
-        out.c = rep.c;
-        return out;
-    }
-    // The S-SVM: each C, the iteration with the best validation F1 (§5.3).
-    std::unique_ptr<Classifier> init;
-    LinearModel w0;
-    if (!o.ssvm_init.empty()) {
-        Options oi = o; // the start learner searches its own default grid
-        oi.cs.clear();
-        init = train_baseline(o.ssvm_init, tr, va, oi, 0, nullptr);
-        if (!init || !init->linear(&w0))
-            die("--ssvm-init " + o.ssvm_init + ": not a linear learner");
-        w0.b -= init->threshold; // decision at 0
-        out.note = afm::format("warm start from %s; ", o.ssvm_init.c_str());
-    }
-    const std::vector<double> cs = o.cs.empty() ? std::vector<double>{1.0} : o.cs;
-    double best_f1 = -1;
-    for (double c : cs) {
-        SsvmParams p;
-        p.c = c;
-        p.max_iterations = o.iterations;
-        p.nthreads = o.threads;
-        p.line_search = !o.ssvm_plain && init != nullptr; // see SsvmParams::line_search
-        if (init)
-            p.init = &w0;
-        std::vector<double> test_f1;
-        SsvmResult r = train_ssvm(tr, va, p, [&](const SsvmIteration &it) {
-            if (o.curve)
-                test_f1.push_back(evaluate_linear(te, it.model, 0.0f, p.tolerance, o.threads).f1());
-            if (!o.quiet)
-                std::fprintf(stderr,
-                             "  C %-6g it %3d  objective %.5g  gap %.3g  slack %.4f  |w-w0| %.4g  lambda %.4f  "
-                             "F1 train %.3f  valid %.3f%s  %6.1f s\n",
-                             c, it.iteration, it.objective, it.gap, it.slack, it.norm, it.lambda, it.train.f1(),
-                             it.valid.f1(), o.curve ? afm::format("  test %.3f", test_f1.back()).c_str() : "",
-                             it.seconds);
-        });
-        const SsvmIteration &b = r.history[r.best];
-        const double f1 = va.size() ? b.valid.f1() : b.train.f1();
-        out.note += afm::format("C %g: iteration %d of %zu, validation F1 %.3f, slack %.4f; ", c, b.iteration,
-                                r.history.size(), f1, b.slack);
-        if (f1 > best_f1) {
-            best_f1 = f1;
-            out.c = c;
-            out.classifier = std::make_unique<LinearClassifier>("ssvm", b.model);
-            out.curve.clear();
-            if (o.curve)
-                for (size_t i = 0; i < r.history.size(); ++i) {
-                    const SsvmIteration &it = r.history[i];
-                    CurveRow row;
+    afm_train_params_t p = params_of("ssvm", o);
+    p.iterations = o.iterations;
+    p.ssvm_plain = o.ssvm_plain;
+    p.ssvm_init = o.ssvm_init.empty() ? nullptr : o.ssvm_init.c_str();
+    const bool tune = o.ssvm_tune && afm_trainset_rooms(va) > 0;
+    p.ssvm_tune_threshold = tune;
+    Curve cv{&o, {}};
+    p.iteration = on_iteration;
+    p.user = &cv;
+    p.monitor = o.curve ? te : nullptr;
+    afm_train_report_t &rep = out.report;
+    out.classifier = train_or_throw(tr, va, p, &rep);
+    out.c = rep.c;
+    if (!o.ssvm_init.empty())
+        out.note = format("warm start from %s; ", o.ssvm_init.c_str());
+    // Each C's run of the feature map kept: the iteration it kept.
+    const bool valid = afm_trainset_rooms(va) > 0;
+    bool curve_taken = false;
+    for (size_t b = 0; b < cv.rows.size();) {
+        size_t e = b + 1;
+        while (e < cv.rows.size() && cv.rows[e].second.iteration != 0)
+            ++e;
+        if (cv.rows[b].first == rep.squares) {
+            const CurveRow &k = cv.rows[b + static_cast<size_t>(cv.rows[e - 1].second.kept)].second;
+            out.note += format("C %g: iteration %d of %zu, validation F1 %.3f, slack %.4f; ", k.c, k.iteration, e - b,
+                               valid ? k.valid_f1 : k.train_f1, k.slack);
+            if (o.curve && !curve_taken && cv.rows[b].second.c == rep.c) {
+                curve_taken = true;
+                for (size_t i = b; i < e; ++i) {
+                    CurveRow row = cv.rows[i].second;
                     row.fold = fold;
-                    row.c = c;
-                    row.iteration = it.iteration;
-                    row.objective = it.objective;
-                    row.slack = it.slack;
-                    row.risk = it.risk;
-                    row.dual = it.dual;
-                    row.gap = it.gap;
-                    row.lambda = it.lambda;
-                    row.violation = it.violation;
-                    row.loss = it.loss;
-                    row.norm = it.norm;
-                    row.train_f1 = it.train.f1();
-                    row.valid_f1 = it.valid.f1();
-                    row.test_f1 = test_f1[i];
-                    row.seconds = it.seconds;
-                    row.selected = i == r.best;
+                    row.selected = row.iteration == rep.ssvm_iteration;
                     out.curve.push_back(row);
                 }
+            }
         }
+        b = e;
     }
-    if (o.ssvm_tune && va.size()) {
-        double f1 = 0;
-        const Counts at0 = test(*out.classifier, te, o.threads);
-        out.classifier->threshold = tune_threshold(*out.classifier, va, M_PI / 6, &f1, o.threads);
-        out.note += afm::format("threshold %.4g (validation F1 %.3f; test F1 at 0: %.3f); ", out.classifier->threshold,
-                                f1, at0.f1());
+    if (tune) {
+        // The test rooms' F1 at the S-SVM's own threshold, for the note.
+        const float t = afm_classifier_threshold(out.classifier.get());
+        afm_classifier_set_threshold(out.classifier.get(), 0.0f);
+        const afm_eval_t at0 = test(out.classifier.get(), te, o.threads);
+        afm_classifier_set_threshold(out.classifier.get(), t);
+        const afm_eval_t v = test(out.classifier.get(), va, o.threads);
+        out.note += format("threshold %.4g (validation F1 %.3f; test F1 at 0: %.3f); ", t, v.f1, at0.f1);
     }
     return out;
 }
 
-// train() on the feature map of --features; with choose, on both, keeping
-// the one with the better validation F1 (raw on a tie).
-Trained train_features(const std::string &learner, const Dataset &tr, const Dataset &va, const Dataset &te, int fold,
-                       const Options &o) {
-    const std::vector<int> maps = o.squares < 0 ? std::vector<int>{0, 1} : std::vector<int>{o.squares};
-    Trained best;
-    double best_f1 = -1;
-    std::string notes;
-    for (int sq : maps) {
-        const afm_feature_layout_t l = layout_with(sq);
-        const Dataset va_l = va.with_layout(l);
-        Trained t = train(learner, tr.with_layout(l), va_l, te.with_layout(l), fold, o);
-        t.layout = l;
-        if (maps.size() == 1)
-            return t;
-        const double f1 = t.classifier ? test(*t.classifier, va.size() ? va_l : tr.with_layout(l), o.threads).f1() : -1;
-        notes += afm::format("%s validation F1 %.3f; ", sq ? "squares" : "raw", f1);
-        if (f1 > best_f1) {
-            best_f1 = f1;
-            best = std::move(t);
-        }
+// The learner on the feature map of --features; with choose, on both,
+// keeping the one with the better validation F1 (raw on a tie).
+Trained train(const std::string &learner, const afm_trainset_t *tr, const afm_trainset_t *va,
+              const afm_trainset_t *te, int fold, const Options &o) {
+    Trained out;
+    if (learner == "ssvm") {
+        out = train_ssvm(tr, va, te, fold, o);
+    } else {
+        out.classifier = train_baseline(learner, tr, va, o, 0, &out.report);
+        out.c = out.report.c;
     }
-    best.note = notes + afm::format("kept %s; ", best.layout.squares ? "squares" : "raw") + best.note;
-    return best;
+    const afm_train_report_t &rep = out.report;
+    if (o.squares < 0)
+        out.note = format("raw validation F1 %.3f; squares validation F1 %.3f; kept %s; ", rep.f1_raw, rep.f1_squares,
+                          rep.squares ? "squares" : "raw") +
+                   out.note;
+    return out;
 }
 
 std::string file_safe(std::string s) {
@@ -404,8 +416,13 @@ FILE *open_csv(const std::string &path, const char *header) {
 
 // One fold's training, validation and test sets.
 struct Split {
-    Dataset tr, va, te;
-    explicit Split(const afm_skeleton_t &sk) : tr(sk, nullptr, nullptr), va(sk, nullptr, nullptr), te(sk, nullptr, nullptr) {}
+    Set tr, va, te;
+    explicit Split(const afm_skeleton_t &sk)
+        : tr(afm_trainset_create(&sk, nullptr)), va(afm_trainset_create(&sk, nullptr)),
+          te(afm_trainset_create(&sk, nullptr)) {
+        if (!tr || !va || !te)
+            die(afm_error_detail());
+    }
 };
 
 // Whether any room of each group has an expanded positive pose of `name`.
@@ -450,31 +467,28 @@ void fill_split(Split &s, const std::vector<Room> &rooms, int folds, int f, int 
     }
     if (stratified && seen[1] >= 2 && seen[1] < valid_every)
         validates.insert(last_positive);
-    try {
-        for (const Room &r : rooms) {
-            if (r.train_only)
-                s.tr.add(r.scene, r.labels, r.dir);
-            else if (r.group % folds == f)
-                s.te.add(r.scene, r.labels, r.dir);
-            else
-                (validates.count(r.group) ? s.va : s.tr).add(r.scene, r.labels, r.dir);
-        }
-    } catch (const std::exception &e) {
-        die(e.what());
+    for (const Room &r : rooms) {
+        afm_trainset_t *to = r.train_only              ? s.tr.get()
+                             : r.group % folds == f     ? s.te.get()
+                             : validates.count(r.group) ? s.va.get()
+                                                        : s.tr.get();
+        if (afm_trainset_add(to, r.scene, r.labels, r.dir.c_str()) != AFM_OK)
+            die(afm_error_detail());
     }
 }
 
 // "trains on N rooms (P positives), validates on A, B (P), tests on C (P)".
 std::string describe(const Split &s) {
-    const auto names = [](const Dataset &d) {
+    const auto names = [](const Set &d) {
         std::string out;
-        for (size_t i = 0; i < d.size(); ++i)
-            out += (i ? ", " : "") + d.scene(i).name;
+        for (size_t i = 0; i < afm_trainset_rooms(d.get()); ++i)
+            out += (i ? ", " : "") + std::string(afm_trainset_room_name(d.get(), i));
         return out.empty() ? std::string("none") : out;
     };
-    const auto pos = [](const Dataset &d) { return static_cast<unsigned long long>(d.positives()); };
-    return afm::format("trains on %zu rooms (%llu positives), validates on %s (%llu), tests on %s (%llu)", s.tr.size(),
-                       pos(s.tr), names(s.va).c_str(), pos(s.va), names(s.te).c_str(), pos(s.te));
+    const auto pos = [](const Set &d) { return static_cast<unsigned long long>(afm_trainset_positives(d.get())); };
+    return format("trains on %zu rooms (%llu positives), validates on %s (%llu), tests on %s (%llu)",
+                  afm_trainset_rooms(s.tr.get()), pos(s.tr), names(s.va).c_str(), pos(s.va), names(s.te).c_str(),
+                  pos(s.te));
 }
 
 double secs_since(std::chrono::steady_clock::time_point t0) {
@@ -647,11 +661,11 @@ int main(int argc, char **argv) {
     const auto t_start = std::chrono::steady_clock::now();
     std::vector<Room> rooms;
     for (int i = optind; i < argc; ++i) {
-        say(o, afm::format("loading %s (%d of %d)", argv[i], i - optind + 1, n_rooms));
+        say(o, format("loading %s (%d of %d)", argv[i], i - optind + 1, n_rooms));
         rooms.push_back(load_room(argv[i]));
     }
     for (const std::string &dir : train_also) {
-        say(o, afm::format("loading %s (trains in every fold)", dir.c_str()));
+        say(o, format("loading %s (trains in every fold)", dir.c_str()));
         rooms.push_back(load_room(dir));
         rooms.back().train_only = true;
     }
@@ -672,7 +686,7 @@ int main(int argc, char **argv) {
     if (static_cast<int>(only_folds.size()) < folds) {
         fold_note = " (folds";
         for (int f : only_folds)
-            fold_note += afm::format(" %d", f);
+            fold_note += format(" %d", f);
         fold_note += " only)";
     }
     if (sweep >= 0) {
@@ -689,16 +703,13 @@ int main(int argc, char **argv) {
             for (int f : only_folds) {
                 Split sp(sk);
                 fill_split(sp, rooms, folds, f, valid_every, valid_stratified, name);
-                if (sp.tr.positives() == 0) {
-                    say(o, afm::format("%s fold %d: no positive training pose; skipped", name.c_str(), f));
+                const uint64_t positives = afm_trainset_positives(sp.tr.get());
+                if (positives == 0) {
+                    say(o, format("%s fold %d: no positive training pose; skipped", name.c_str(), f));
                     continue;
                 }
-                const afm_feature_layout_t l = layout_with(o.squares);
-                sp.tr = sp.tr.with_layout(l);
-                sp.va = sp.va.with_layout(l);
-                sp.te = sp.te.with_layout(l);
-                const double full =
-                    static_cast<double>(sp.tr.poses() - sp.tr.positives()) / static_cast<double>(sp.tr.positives());
+                const double full = static_cast<double>(afm_trainset_poses(sp.tr.get()) - positives) /
+                                    static_cast<double>(positives);
                 for (const std::string &learner : learners)
                     for (int r = 0; r <= sweep + 1; ++r) {
                         const bool is_full = r == sweep + 1;
@@ -706,34 +717,33 @@ int main(int argc, char **argv) {
                         if (!is_full && ratio >= full)
                             continue; // the full point covers it
                         const auto t0 = std::chrono::steady_clock::now();
-                        LinearLearnerReport rep;
-                        std::unique_ptr<Classifier> c;
+                        afm_train_report_t rep;
+                        Classifier c;
                         try {
-                            c = train_baseline(learner, sp.tr, sp.va, o, ratio, &rep);
+                            c = train_baseline(learner, sp.tr.get(), sp.va.get(), o, ratio, &rep);
                         } catch (const std::exception &e) {
                             die(name + " " + learner + ": " + e.what());
                         }
-                        if (!c)
-                            die(name + " " + learner + ": training failed");
-                        const Counts k = test(*c, sp.te, o.threads);
+                        const afm_eval_t k = test(c.get(), sp.te.get(), o.threads);
                         const double secs = secs_since(t0);
-                        say(o, afm::format("%s %s fold %d %s (%.0f negatives per positive, %zu rows, weight %.3g): P "
+                        say(o, format("%s %s fold %d %s (%.0f negatives per positive, %zu rows, weight %.3g): P "
                                            "%.3f R %.3f F1 %.3f (%.0f s)",
                                            name.c_str(), label(learner, o).c_str(), f,
-                                           is_full ? "full" : afm::format("2^%d", r).c_str(), ratio, rep.rows,
-                                           rep.negative_weight, k.precision(), k.recall(), k.f1(), secs));
+                                           is_full ? "full" : format("2^%d", r).c_str(), ratio,
+                                           static_cast<size_t>(rep.rows), rep.negative_weight, k.precision, k.recall,
+                                           k.f1, secs));
                         SweepPoint &pt = pooled[{learner, r}];
                         pt.learner = label(learner, o);
                         pt.full = is_full;
                         pt.log2_ratio += std::log2(ratio);
                         pt.folds += 1;
-                        pt.counts += k;
+                        afm_eval_add(&pt.counts, &k);
                         if (csv) {
                             std::fprintf(csv, "%s,%s,%d,%.4f,%d,%.3f,%zu,%.4f,%g,%llu,%llu,%llu,%llu,%.4f,%.4f,%.4f,%.6f,%.1f\n",
                                          name.c_str(), label(learner, o).c_str(), f, std::log2(ratio),
-                                         is_full ? 1 : 0, ratio, rep.rows, rep.negative_weight, rep.c, ull(k.predicted), ull(k.tp),
-                                         ull(k.truth), ull(k.found), k.precision(), k.recall(), k.f1(), k.accuracy(),
-                                         secs);
+                                         is_full ? 1 : 0, ratio, static_cast<size_t>(rep.rows), rep.negative_weight,
+                                         rep.c, ull(k.predicted), ull(k.true_positives), ull(k.truth), ull(k.found),
+                                         k.precision, k.recall, k.f1, k.accuracy, secs);
                             std::fflush(csv);
                         }
                     }
@@ -746,15 +756,15 @@ int main(int argc, char **argv) {
                         continue;
                     SweepPoint p = it->second;
                     p.log2_ratio /= p.folds;
-                    const Counts &k = p.counts;
+                    const afm_eval_t &k = p.counts;
                     std::printf("%-18s %-16s %10.2f %6d %9.3f %9.3f %9.3f%s\n", name.c_str(),
                                 label(learner, o).c_str(),
-                                p.log2_ratio, p.folds, k.precision(), k.recall(), k.f1(), p.full ? "  (full)" : "");
+                                p.log2_ratio, p.folds, k.precision, k.recall, k.f1, p.full ? "  (full)" : "");
                     if (csv)
                         std::fprintf(csv, "%s,%s,all,%.4f,%d,%.3f,,,,%llu,%llu,%llu,%llu,%.4f,%.4f,%.4f,%.6f,\n",
                                      name.c_str(), label(learner, o).c_str(), p.log2_ratio, p.full ? 1 : 0,
-                                     std::exp2(p.log2_ratio), ull(k.predicted), ull(k.tp), ull(k.truth),
-                                     ull(k.found), k.precision(), k.recall(), k.f1(), k.accuracy());
+                                     std::exp2(p.log2_ratio), ull(k.predicted), ull(k.true_positives), ull(k.truth),
+                                     ull(k.found), k.precision, k.recall, k.f1, k.accuracy);
                     points.push_back(p);
                 }
             std::fflush(stdout);
@@ -778,37 +788,35 @@ int main(int argc, char **argv) {
             afm_skeleton_t sk;
             afm_skeleton_builtin_by_name(name.c_str(), &sk);
             for (const std::string &learner : learners) {
-                Counts pooled;
+                afm_eval_t pooled{};
                 std::vector<double> per_fold;
                 std::vector<CurveRow> first_curve;
                 for (int f : only_folds) {
                     const auto t0 = std::chrono::steady_clock::now();
                     Split sp(sk);
                     fill_split(sp, rooms, folds, f, valid_every, valid_stratified, name);
-                    say(o, afm::format("%s %s fold %d: %s", name.c_str(), learner.c_str(), f, describe(sp).c_str()));
-                    if (sp.tr.positives() == 0) {
-                        say(o, afm::format("%s fold %d: no positive training pose; skipped", name.c_str(), f));
+                    say(o, format("%s %s fold %d: %s", name.c_str(), learner.c_str(), f, describe(sp).c_str()));
+                    if (afm_trainset_positives(sp.tr.get()) == 0) {
+                        say(o, format("%s fold %d: no positive training pose; skipped", name.c_str(), f));
                         continue;
                     }
                     Trained t;
                     try {
-                        t = train_features(learner, sp.tr, sp.va, sp.te, f, o);
+                        t = train(learner, sp.tr.get(), sp.va.get(), sp.te.get(), f, o);
                     } catch (const std::exception &e) {
                         die(name + " " + learner + ": " + e.what());
                     }
-                    if (!t.classifier)
-                        die(name + " " + learner + ": training failed");
-                    const Counts r = test(*t.classifier, sp.te.with_layout(t.layout), o.threads);
+                    const afm_eval_t r = test(t.classifier.get(), sp.te.get(), o.threads);
                     const double secs = secs_since(t0);
-                    pooled += r;
-                    per_fold.push_back(r.f1());
-                    say(o, afm::format("%s %s fold %d: %sP %.3f R %.3f F1 %.3f (%.0f s)", name.c_str(),
-                                       label(learner, o).c_str(), f, t.note.c_str(), r.precision(), r.recall(),
-                                       r.f1(), secs));
+                    afm_eval_add(&pooled, &r);
+                    per_fold.push_back(r.f1);
+                    say(o, format("%s %s fold %d: %sP %.3f R %.3f F1 %.3f (%.0f s)", name.c_str(),
+                                  label(learner, o).c_str(), f, t.note.c_str(), r.precision, r.recall, r.f1, secs));
                     if (csv) {
                         std::fprintf(csv, "%s,%s,%d,%zu,%llu,%llu,%llu,%llu,%.4f,%.4f,%.4f,%.6f,%.1f\n", name.c_str(),
-                                     label(learner, o).c_str(), f, sp.te.size(), ull(r.predicted), ull(r.tp),
-                                     ull(r.truth), ull(r.found), r.precision(), r.recall(), r.f1(), r.accuracy(), secs);
+                                     label(learner, o).c_str(), f, afm_trainset_rooms(sp.te.get()), ull(r.predicted),
+                                     ull(r.true_positives), ull(r.truth), ull(r.found), r.precision, r.recall, r.f1,
+                                     r.accuracy, secs);
                         std::fflush(csv);
                     }
                     if (curve_csv) {
@@ -831,7 +839,7 @@ int main(int argc, char **argv) {
                     sd += (v - mean) * (v - mean) / per_fold.size();
                 std::printf("%-18s %-16s %9.3f %9.3f %9.3f %9.4f %8.3f ± %.3f\n", name.c_str(),
                             label(learner, o).c_str(),
-                            pooled.precision(), pooled.recall(), pooled.f1(), pooled.accuracy(), mean, std::sqrt(sd));
+                            pooled.precision, pooled.recall, pooled.f1, pooled.accuracy, mean, std::sqrt(sd));
                 std::fflush(stdout);
                 if (!plots_dir.empty() && !first_curve.empty()) {
                     const std::string png = plots_dir + "/curve-" + file_safe(name) + ".png";
@@ -849,7 +857,7 @@ int main(int argc, char **argv) {
         std::fclose(csv);
     if (curve_csv)
         std::fclose(curve_csv);
-    say(o, afm::format("done in %.0f s", secs_since(t_start)));
+    say(o, format("done in %.0f s", secs_since(t_start)));
     for (Room &r : rooms) {
         afm_labels_destroy(r.labels);
         afm_scene_destroy(r.scene);

@@ -38,7 +38,7 @@ void plot_sweep(const std::string &affordance, const std::vector<SweepPoint> &po
         s.name = l;
         for (const SweepPoint *p : v) {
             s.x.push_back(p->log2_ratio);
-            s.y.push_back(p->counts.f1());
+            s.y.push_back(p->counts.f1);
         }
         spec.series.push_back(std::move(s));
     }

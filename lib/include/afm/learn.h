@@ -1,6 +1,8 @@
 /* afm/learn.h — training and evaluating the affordance classifiers of the
- * thesis (chapters 3–5) on labelled rooms; and, in its second part, the
- * S-SVM for F1 on any feature matrix (SVM^perf's problem, SVM-light files).
+ * thesis (chapters 3–5) on labelled rooms, with the protocol's counts of
+ * one room's scores and any learner as a classifier for experiments; and,
+ * in its last part, the S-SVM for F1 on any feature matrix (SVM^perf's
+ * problem, SVM-light files).
  *
  * A training set holds, for one affordance, the scenes of labelled rooms and
  * which of their poses are positive: the labels' expanded poses of that
@@ -23,12 +25,13 @@
  *                      (the plug-in rule; what the default model uses)
  *   "svm-undersample", "svm-focused", "zsvm", "svm-cost"
  *                      the thesis's linear SVM baselines (§3.3.4, §4.3)
- * (The naive Bayes baselines are not linear, so a model file cannot hold
- * them; afm-eval evaluates them.)
+ * (The naive Bayes baselines "nb-gauss" and "nb-kde" are not linear, so a
+ * model file cannot hold them; afm_classifier_train trains them.)
  *
  * Thread contract: a set must not be used while rooms are added to it.
- * afm_train runs one training at a time per process (liblinear's solvers
- * draw from the C library's rand()). afm_evaluate is reentrant.
+ * afm_train and afm_classifier_train run one training at a time per process
+ * (liblinear's solvers draw from the C library's rand()). afm_evaluate,
+ * afm_eval_scores and afm_classifier_evaluate are reentrant.
  */
 #ifndef AFM_LEARN_H
 #define AFM_LEARN_H
@@ -73,6 +76,53 @@ AFM_API size_t afm_trainset_rooms(const afm_trainset_t *set);
 AFM_API uint64_t afm_trainset_poses(const afm_trainset_t *set);
 AFM_API uint64_t afm_trainset_positives(const afm_trainset_t *set);
 
+/* The name room i was added with ("room N" when it was added without), or
+ * NULL for NULL or i out of range; owned by the set. */
+AFM_API const char *afm_trainset_room_name(const afm_trainset_t *set, size_t i);
+
+/* Counts of the thesis's protocol over a set's rooms, and the ratios of
+ * the counts: precision = true_positives / predicted, recall = found /
+ * truth, F1 = 2·P·R / (P + R), accuracy = (true_positives +
+ * true_negatives) / cells (each 0 when its denominator is). */
+typedef struct {
+    uint64_t predicted;       /* predicted positive (x, y, θ) cells */
+    uint64_t true_positives;  /* of those, matching a ground-truth skeleton */
+    uint64_t truth;           /* ground-truth (x, y, θ) cells */
+    uint64_t found;           /* of those, matched by a prediction */
+    double precision, recall, f1;
+    uint64_t cells;           /* every (x, y, θ) cell */
+    uint64_t true_negatives;  /* cells neither predicted nor ground truth */
+    double accuracy;
+} afm_eval_t;
+
+/* One cutting-plane iteration of the S-SVM on rooms, for training curves
+ * (the thesis's Fig. 5.1). Its model is the one the iteration started
+ * with; the QP is the one solved with the iteration's plane added. */
+typedef struct {
+    int squares;              /* the feature map being trained: 0 raw, 1 with squares */
+    double c;                 /* the C being trained */
+    int iteration;            /* 0, 1, ... at that C */
+    int kept;                 /* the iteration kept so far at that C: the best
+                               * validation F1 (training F1 without validation
+                               * rooms), the first on a tie; at a C's last
+                               * iteration, the one its training returns */
+    double objective;         /* J = ½‖w − w₀‖² + C·R(w) of the model (w₀: the warm
+                               * start, else 0; standardised features) */
+    double risk;              /* R(w): the exact 1-slack risk (loss 1 − F1) */
+    double norm;              /* ‖w − w₀‖ */
+    double slack;             /* ξ of the QP's solution (0: C does not bind) */
+    double dual;              /* the QP's dual objective: a lower bound on min J */
+    double gap;               /* objective − dual */
+    double violation;         /* of the plane added, at the model */
+    double loss;              /* mean loss of the plane's labellings */
+    double lambda;            /* the step from the model towards the QP's solution */
+    afm_eval_t train, valid;  /* the model at threshold 0 on the training and
+                               * validation rooms (zeros without validation rooms) */
+    afm_eval_t monitor;       /* on afm_train_params_t.monitor at threshold 0
+                               * (zeros without one) */
+    double seconds;           /* since the training at this C started */
+} afm_train_iteration_t;
+
 typedef struct {
     const char *learner;      /* by name (above); default "ssvm" */
     const double *c;          /* the C values to try, n_c of them; NULL: ssvm 1, the
@@ -98,25 +148,25 @@ typedef struct {
     /* Called with one line of progress per step (iteration, C), or NULL. */
     void (*progress)(const char *line, void *user);
     void *user;
+    double imbalance;         /* the baselines (not ssvm): > 0 trains at this many
+                               * negatives per positive instead of each learner's
+                               * own choice, capped at the set's own ratio (the
+                               * thesis's imbalance sweep, Figs. 4.1–4.5); 0
+                               * (default): the learner's own */
+    uint64_t max_negatives;   /* the baselines: the most negatives sampled into
+                               * memory; 0 (default): the learner's own (50 000
+                               * for the liblinear learners, 10 000 for naive
+                               * Bayes). With imbalance, naive Bayes fits on
+                               * min(⌈imbalance · positives⌉, this) negatives */
+    /* ssvm: called after every cutting-plane iteration (user as above), or NULL. */
+    void (*iteration)(const afm_train_iteration_t *it, void *user);
+    const afm_trainset_t *monitor; /* ssvm: every iteration's model is evaluated on
+                               * this set too (e.g. the test rooms of a curve);
+                               * NULL (default): none */
 } afm_train_params_t;
 
 /* Fills p with the defaults above. */
 AFM_API void afm_train_params_default(afm_train_params_t *p);
-
-/* Counts of the thesis's protocol over a set's rooms, and the ratios of
- * the counts: precision = true_positives / predicted, recall = found /
- * truth, F1 = 2·P·R / (P + R), accuracy = (true_positives +
- * true_negatives) / cells (each 0 when its denominator is). */
-typedef struct {
-    uint64_t predicted;       /* predicted positive (x, y, θ) cells */
-    uint64_t true_positives;  /* of those, matching a ground-truth skeleton */
-    uint64_t truth;           /* ground-truth (x, y, θ) cells */
-    uint64_t found;           /* of those, matched by a prediction */
-    double precision, recall, f1;
-    uint64_t cells;           /* every (x, y, θ) cell */
-    uint64_t true_negatives;  /* cells neither predicted nor ground truth */
-    double accuracy;
-} afm_eval_t;
 
 /* Trains the set's affordance with p (NULL: defaults) on train, choosing on
  * valid (NULL or empty: on train itself), and adds it to model (replacing
@@ -165,6 +215,61 @@ AFM_API int afm_eval_scores(const afm_pose_iter_t *it, const float *scores, cons
  * counts pooled over rooms or folds (a zeroed afm_eval_t is the empty
  * pool). A no-op when either is NULL. */
 AFM_API void afm_eval_add(afm_eval_t *sum, const afm_eval_t *x);
+
+/* ---- Any learner, for experiments --------------------------------------
+ *
+ * afm_train keeps what a model file can hold. For the thesis's experiments
+ * (afm-eval: k-fold tables, the imbalance sweep, training curves) a
+ * classifier is the trained learner itself: any learner afm_train knows,
+ * and the naive Bayes baselines "nb-gauss" (Gaussian, §3.2.2) and "nb-kde"
+ * (kernel densities, §3.2.3), which are not linear. It keeps the features
+ * it was trained on and scores any set of its affordance with them. */
+
+typedef struct afm_classifier afm_classifier_t;
+
+/* What a training chose and trained on. */
+typedef struct {
+    double c;                 /* the C chosen (0 for naive Bayes) */
+    int ssvm_iteration;       /* ssvm: the iteration kept at that C; -1 otherwise */
+    int squares;              /* the feature map kept: 0 raw, 1 with squares */
+    double f1_raw, f1_squares; /* squares -1: each map's F1 on the validation rooms
+                               * (the training rooms without) at its threshold;
+                               * NaN for a map not tried or not compared */
+    uint64_t rows;            /* baselines: rows of the final training problem (naive
+                               * Bayes: the positives and the negatives its sample asks
+                               * for); 0 for ssvm */
+    uint64_t positives;       /* of those, positive */
+    double negative_weight;   /* the weight of each negative row (1: unweighted) */
+    double imbalance;         /* negatives per positive the problem stands for */
+} afm_train_report_t;
+
+/* Trains the set's affordance as afm_train does (p NULL: defaults; the
+ * learner may also be "nb-gauss" or "nb-kde", which tune their threshold on
+ * valid and fit on one thread) and stores the classifier in *out (the caller
+ * frees it with afm_classifier_destroy()). *report (may be NULL) says what
+ * was chosen. Returns 0, AFM_EINVAL (as afm_train; ssvm_init, ssvm_cv,
+ * ssvm_tune_threshold, iteration and monitor are for ssvm alone, imbalance
+ * for the others) or AFM_ENOMEM; *out is untouched then. */
+AFM_API int afm_classifier_train(const afm_trainset_t *train, const afm_trainset_t *valid, const afm_train_params_t *p,
+                                 afm_classifier_t **out, afm_train_report_t *report);
+
+/* Frees a classifier. A no-op on NULL. */
+AFM_API void afm_classifier_destroy(afm_classifier_t *c);
+
+/* The classifier's learner ("ssvm", "nb-kde", ...; owned by it) and the
+ * threshold above which its score predicts a pose (NULL / NaN for NULL). */
+AFM_API const char *afm_classifier_learner(const afm_classifier_t *c);
+AFM_API float afm_classifier_threshold(const afm_classifier_t *c);
+
+/* Evaluates the classifier on a set of its affordance and pose grid at its
+ * threshold, with the features it was trained on, scoring with nthreads (0:
+ * every core; naive Bayes scores on one). Returns 0, AFM_EINVAL or
+ * AFM_EMISMATCH (another affordance, heading count or torso levels). */
+AFM_API int afm_classifier_evaluate(const afm_classifier_t *c, const afm_trainset_t *set, int nthreads,
+                                    afm_eval_t *out);
+
+/* Sets the threshold (finite). Returns 0 or AFM_EINVAL. */
+AFM_API int afm_classifier_set_threshold(afm_classifier_t *c, float threshold);
 
 
 /* ---- The S-SVM for F1 on any feature matrix ----------------------------

@@ -481,6 +481,12 @@ SsvmResult train_ssvm(const Dataset &train, const Dataset &valid, const SsvmPara
             next = advance(train, z, w0, wq, ws.last(), p, x, it, moved);
         it.seconds = since(t0);
         result.history.push_back(it);
+        // Model selection (§5.3): the iteration with the best validation F1
+        // (training F1 without validation rooms), the first on a tie.
+        const auto f1 = [&](const SsvmIteration &x) { return (valid.size() ? x.valid : x.train).f1(); };
+        if (f1(result.history.back()) > f1(result.history[result.best]))
+            result.best = result.history.size() - 1;
+        result.history.back().best = result.best;
         if (progress)
             progress(result.history.back());
         if (done) {
@@ -488,13 +494,6 @@ SsvmResult train_ssvm(const Dataset &train, const Dataset &valid, const SsvmPara
             break;
         }
         it = SsvmIteration{};
-    }
-    // Model selection (§5.3): the iteration with the best validation F1.
-    for (size_t i = 0; i < result.history.size(); ++i) {
-        const Counts &a = valid.size() ? result.history[i].valid : result.history[i].train;
-        const Counts &b = valid.size() ? result.history[result.best].valid : result.history[result.best].train;
-        if (a.f1() > b.f1())
-            result.best = i;
     }
     return result;
 }

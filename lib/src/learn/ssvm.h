@@ -86,6 +86,7 @@ struct SsvmIteration {
     double lambda = 0;    // step to the next model along w_qp − w (1 without the line search)
     int line_evaluations = 0; // risk evaluations the line search spent
     Counts train, valid;  // evaluation at threshold 0 of the model
+    size_t best = 0;      // the iteration kept so far: SsvmResult::best had training stopped here
     double seconds = 0;   // since training started
     // Where this iteration's time went: scoring the training poses (the
     // direction w_qp − w), the argmax for the next plane (with splitting the
