@@ -1,28 +1,59 @@
-// afm-eval's pictures (eval.h), drawn with the plot helper of render/plot.h.
+// afm-eval's pictures (eval.h), drawn with afm_render_plots_png.
 #include "eval.h"
 
-#include "common/internal.h"
-#include "render/canvas.h"
-#include "render/plot.h"
+#include "afm/render.h"
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
+#include <stdexcept>
 
 namespace afm_eval {
 
-using afm::render::PlotSeries;
-using afm::render::PlotSpec;
+namespace {
+
+// A series' points, kept alive for the afm_plot_series_t that points at them.
+struct Line {
+    std::string name;
+    std::vector<double> x, y;
+    afm_plot_series_t s;
+    Line() { afm_plot_series_default(&s); }
+    const afm_plot_series_t &series() {
+        s.name = name.c_str();
+        s.x = x.data();
+        s.y = y.data();
+        s.n = x.size();
+        return s;
+    }
+};
+
+void colour(Line &l, const unsigned char rgb[3]) {
+    l.s.use_rgb = 1;
+    std::copy(rgb, rgb + 3, l.s.rgb);
+}
+
+void palette(Line &l, size_t i) {
+    unsigned char rgb[3];
+    afm_plot_palette(i, rgb);
+    colour(l, rgb);
+}
+
+std::vector<afm_plot_series_t> series_of(std::vector<Line> &lines) {
+    std::vector<afm_plot_series_t> out;
+    for (Line &l : lines)
+        out.push_back(l.series());
+    return out;
+}
+
+void write(const afm_plot_t *plots, size_t n, const std::string &path) {
+    if (afm_render_plots_png(plots, n, path.c_str()) != AFM_OK)
+        throw std::runtime_error(afm_error_detail());
+}
+
+} // namespace
 
 void plot_sweep(const std::string &affordance, const std::vector<SweepPoint> &points, const std::string &path) {
-    PlotSpec spec;
-    spec.title = affordance + ": F1 on the test rooms against the training imbalance";
-    spec.xlabel = "log2(#negatives / #positives) of the training sample";
-    spec.ylabel = "F1";
-    spec.ymin = 0;
-    spec.ymax = 1;
-    spec.width = 720;
-    spec.height = 460;
     std::vector<std::string> order;
     std::map<std::string, std::vector<const SweepPoint *>> by;
     for (const SweepPoint &p : points) {
@@ -30,86 +61,102 @@ void plot_sweep(const std::string &affordance, const std::vector<SweepPoint> &po
             order.push_back(p.learner);
         by[p.learner].push_back(&p);
     }
-    for (const std::string &l : order) {
-        std::vector<const SweepPoint *> v = by[l];
+    std::vector<Line> lines(order.size());
+    for (size_t i = 0; i < order.size(); ++i) {
+        std::vector<const SweepPoint *> v = by[order[i]];
         std::stable_sort(v.begin(), v.end(),
                          [](const SweepPoint *a, const SweepPoint *b) { return a->log2_ratio < b->log2_ratio; });
-        PlotSeries s;
-        s.name = l;
+        lines[i].name = order[i];
         for (const SweepPoint *p : v) {
-            s.x.push_back(p->log2_ratio);
-            s.y.push_back(p->counts.f1);
+            lines[i].x.push_back(p->log2_ratio);
+            lines[i].y.push_back(p->counts.f1);
         }
-        spec.series.push_back(std::move(s));
     }
-    afm::render::write_png(afm::render::render_plot(spec), path);
+    const std::vector<afm_plot_series_t> series = series_of(lines);
+    const std::string title = affordance + ": F1 on the test rooms against the training imbalance";
+    afm_plot_t spec;
+    afm_plot_default(&spec);
+    spec.title = title.c_str();
+    spec.xlabel = "log2(#negatives / #positives) of the training sample";
+    spec.ylabel = "F1";
+    spec.ymin = 0;
+    spec.ymax = 1;
+    spec.width = 720;
+    spec.height = 460;
+    spec.series = series.data();
+    spec.n_series = series.size();
+    write(&spec, 1, path);
 }
 
 void plot_curve(const std::string &affordance, const std::vector<CurveRow> &rows, const std::string &path) {
-    PlotSpec f1;
-    const std::string run = rows.empty() ? std::string()
-                                         : afm::format(" (fold %d, C = %g)", rows.front().fold, rows.front().c);
-    f1.title = affordance + ": S-SVM training curve" + run;
-    f1.xlabel = "cutting-plane iteration";
-    f1.ylabel = "F1 at threshold 0";
-    f1.ymin = 0;
-    f1.ymax = 1;
-    f1.width = 720;
-    f1.height = 380;
-    PlotSeries tr, va, te, sel;
-    tr.name = "training rooms";
-    va.name = "validation rooms";
-    te.name = "test rooms";
-    sel.name = "selected iteration";
-    for (PlotSeries *s : {&tr, &va, &te})
-        s->markers = rows.size() <= 80;
+    char run[64] = "";
+    if (!rows.empty())
+        std::snprintf(run, sizeof run, " (fold %d, C = %g)", rows.front().fold, rows.front().c);
+    const std::string title = affordance + ": S-SVM training curve" + run;
+    std::vector<Line> f1(4);
+    f1[0].name = "training rooms";
+    f1[1].name = "validation rooms";
+    f1[2].name = "test rooms";
+    f1[3].name = "selected iteration";
+    for (size_t i = 0; i < 3; ++i)
+        f1[i].s.markers = rows.size() <= 80;
     for (const CurveRow &r : rows) {
-        tr.x.push_back(r.iteration);
-        tr.y.push_back(r.train_f1);
-        va.x.push_back(r.iteration);
-        va.y.push_back(r.valid_f1);
-        te.x.push_back(r.iteration);
-        te.y.push_back(r.test_f1);
+        const double v[3] = {r.train_f1, r.valid_f1, r.test_f1};
+        for (size_t i = 0; i < 3; ++i) {
+            f1[i].x.push_back(r.iteration);
+            f1[i].y.push_back(v[i]);
+        }
         if (r.selected) {
-            sel.x.push_back(r.iteration);
-            sel.y.push_back(r.valid_f1);
+            f1[3].x.push_back(r.iteration);
+            f1[3].y.push_back(r.valid_f1);
         }
     }
-    sel.colour = cv::Scalar(0, 0, 0);
-    sel.thickness = 1;
-    f1.series = {tr, va, te, sel};
+    const unsigned char black[3] = {0, 0, 0};
+    colour(f1[3], black);
+    f1[3].s.thickness = 1;
 
-    PlotSpec obj;
-    obj.title = "objective J, gap J - dual, QP slack (log scale; < 1e-9 not drawn)";
-    obj.xlabel = "cutting-plane iteration";
-    obj.ylabel = "value";
-    obj.log_y = true;
-    obj.width = 720;
-    obj.height = 340;
-    PlotSeries o, gp, x;
-    o.name = "objective J";
-    gp.name = "gap J - dual";
-    x.name = "QP slack";
-    o.markers = gp.markers = x.markers = rows.size() <= 80;
-    o.colour = afm::render::plot_colour(3);
-    gp.colour = afm::render::plot_colour(5);
-    x.colour = afm::render::plot_colour(4);
+    std::vector<Line> obj(3);
+    obj[0].name = "objective J";
+    obj[1].name = "gap J - dual";
+    obj[2].name = "QP slack";
+    palette(obj[0], 3);
+    palette(obj[1], 5);
+    palette(obj[2], 4);
     auto positive = [](double v) { return v > 1e-9 ? v : NAN; }; // rounding, not a value
     for (const CurveRow &r : rows) {
-        o.x.push_back(r.iteration);
-        o.y.push_back(positive(r.objective));
-        gp.x.push_back(r.iteration);
-        gp.y.push_back(positive(r.gap));
-        x.x.push_back(r.iteration);
-        x.y.push_back(positive(r.slack));
+        const double v[3] = {r.objective, r.gap, r.slack};
+        for (size_t i = 0; i < 3; ++i) {
+            obj[i].s.markers = rows.size() <= 80;
+            obj[i].x.push_back(r.iteration);
+            obj[i].y.push_back(positive(v[i]));
+        }
     }
-    obj.series = {o, gp, x};
+    const std::vector<afm_plot_series_t> s1 = series_of(f1), s2 = series_of(obj);
+    afm_plot_t plots[2];
+    afm_plot_default(&plots[0]);
+    afm_plot_default(&plots[1]);
+    plots[0].title = title.c_str();
+    plots[0].xlabel = "cutting-plane iteration";
+    plots[0].ylabel = "F1 at threshold 0";
+    plots[0].ymin = 0;
+    plots[0].ymax = 1;
+    plots[0].width = 720;
+    plots[0].height = 380;
+    plots[0].series = s1.data();
+    plots[0].n_series = s1.size();
+    plots[1].title = "objective J, gap J - dual, QP slack (log scale; < 1e-9 not drawn)";
+    plots[1].xlabel = "cutting-plane iteration";
+    plots[1].ylabel = "value";
+    plots[1].log_y = 1;
+    plots[1].width = 720;
+    plots[1].height = 340;
+    plots[1].series = s2.data();
+    plots[1].n_series = s2.size();
     if (!rows.empty()) {
-        f1.xmin = obj.xmin = 0;
-        f1.xmax = obj.xmax = std::max(1, rows.back().iteration);
+        plots[0].xmin = plots[1].xmin = 0;
+        plots[0].xmax = plots[1].xmax = std::max(1, rows.back().iteration);
     }
-    afm::render::write_png(
-        afm::render::stack_vertical({afm::render::render_plot(f1), afm::render::render_plot(obj)}), path);
+    write(plots, 2, path);
 }
 
 } // namespace afm_eval

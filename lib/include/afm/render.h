@@ -1,4 +1,5 @@
-/* afm/render.h — pictures of scenes for people (PNG, drawn with OpenCV).
+/* afm/render.h — pictures of scenes for people (PNG, drawn with OpenCV),
+ * and the line plots of the learning figures.
  *
  * Plan views look down the z axis with +x to the right and +y up, one
  * voxel column per `pixels_per_voxel`² block of pixels, with a 1 m scale
@@ -8,6 +9,8 @@
  */
 #ifndef AFM_RENDER_H
 #define AFM_RENDER_H
+
+#include <stddef.h>
 
 #include "afm/common.h"
 #include "afm/labels.h"
@@ -125,6 +128,61 @@ typedef struct {
  * grid or overlay), AFM_ERANGE or AFM_EIO. */
 AFM_API int afm_render_plan_png(const afm_scene_t *scene, const afm_render_overlay_t *overlay,
                                 const afm_render_params_t *params, const char *path);
+
+/* ---- line plots (learning figures: imbalance sweeps, training curves) ----
+ *
+ * Axes with tick marks at round numbers, tick labels, axis labels and a
+ * title; one polyline per series with optional point markers; a legend.
+ * White ground, dark ink, like the plan views. */
+
+/* Where the legend goes. */
+typedef enum {
+    AFM_PLOT_LEGEND_AUTO = 0, /* the corner of the plotting area whose box covers
+                               * the fewest points of the lines (ties: top right first) */
+    AFM_PLOT_LEGEND_TOP_RIGHT = 1,
+    AFM_PLOT_LEGEND_BOTTOM_RIGHT = 2,
+    AFM_PLOT_LEGEND_TOP_LEFT = 3,
+    AFM_PLOT_LEGEND_BOTTOM_LEFT = 4,
+    AFM_PLOT_LEGEND_NONE = 5
+} afm_plot_legend_t;
+
+/* One line of a plot. */
+typedef struct {
+    const char *name;        /* legend entry; NULL or "": not listed */
+    const double *x, *y;     /* n points; a non-finite y breaks the line */
+    size_t n;
+    int use_rgb;             /* 1: drawn in rgb; 0 (default): in the palette's
+                              * colour for the series' index (afm_plot_palette) */
+    unsigned char rgb[3];
+    int thickness;           /* line width, pixels; default 2, range [1, 20] */
+    int markers;             /* 1 (default): a small filled circle at every point */
+} afm_plot_series_t;
+
+/* One plot. */
+typedef struct {
+    const char *title, *xlabel, *ylabel; /* NULL: none */
+    const afm_plot_series_t *series;
+    size_t n_series;
+    /* Axis ranges; NaN (the default) extends the data's range to round
+     * ticks; a finite value is used exactly. */
+    double xmin, xmax, ymin, ymax;
+    int log_y;               /* 1: logarithmic y axis (base 10), only positive y drawn */
+    int width, height;       /* pixels; default 640 × 420, at least 160 × 120 */
+    int legend;              /* an afm_plot_legend_t; default AFM_PLOT_LEGEND_AUTO */
+} afm_plot_t;
+
+/* Fill s and p with the defaults above (no points, no series). */
+AFM_API void afm_plot_series_default(afm_plot_series_t *s);
+AFM_API void afm_plot_default(afm_plot_t *p);
+
+/* The palette's colour i (Tableau 10: ten distinct colours, then repeats). */
+AFM_API void afm_plot_palette(size_t i, unsigned char rgb[3]);
+
+/* Draws plots[0..n) one above the other, centred on a white ground (the
+ * widest sets the width), and writes them as a PNG (atomically). Returns 0,
+ * AFM_EINVAL (NULL argument, n == 0, a series without its arrays, a bad
+ * thickness, size or legend) or AFM_EIO. */
+AFM_API int afm_render_plots_png(const afm_plot_t *plots, size_t n, const char *path);
 
 #ifdef __cplusplus
 }

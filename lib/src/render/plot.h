@@ -1,8 +1,8 @@
 // Line plots for the learning figures (imbalance sweeps, training curves):
 // axes with tick marks at round numbers, tick labels, axis labels, a title,
 // one polyline per series with optional point markers, and a legend. Drawn
-// with OpenCV into a BGR image; internal C++ (no C API yet), used by
-// afm-eval. Pictures read like the plan views (canvas.h): white ground, dark
+// with OpenCV into a BGR image; the C API is afm_render_plots_png
+// (plot_api.cpp, afm/render.h). Pictures read like the plan views (canvas.h): white ground, dark
 // ink, Hershey simplex text.
 //
 // Thread contract: pure functions of their arguments; reentrant.
