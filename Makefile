@@ -53,8 +53,22 @@ OPENCV_LIBS := -lopencv_imgcodecs -lopencv_imgproc -lopencv_core
 WARN := -Wall -Wextra -Werror
 # No fused multiply-adds behind our back: generated rooms and sampled meshes
 # must come out bit-identical on every machine.
+#
+# Include paths follow the layers of docs/architecture.md: everything sees
+# the public C API (lib/include) and nothing more, unless named below. The
+# library's own objects add its private headers and afm_support
+# (PRIVATE_INC); so do the programs that test or measure the library's
+# internals, as the library itself: the unit tests (tests/unit), the
+# benchmarks of internal functions (BENCH_INTERNAL), fuzz_svmlight
+# (tests/fuzz/fuzz.mk) and the experiments. afmd adds afm_support alone.
 CXXFLAGS_ALL := -std=c++17 $(OPT) $(WARN) $(SANFLAGS) -ffp-contract=off -fPIC -pthread \
-	-Ilib/include -Ilib/src -Isupport/include $(PKG_CFLAGS) $(OPENCV_CFLAGS) $(CXXFLAGS)
+	-Ilib/include $(PKG_CFLAGS) $(OPENCV_CFLAGS) $(CXXFLAGS)
+SUPPORT_INC := -Isupport/include
+PRIVATE_INC := -Ilib/src $(SUPPORT_INC)
+# libafm.so exports what AFM_API marks (afm/common.h) and nothing else:
+# hidden by default, and lib/libafm.map for the standard library's
+# templates (tests/cli/test_exports.sh checks it).
+VISIBILITY := -fvisibility=hidden -fvisibility-inlines-hidden
 CFLAGS_ALL := -std=c11 $(OPT) $(WARN) $(SANFLAGS) -fPIC -pthread -Ilib/include $(CFLAGS)
 LDFLAGS_ALL := $(SANFLAGS) -pthread $(LDFLAGS)
 # FCL by hand: its fcl.pc adds -std=c++11, which would override ours.
@@ -68,7 +82,6 @@ LIBS_ALL := $(PKG_LIBS) $(FCL_LIBS) $(OPENCV_LIBS) -llinear -lm
 SUPPORT_SRCS := $(sort $(wildcard support/src/*.cpp))
 SUPPORT_OBJS := $(SUPPORT_SRCS:%.cpp=$(BUILD)/obj/%.o)
 SUPPORT_A := $(BUILD)/lib/libafm_support.a
-SUPPORT_INC := -Isupport/include
 
 # --- the library -----------------------------------------------------------
 LIB_SRCS := $(shell find lib/src -name '*.cpp' | sort)
@@ -91,6 +104,10 @@ BENCH_SRCS := $(filter-out bench/bench_main.cpp,$(sort $(wildcard bench/bench_*.
 BENCH_BINS := $(BENCH_SRCS:bench/%.cpp=$(BUILD)/bench/%)
 BENCH_COMMON := $(filter-out $(BENCH_SRCS),$(sort $(wildcard bench/*.cpp)))
 BENCH_COMMON_OBJS := $(BENCH_COMMON:%.cpp=$(BUILD)/obj/%.o)
+# The benchmarks of the library's internal functions (the F1 argmax, the
+# S-SVM's parts, the scorer's engines), which include lib/src as unit tests
+# do; the others measure the public API.
+BENCH_INTERNAL := bench_learn bench_peer_set bench_map bench_score
 
 # --- LCM messages and the programs that use them (needs TEST_BIN above) ---
 include lcmtypes/lcmtypes.mk
@@ -115,6 +132,10 @@ $(BUILD)/obj/%.o: %.cpp
 	@mkdir -p $(dir $@)
 	$(CXX) $(CXXFLAGS_ALL) -MMD -MP -c $< -o $@
 
+$(LIB_OBJS): CXXFLAGS_ALL += $(PRIVATE_INC) $(VISIBILITY)
+$(SUPPORT_OBJS): CXXFLAGS_ALL += $(SUPPORT_INC) $(VISIBILITY)
+$(TEST_OBJS): CXXFLAGS_ALL += $(PRIVATE_INC)
+
 $(SUPPORT_A): $(SUPPORT_OBJS)
 	@mkdir -p $(dir $@)
 	rm -f $@ && ar rcs $@ $^
@@ -123,9 +144,10 @@ $(LIB_A): $(LIB_OBJS) $(SUPPORT_OBJS)
 	@mkdir -p $(dir $@)
 	rm -f $@ && ar rcs $@ $^
 
-$(LIB_SO): $(LIB_OBJS) $(SUPPORT_OBJS)
+$(LIB_SO): $(LIB_OBJS) $(SUPPORT_OBJS) lib/libafm.map
 	@mkdir -p $(dir $@)
-	$(CXX) -shared -Wl,-soname,libafm.so.0 $(LDFLAGS_ALL) -o $@ $^ $(LIBS_ALL)
+	$(CXX) -shared -Wl,-soname,libafm.so.0 -Wl,--version-script=lib/libafm.map $(LDFLAGS_ALL) -o $@ \
+		$(LIB_OBJS) $(SUPPORT_OBJS) $(LIBS_ALL)
 
 # Tools link the static library so that build/bin programs run in place.
 define tool_rule
@@ -139,13 +161,17 @@ $(TEST_BIN): $(TEST_OBJS) $(LIB_A)
 	@mkdir -p $(dir $@)
 	$(CXX) $(LDFLAGS_ALL) -o $@ $(TEST_OBJS) $(LIB_A) $(LIBS_ALL) -lgtest -lgtest_main
 
+$(BENCH_INTERNAL:%=$(BUILD)/obj/bench/%.o): CXXFLAGS_ALL += $(PRIVATE_INC)
+
 $(BUILD)/bench/%: $(BUILD)/obj/bench/%.o $(BENCH_COMMON_OBJS) $(LIB_A)
 	@mkdir -p $(dir $@)
 	$(CXX) $(LDFLAGS_ALL) -o $@ $< $(BENCH_COMMON_OBJS) $(LIB_A) $(LIBS_ALL) $(BENCH_LIBS)
 
 # Experiments (experiments/*.cpp, one program each): not installed, not
-# tested; docs/results.md says which numbers each made.
+# tested; docs/results.md says which numbers each made. They study the
+# library's internals, so they see lib/src.
 EXPERIMENT_BINS := $(patsubst experiments/%.cpp,$(BUILD)/experiments/%,$(wildcard experiments/*.cpp))
+$(EXPERIMENT_BINS:$(BUILD)/experiments/%=$(BUILD)/obj/experiments/%.o): CXXFLAGS_ALL += $(PRIVATE_INC)
 experiments: $(EXPERIMENT_BINS)
 $(BUILD)/experiments/%: $(BUILD)/obj/experiments/%.o $(LIB_A)
 	@mkdir -p $(dir $@)

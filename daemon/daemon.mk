@@ -2,7 +2,9 @@
 #
 # daemon/*.cpp except main.cpp are the daemon's parts; they go into
 # $(BUILD)/lib/libafmd.a so that tests (tests/daemon/) link them without
-# main. $(BUILD)/bin/afmd is main.cpp plus those parts.
+# main. $(BUILD)/bin/afmd is main.cpp plus those parts. They see the
+# public API and afm_support, never lib/src; whatever links them links
+# $(SUPPORT_A) too.
 
 AFMD_SRCS := $(filter-out daemon/main.cpp,$(sort $(wildcard daemon/*.cpp)))
 AFMD_OBJS := $(AFMD_SRCS:%.cpp=$(BUILD)/obj/%.o)
@@ -15,6 +17,8 @@ AFMD_TEST_BIN := $(BUILD)/tests/afmd-unit
 DDS_LIBS := -lddsc
 
 $(AFMD_OBJS) $(BUILD)/obj/daemon/main.o $(AFMD_TEST_OBJS): CXXFLAGS_ALL += $(LCMTYPES_CFLAGS) -Idaemon
+# afmd's parts use afm_support (support/README.md) besides the public API.
+$(AFMD_OBJS): CXXFLAGS_ALL += $(SUPPORT_INC)
 $(AFMD_OBJS) $(BUILD)/obj/daemon/main.o $(AFMD_TEST_OBJS): | $(LCMTYPES_HDRS)
 
 $(AFMD_LIB): $(AFMD_OBJS)

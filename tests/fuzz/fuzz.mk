@@ -19,6 +19,11 @@ FUZZ_REPLAY_MAIN := $(BUILD)/obj/tests/fuzz/replay_main.o
 FUZZ_AFMD_OBJS := $(patsubst %.cpp,$(BUILD)/obj/%.o,$(filter tests/fuzz/fuzz_afmd_%,$(FUZZ_HARNESS_SRCS)))
 tests: $(FUZZ_REPLAY_BINS)
 
+# fuzz_svmlight fuzzes the SVM-light parser on buffers and the S-SVM's
+# history, which are internal (learn/feature_matrix.h, ssvm_matrix.h), so
+# it sees lib/src as unit tests do; the others need the public API alone.
+$(BUILD)/obj/tests/fuzz/fuzz_svmlight.o: CXXFLAGS_ALL += $(PRIVATE_INC)
+
 $(FUZZ_AFMD_OBJS): CXXFLAGS_ALL += $(LCMTYPES_CFLAGS) -Idaemon -I$(DDS_GEN_DIR)
 $(FUZZ_AFMD_OBJS): | $(LCMTYPES_HDRS) $(DDS_GEN_HDR)
 
