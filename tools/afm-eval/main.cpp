@@ -32,6 +32,7 @@
 #include <cstdarg>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <map>
 #include <memory>
 #include <set>
@@ -253,14 +254,15 @@ struct Trained {
     std::string note; // one line for the progress output
 };
 
-// The parameters of learner on the feature map of --features.
-afm_train_params_t params_of(const std::string &learner, const Options &o) {
+// The parameters of learner (kept by the caller) on the feature map of
+// --features.
+afm_train_params_t params_of(const char *learner, const Options &o) {
     afm_train_params_t p;
     afm_train_params_default(&p);
-    p.learner = learner.c_str();
+    p.learner = learner;
     p.nthreads = o.threads;
     p.squares = o.squares;
-    if (!o.cs.empty() && learner.rfind("nb-", 0) != 0) {
+    if (!o.cs.empty() && std::strncmp(learner, "nb-", 3) != 0) {
         p.c = o.cs.data();
         p.n_c = o.cs.size();
     }
@@ -280,7 +282,7 @@ Classifier train_or_throw(const afm_trainset_t *tr, const afm_trainset_t *va, co
 // A baseline, at `imbalance` negatives per positive when > 0 (the sweep).
 Classifier train_baseline(const std::string &learner, const afm_trainset_t *tr, const afm_trainset_t *va,
                           const Options &o, double imbalance, afm_train_report_t *rep) {
-    afm_train_params_t p = params_of(learner, o);
+    afm_train_params_t p = params_of(learner.c_str(), o);
     if (imbalance > 0) {
         p.imbalance = imbalance;
         p.max_negatives = o.sweep_cap;

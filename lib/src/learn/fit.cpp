@@ -185,8 +185,10 @@ Trained train_nb(const std::string &learner, const Dataset &train, const Dataset
     if (o.max_negatives)
         p.max_negatives = static_cast<size_t>(o.max_negatives);
     const double pos = static_cast<double>(train.positives());
-    if (o.imbalance > 0)
-        p.max_negatives = static_cast<size_t>(std::min(std::ceil(o.imbalance * pos), static_cast<double>(p.max_negatives)));
+    if (o.imbalance > 0) {
+        const double want = std::ceil(o.imbalance * pos);
+        p.max_negatives = static_cast<size_t>(std::min(want, static_cast<double>(p.max_negatives)));
+    }
     rep.rows = train.positives() + p.max_negatives;
     rep.positives = train.positives();
     rep.imbalance = static_cast<double>(p.max_negatives) / pos;
