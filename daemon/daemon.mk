@@ -2,7 +2,9 @@
 #
 # daemon/*.cpp except main.cpp are the daemon's parts; they go into
 # $(BUILD)/lib/libafmd.a so that tests (tests/daemon/) link them without
-# main. $(BUILD)/bin/afmd is main.cpp plus those parts.
+# main. $(BUILD)/bin/afmd is main.cpp plus those parts. They see the
+# public API and afm_support, never lib/src; whatever links them links
+# $(SUPPORT_A) too.
 
 AFMD_SRCS := $(filter-out daemon/main.cpp,$(sort $(wildcard daemon/*.cpp)))
 AFMD_OBJS := $(AFMD_SRCS:%.cpp=$(BUILD)/obj/%.o)
@@ -15,19 +17,21 @@ AFMD_TEST_BIN := $(BUILD)/tests/afmd-unit
 DDS_LIBS := -lddsc
 
 $(AFMD_OBJS) $(BUILD)/obj/daemon/main.o $(AFMD_TEST_OBJS): CXXFLAGS_ALL += $(LCMTYPES_CFLAGS) -Idaemon
+# afmd's parts use afm_support (support/README.md) besides the public API.
+$(AFMD_OBJS): CXXFLAGS_ALL += $(SUPPORT_INC)
 $(AFMD_OBJS) $(BUILD)/obj/daemon/main.o $(AFMD_TEST_OBJS): | $(LCMTYPES_HDRS)
 
 $(AFMD_LIB): $(AFMD_OBJS)
 	@mkdir -p $(dir $@)
 	rm -f $@ && ar rcs $@ $^
 
-$(AFMD_BIN): $(BUILD)/obj/daemon/main.o $(AFMD_LIB) $(LIB_A) $(LCMTYPES_LIB)
+$(AFMD_BIN): $(BUILD)/obj/daemon/main.o $(AFMD_LIB) $(SUPPORT_A) $(LIB_A) $(LCMTYPES_LIB)
 	@mkdir -p $(dir $@)
-	$(CXX) $(LDFLAGS_ALL) -o $@ $< $(AFMD_LIB) $(LIB_A) $(LCMTYPES_LIBS) $(LIBS_ALL) $(DDS_LIBS)
+	$(CXX) $(LDFLAGS_ALL) -o $@ $< $(AFMD_LIB) $(SUPPORT_A) $(LIB_A) $(LCMTYPES_LIBS) $(LIBS_ALL) $(DDS_LIBS)
 
-$(AFMD_TEST_BIN): $(AFMD_TEST_OBJS) $(AFMD_LIB) $(LIB_A) $(LCMTYPES_LIB)
+$(AFMD_TEST_BIN): $(AFMD_TEST_OBJS) $(AFMD_LIB) $(SUPPORT_A) $(LIB_A) $(LCMTYPES_LIB)
 	@mkdir -p $(dir $@)
-	$(CXX) $(LDFLAGS_ALL) -o $@ $(AFMD_TEST_OBJS) $(AFMD_LIB) $(LIB_A) $(LCMTYPES_LIBS) $(LIBS_ALL) $(DDS_LIBS) \
+	$(CXX) $(LDFLAGS_ALL) -o $@ $(AFMD_TEST_OBJS) $(AFMD_LIB) $(SUPPORT_A) $(LIB_A) $(LCMTYPES_LIBS) $(LIBS_ALL) $(DDS_LIBS) \
 		-lgtest -lgtest_main
 
 # Experiments on afmd's World (experiments/afmd_*.cpp, see the Makefile's
@@ -36,9 +40,9 @@ AFMD_EXPERIMENTS := $(patsubst experiments/%.cpp,$(BUILD)/experiments/%,$(wildca
 AFMD_EXPERIMENT_OBJS := $(AFMD_EXPERIMENTS:$(BUILD)/experiments/%=$(BUILD)/obj/experiments/%.o)
 $(AFMD_EXPERIMENT_OBJS): CXXFLAGS_ALL += $(LCMTYPES_CFLAGS) -Idaemon
 $(AFMD_EXPERIMENT_OBJS): | $(LCMTYPES_HDRS)
-$(AFMD_EXPERIMENTS): $(BUILD)/experiments/%: $(BUILD)/obj/experiments/%.o $(AFMD_LIB) $(LIB_A) $(LCMTYPES_LIB)
+$(AFMD_EXPERIMENTS): $(BUILD)/experiments/%: $(BUILD)/obj/experiments/%.o $(AFMD_LIB) $(SUPPORT_A) $(LIB_A) $(LCMTYPES_LIB)
 	@mkdir -p $(dir $@)
-	$(CXX) $(LDFLAGS_ALL) -o $@ $< $(AFMD_LIB) $(LIB_A) $(LCMTYPES_LIBS) $(LIBS_ALL) $(DDS_LIBS)
+	$(CXX) $(LDFLAGS_ALL) -o $@ $< $(AFMD_LIB) $(SUPPORT_A) $(LIB_A) $(LCMTYPES_LIBS) $(LIBS_ALL) $(DDS_LIBS)
 
 .PHONY: afmd
 afmd: $(AFMD_BIN)
@@ -95,6 +99,6 @@ $(BUILD)/tests/afm-dds-reader: $(DDS_READER_OBJ) $(DDS_GEN_OBJ)
 	@mkdir -p $(dir $@)
 	$(CXX) $(LDFLAGS_ALL) -o $@ $^ $(DDS_LIBS)
 
-$(BUILD)/tests/afm-dds-writer: $(DDS_WRITER_OBJ) $(AFMD_LIB) $(LIB_A) $(LCMTYPES_LIB)
+$(BUILD)/tests/afm-dds-writer: $(DDS_WRITER_OBJ) $(AFMD_LIB) $(SUPPORT_A) $(LIB_A) $(LCMTYPES_LIB)
 	@mkdir -p $(dir $@)
-	$(CXX) $(LDFLAGS_ALL) -o $@ $< $(AFMD_LIB) $(LIB_A) $(LCMTYPES_LIBS) $(LIBS_ALL) $(DDS_LIBS)
+	$(CXX) $(LDFLAGS_ALL) -o $@ $< $(AFMD_LIB) $(SUPPORT_A) $(LIB_A) $(LCMTYPES_LIBS) $(LIBS_ALL) $(DDS_LIBS)
