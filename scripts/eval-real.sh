@@ -17,6 +17,8 @@
 #       default model's recipe is choose)
 #   AFFORDANCES="standing-working ..." (default: every affordance)
 #   EVAL_ARGS="-c 0.001,0.01" more afm-eval options for (b) and (c)
+#   SYNTH_ROOMS=DIR the synthetic rooms of (c) (default $BUILD/rooms, the
+#       benchmark set, made when missing; any afm-synth --benchmark DIR)
 #   VALID_EVERY=2: every 2nd training room validates, counted apart among
 #       the rooms with positives of the affordance and those without
 #       (afm-eval --valid-stratified): only 2-5 of the 7 rooms have any
@@ -52,8 +54,8 @@ for part in $PARTS; do
     echo "== (b) real only: afm-eval ${args[*]} (${#dirs[@]} scans)"
     "$BUILD/bin/afm-eval" "${args[@]}" --csv "$OUT/real.csv" "${dirs[@]}" | tee "$OUT/real.txt" ;;
   c)
-    synth=$BUILD/rooms
-    if [ ! -f "$synth/workshop-05/labels.json" ]; then
+    synth=${SYNTH_ROOMS:-$BUILD/rooms}
+    if [ -z "${SYNTH_ROOMS:-}" ] && [ ! -f "$synth/workshop-05/labels.json" ]; then
       echo "== afm-synth --benchmark $synth"
       "$BUILD/bin/afm-synth" -q --benchmark "$synth"
     fi

@@ -687,3 +687,48 @@ TEST(SynthRender, PlanViewPng) {
     std::remove(path.c_str());
     EXPECT_EQ(afm_synth_render_png(r.get(), nullptr, 5, path.c_str()), AFM_EINVAL);
 }
+
+// chair_gap: a chair pushed to a desk stands with its seat's front that far
+// from the edge, so its centre is the gap plus half the seat's depth
+// (0.40-0.48 m) from the desk's rectangle; out-of-range gaps are refused.
+TEST(SynthLayout, ChairGapSetsHowFarChairsStandFromTheirDesk) {
+    const auto edge_distance = [](const afm_synth_item_t &c, const afm_synth_item_t &d) {
+        const double dx = c.cx - d.cx, dy = c.cy - d.cy, ca = std::cos(d.yaw), sa = std::sin(d.yaw);
+        const double u = std::fabs(ca * dx + sa * dy) - d.length / 2, v = std::fabs(-sa * dx + ca * dy) - d.width / 2;
+        return std::hypot(std::max(u, 0.0), std::max(v, 0.0));
+    };
+    for (double gap : {0.10, 0.35}) {
+        int chairs = 0;
+        for (uint64_t seed = 0; seed < 6; ++seed) {
+            afm_synth_params_t p;
+            afm_synth_params_default(&p);
+            p.seed = seed;
+            p.chair_gap_min = p.chair_gap_max = gap;
+            p.views_per_stop = 1; // the layout is the test, not the scan
+            p.view_spacing = 5;
+            Room r(afm_synth_room_create(&p));
+            ASSERT_NE(r, nullptr) << afm_error_detail();
+            const auto items = items_of(r.get());
+            for (const auto &c : items) {
+                if ((c.kind != AFM_ITEM_OFFICE_CHAIR && c.kind != AFM_ITEM_CHAIR) || c.faces_item < 0)
+                    continue;
+                const double d = edge_distance(c, items[static_cast<size_t>(c.faces_item)]);
+                EXPECT_GE(d, gap + 0.20 - 0.01) << c.name;
+                EXPECT_LE(d, gap + 0.24 + 0.01) << c.name;
+                ++chairs;
+            }
+        }
+        EXPECT_GE(chairs, 4) << gap;
+    }
+    afm_synth_params_t p;
+    afm_synth_params_default(&p);
+    EXPECT_DOUBLE_EQ(p.chair_gap_min, 0.10);
+    EXPECT_DOUBLE_EQ(p.chair_gap_max, 0.18);
+    p.chair_gap_min = 0.3;
+    p.chair_gap_max = 0.2;
+    EXPECT_EQ(afm_synth_room_create(&p), nullptr);
+    EXPECT_NE(std::strstr(afm_error_detail(), "chair_gap_max"), nullptr) << afm_error_detail();
+    p.chair_gap_min = 0;
+    p.chair_gap_max = 0.7;
+    EXPECT_EQ(afm_synth_room_create(&p), nullptr);
+}

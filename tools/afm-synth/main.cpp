@@ -56,6 +56,10 @@ const char kUsage[] =
     "      --bar-stools       label the bar stools at kitchen islands sitting-working\n"
     "                         (seats 0.62-0.72 m, reached by the pose grid's seat\n"
     "                         levels; default: stools unlabelled)\n"
+    "      --chair-gap MIN:MAX  a chair pushed to a desk or table stands with its seat's\n"
+    "                         front MIN-MAX m from the edge (default 0.10:0.18, drawn\n"
+    "                         up to work; 0:0.40 spreads them as unused chairs stand,\n"
+    "                         up to the real label rule's reach)\n"
     "      --single-view K    the cloud is camera frame K of the walk alone (0, 1, ...;\n"
     "                         6 per stop): one RGB-D frame, the camera as sensor\n"
     "                         origin, which room.pcd keeps (room.ply does not);\n"
@@ -94,6 +98,7 @@ struct Options {
     bool real_heights = false; // afm_synth_params_t.real_heights
     bool bar_stools = false;   // afm_synth_params_t.bar_stools
     int single_view = -1;      // afm_synth_params_t.single_view
+    double chair_gap_min = 0.10, chair_gap_max = 0.18; // afm_synth_params_t.chair_gap_*
     bool camera_frame = false; // write the single view's cloud in its camera's frame
 };
 
@@ -146,6 +151,8 @@ bool one_room(const Options &o, afm_room_kind_t kind, uint64_t seed, const std::
     p.real_heights = o.real_heights ? 1 : 0;
     p.bar_stools = o.bar_stools ? 1 : 0;
     p.single_view = o.single_view;
+    p.chair_gap_min = o.chair_gap_min;
+    p.chair_gap_max = o.chair_gap_max;
     afm_synth_room_t *room = afm_synth_room_create(&p);
     if (!room)
         return fail_msg("cannot generate room", dir, AFM_EINVAL);
@@ -226,7 +233,7 @@ int main(int argc, char **argv) {
     Options o;
     const char *out_dir = nullptr, *bench_dir = nullptr;
     long count = 6;
-    enum { kBench = 256, kCount, kNoPly, kNoPcd, kPpm, kMaxPoints, kSwivel, kRealHeights, kBarStools, kSingleView, kCameraFrame };
+    enum { kBench = 256, kCount, kNoPly, kNoPcd, kPpm, kMaxPoints, kSwivel, kRealHeights, kBarStools, kSingleView, kCameraFrame, kChairGap };
     static const option opts[] = {{"kind", required_argument, nullptr, 'k'},
                                   {"seed", required_argument, nullptr, 's'},
                                   {"out", required_argument, nullptr, 'o'},
@@ -241,6 +248,7 @@ int main(int argc, char **argv) {
                                   {"bar-stools", no_argument, nullptr, kBarStools},
                                   {"single-view", required_argument, nullptr, kSingleView},
                                   {"camera-frame", no_argument, nullptr, kCameraFrame},
+                                  {"chair-gap", required_argument, nullptr, kChairGap},
                                   {"quiet", no_argument, nullptr, 'q'},
                                   {"help", no_argument, nullptr, 'h'},
                                   {nullptr, 0, nullptr, 0}};
@@ -275,6 +283,18 @@ int main(int argc, char **argv) {
             o.swivel = std::strtod(optarg, &end);
             if (end == optarg || *end || !(o.swivel >= 0 && o.swivel <= 1))
                 usage_error("--swivel needs a probability in [0, 1], not '%s'", optarg);
+            break;
+        }
+        case kChairGap: {
+            char *end = nullptr;
+            o.chair_gap_min = std::strtod(optarg, &end);
+            if (end == optarg || *end != ':')
+                usage_error("--chair-gap needs MIN:MAX in metres, not '%s'", optarg);
+            const char *max = end + 1;
+            o.chair_gap_max = std::strtod(max, &end);
+            if (end == max || *end || !(o.chair_gap_min >= 0 && o.chair_gap_min <= o.chair_gap_max &&
+                                        o.chair_gap_max <= 0.6))
+                usage_error("--chair-gap needs 0 <= MIN <= MAX <= 0.60 (metres), not '%s'", optarg);
             break;
         }
         case kMaxPoints: o.max_points = static_cast<uint64_t>(integer(optarg, "--max-points", 1000, 100000000)); break;

@@ -143,6 +143,16 @@ typedef struct {
      * whole walk). Range [-1, 100 000]; a frame past the walk's last is
      * AFM_ERANGE. */
     int single_view;
+    /* The gap between the seat's front edge and the desk's or table's edge
+     * of a chair pushed to it, drawn uniformly from [chair_gap_min,
+     * chair_gap_max] metres. The defaults 0.10-0.18 m are a chair drawn up
+     * to work (knees and elbows clear the top); unused chairs stand
+     * anywhere from touching the edge to pulled back, and the label rule of
+     * real scans (docs/labels.md) calls a chair sitting-working up to 0.60 m
+     * from its seat centre to the top, a gap of about 0.40 m: 0.00-0.40
+     * spreads the rooms so. Range 0 <= min <= max <= 0.60. */
+    double chair_gap_min;
+    double chair_gap_max;
 } afm_synth_params_t;
 
 /* Fills p with the documented defaults. */

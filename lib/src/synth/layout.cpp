@@ -145,9 +145,10 @@ int chair_at(Ctx &c, int table, const Pose2 &edge_frame, int group, bool office,
     Pose2 p;
     double swivel = 0; // an office chair turned on its base, still at the desk
     if (!away) {
-        // Seat front 0.10–0.18 m from the edge: close enough for the hands to
-        // reach the top, far enough that knees and elbows clear it.
-        const double gap = c.rng.uniform(0.10, 0.18);
+        // Seat front 0.10–0.18 m from the edge by default: close enough for
+        // the hands to reach the top, far enough that knees and elbows
+        // clear it (afm_synth_params_t.chair_gap_min/max).
+        const double gap = c.rng.uniform(c.room.params.chair_gap_min, c.room.params.chair_gap_max);
         p = edge_frame.child(gap + d.depth / 2, c.rng.uniform(-0.08, 0.08), M_PI + c.rng.uniform(-0.08, 0.08));
         // Drawn only when asked for, so that rooms made without it stay
         // exactly as they were.

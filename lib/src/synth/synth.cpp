@@ -60,6 +60,8 @@ void check_params(const afm_synth_params_t &p) {
     range(p.real_heights, 0, 1, "real_heights");
     range(p.bar_stools, 0, 1, "bar_stools");
     range(p.single_view, -1, 100000, "single_view");
+    range(p.chair_gap_min, 0, 0.6, "chair_gap_min");
+    range(p.chair_gap_max, p.chair_gap_min, 0.6, "chair_gap_max");
     if (p.max_points > 100000000)
         afm::fail(AFM_EINVAL, "afm_synth_params_t.max_points = %llu, expected at most 100 000 000",
                   static_cast<unsigned long long>(p.max_points));
@@ -125,6 +127,8 @@ void afm_synth_params_default(afm_synth_params_t *p) {
     p->real_heights = 0;
     p->bar_stools = 0;
     p->single_view = -1;
+    p->chair_gap_min = 0.10;
+    p->chair_gap_max = 0.18;
 }
 
 afm_synth_room_t *afm_synth_room_create(const afm_synth_params_t *params) {
