@@ -11,6 +11,8 @@
 #   make install PREFIX=/usr/local
 #   make fuzz FUZZ_SECONDS=30    run the libFuzzer harnesses (clang)
 #   make soak SOAK_MINUTES=30    afmd under load for that long (not in make test)
+#   make faults FAULT_KILLS=100  afmd killed, on a full disk, with a corrupt
+#                   snapshot (make test runs it with 5 kills)
 #   SAN=1           build with AddressSanitizer + UndefinedBehaviorSanitizer
 #                   (into build/san/ so it never mixes with the normal build)
 #   SAN=thread      build with ThreadSanitizer into build/tsan/ (the daemon's
@@ -117,7 +119,7 @@ include daemon/bench.mk
 # --- the fuzz harnesses as seed-replay programs (needs the daemon above) ---
 include tests/fuzz/fuzz.mk
 
-.PHONY: all lib tools tests test bench demo deps install uninstall fuzz soak clean model experiments labels-real eval-real
+.PHONY: all lib tools tests test bench demo deps install uninstall fuzz soak faults clean model experiments labels-real eval-real
 # Keep every object: pattern-rule intermediates are otherwise deleted.
 .SECONDARY:
 .DEFAULT_GOAL := all
@@ -197,6 +199,11 @@ SOAK_MINUTES ?= 30
 soak: deps
 	@$(MAKE) --no-print-directory -j$(NPROC) all
 	@BUILD=$(BUILD) SOAK_MINUTES=$(SOAK_MINUTES) scripts/soak.sh
+
+FAULT_KILLS ?= 100
+faults: deps
+	@$(MAKE) --no-print-directory -j$(NPROC) all
+	@AFM_BUILD=$(BUILD) FAULT_KILLS=$(FAULT_KILLS) bash tests/cli/test_afmd_faults.sh
 
 demo: deps
 	@$(MAKE) --no-print-directory -j$(NPROC) all

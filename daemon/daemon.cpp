@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
@@ -85,13 +86,7 @@ Daemon::Daemon(const Config &c)
         if (!make_dirs(c.state_dir))
             throw std::runtime_error(c.state_dir + ": cannot create the state directory: " + std::strerror(errno));
         remove_stale_temporaries(c.state_dir, kSnapshot);
-        const std::string path = c.state_dir + "/" + kSnapshot;
-        if (world_->load(path)) {
-            log_info("restored %s (%zu OctoMap nodes)%s", path.c_str(), world_->octree().size(),
-                     world_->has_map() ? "" : ", nothing occupied yet");
-            if (world_->has_map())
-                view_ = make_view(world_->map(), world_->scene(), cfg_.robot_radius, 0);
-        }
+        restore(c.state_dir + "/" + kSnapshot);
     }
     if (!c.write_map.empty() && !make_dirs(c.write_map))
         throw std::runtime_error(c.write_map + ": cannot create the --write-map directory: " + std::strerror(errno));
@@ -312,6 +307,27 @@ void Daemon::publish_map(int64_t utime) {
     } catch (const std::exception &e) {
         note_error(e.what());
     }
+}
+
+void Daemon::restore(const std::string &path) {
+    try {
+        if (!world_->load(path))
+            return;
+    } catch (const std::exception &e) {
+        // A snapshot afmd cannot read (torn by a disk fault, written by
+        // another resolution, edited by hand) is moved aside, never
+        // overwritten: whoever looks into it later still has it.
+        const std::string aside = path + ".refused." + std::to_string(now_utime() / 1000000);
+        if (std::rename(path.c_str(), aside.c_str()) != 0)
+            throw std::runtime_error(std::string(e.what()) + "; and it cannot be moved aside to " + aside + ": " +
+                                     std::strerror(errno));
+        note_error(std::string("snapshot refused: ") + e.what() + "; moved to " + aside + ", starting without it");
+        return;
+    }
+    log_info("restored %s (%zu OctoMap nodes)%s", path.c_str(), world_->octree().size(),
+             world_->has_map() ? "" : ", nothing occupied yet");
+    if (world_->has_map())
+        view_ = make_view(world_->map(), world_->scene(), cfg_.robot_radius, 0);
 }
 
 void Daemon::snapshot(const char *why) {

@@ -99,6 +99,9 @@ class Daemon {
     void check_scan_floor(const Scan &scan);
     void publish_map(int64_t utime);
     void publish_status(int8_t state);
+    // Restores the snapshot at path if there is one; one it cannot read is
+    // moved aside (path.refused.SECONDS), counted as an error and logged.
+    void restore(const std::string &path);
     void snapshot(const char *why);
     void write_map();
     void note_error(const std::string &what);

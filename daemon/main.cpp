@@ -4,6 +4,7 @@
 #include "config.h"
 #include "daemon.h"
 #include "log.h"
+#include "stop_signals.h"
 
 #include "afm/common.h"
 
@@ -11,12 +12,6 @@
 #include <cstdio>
 #include <cstring>
 #include <exception>
-
-namespace {
-
-extern "C" void on_signal(int) { afmd::Daemon::stop(); }
-
-} // namespace
 
 int main(int argc, char **argv) {
     afmd::Config cfg;
@@ -32,12 +27,7 @@ int main(int argc, char **argv) {
     }
     afmd::log_set_quiet(cfg.quiet);
     afm_log_set(afmd::log_from_library, AFM_LOG_WARN, nullptr);
-    struct sigaction sa;
-    std::memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, nullptr);
-    sigaction(SIGTERM, &sa, nullptr);
+    afmd::install_stop_signals();
     std::signal(SIGPIPE, SIG_IGN);
     try {
         afmd::Daemon d(cfg);

@@ -4,18 +4,23 @@
 // counted and refused without a crash, and a restart restores the map.
 #include "daemon.h"
 #include "lcm_subscribe.h"
+#include "stop_signals.h"
 
 #include "afm/afm.h"
 
 #include <lcmtypes/afm.hpp>
 
 #include <gtest/gtest.h>
+#include <dirent.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
+#include <fstream>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -418,4 +423,104 @@ TEST(Afmd, RestartRestoresTheMapFromItsSnapshot) {
     h.stop();
     std::remove((std::string(dir) + "/map.ot").c_str());
     rmdir(dir);
+}
+
+namespace {
+
+// The names in dir that start with prefix.
+std::vector<std::string> files_starting(const std::string &dir, const std::string &prefix) {
+    std::vector<std::string> out;
+    if (DIR *d = opendir(dir.c_str())) {
+        while (dirent *e = readdir(d))
+            if (std::string(e->d_name).rfind(prefix, 0) == 0)
+                out.push_back(e->d_name);
+        closedir(d);
+    }
+    return out;
+}
+
+} // namespace
+
+// A snapshot afmd cannot read (garbage, or a good one cut short as a disk
+// fault leaves it) is refused with an error naming the file, moved aside
+// unchanged, and afmd starts without it and snapshots anew.
+TEST(Afmd, ACorruptOrTruncatedSnapshotIsMovedAsideAndAfmdStarts) {
+    char dir[] = "/tmp/afmd-state-XXXXXX";
+    ASSERT_NE(mkdtemp(dir), nullptr);
+    const std::string snap = std::string(dir) + "/map.ot";
+    afmd::Config c;
+    c.state_dir = dir;
+    {
+        Harness h(c);
+        feed_room(h);
+        h.stop();
+    }
+    std::string good;
+    {
+        std::ifstream in(snap, std::ios::binary);
+        good.assign(std::istreambuf_iterator<char>(in), {});
+    }
+    ASSERT_GT(good.size(), 1000u);
+    const std::string bad[] = {"# Octomap OcTree file\nid OcTree\nsize 99\nres 0.05\ndata\n garbage",
+                               good.substr(0, good.size() / 2)};
+    for (const std::string &bytes : bad) {
+        SCOPED_TRACE(bytes.size());
+        for (const std::string &f : files_starting(dir, "map.ot.refused."))
+            std::remove((std::string(dir) + "/" + f).c_str());
+        {
+            std::ofstream out(snap, std::ios::binary | std::ios::trunc);
+            out << bytes;
+        }
+        Harness h(c);
+        ASSERT_TRUE(h.wait([&] { return h.have_status; }, 10));
+        {
+            std::lock_guard<std::mutex> l(h.mu);
+            EXPECT_EQ(h.status.state, +afm::status_t::STATE_NO_MAP);
+            EXPECT_GE(h.status.errors, 1);
+            EXPECT_NE(h.status.last_error.find("snapshot refused: "), std::string::npos) << h.status.last_error;
+            EXPECT_NE(h.status.last_error.find(snap), std::string::npos) << h.status.last_error;
+        }
+        const auto aside = files_starting(dir, "map.ot.refused.");
+        ASSERT_EQ(aside.size(), 1u);
+        std::ifstream in(std::string(dir) + "/" + aside[0], std::ios::binary);
+        EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), bytes) << "moved aside unchanged";
+        EXPECT_NE(access(snap.c_str(), F_OK), 0);
+        feed_room(h); // and it runs: a new map, a new snapshot on stop
+        h.stop();
+        EXPECT_EQ(access(snap.c_str(), F_OK), 0);
+    }
+    for (const std::string &f : files_starting(dir, "map.ot"))
+        std::remove((std::string(dir) + "/" + f).c_str());
+    rmdir(dir);
+}
+
+// The first SIGINT or SIGTERM asks the daemon to stop; a second exits at
+// once with 128 + its number (in a child process: it really exits).
+TEST(Afmd, ASecondStopSignalExitsAtOnce) {
+    for (int second : {SIGINT, SIGTERM}) {
+        const pid_t pid = fork();
+        ASSERT_GE(pid, 0);
+        if (pid == 0) {
+            afmd::install_stop_signals();
+            std::raise(SIGINT);
+            std::raise(second);
+            _exit(0); // not reached when the second signal forces the exit
+        }
+        int st = 0;
+        ASSERT_EQ(waitpid(pid, &st, 0), pid);
+        ASSERT_TRUE(WIFEXITED(st)) << "killed by a signal instead of exiting";
+        EXPECT_EQ(WEXITSTATUS(st), 128 + second);
+    }
+    // One signal only stops: the process carries on to its own exit.
+    const pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+        afmd::install_stop_signals();
+        std::raise(SIGTERM);
+        _exit(7);
+    }
+    int st = 0;
+    ASSERT_EQ(waitpid(pid, &st, 0), pid);
+    ASSERT_TRUE(WIFEXITED(st));
+    EXPECT_EQ(WEXITSTATUS(st), 7);
 }
