@@ -34,15 +34,9 @@ void check_template(const afm_skeleton_t &t, size_t index) {
             afm::fail(AFM_EINVAL, "sample %zu: joint '%s' is not finite", index, kJointNames[j]);
 }
 
-// splitmix64 (Steele, Lea, Flood 2014): a tiny generator whose output is the
-// same on every platform, unlike std:: distributions, so that k-means gives
-// the same clusters everywhere for a given seed.
-struct SplitMix64 {
-    uint64_t s;
-    uint64_t next() { return afm::splitmix64(s); }
-    // Uniform in [0, 1) with 53 random bits.
-    double unit() { return static_cast<double>(next() >> 11) * (1.0 / 9007199254740992.0); }
-};
+// k-means draws from afm::SplitMix64 (common/splitmix64.h), the same on every
+// platform, so that it gives the same clusters everywhere for a given seed.
+using afm::SplitMix64;
 
 // A template as a point in R^46: 45 joint coordinates and the torso height.
 // The distance of afm_skeleton_kmeans is the squared Euclidean distance here.
@@ -71,8 +65,8 @@ size_t weighted_pick(const std::vector<double> &weight, SplitMix64 &rng) {
         total += w;
     size_t n = weight.size();
     if (!(total > 0))
-        return static_cast<size_t>(rng.unit() * static_cast<double>(n)) % n;
-    double target = rng.unit() * total, cum = 0;
+        return static_cast<size_t>(rng.uniform() * static_cast<double>(n)) % n;
+    double target = rng.uniform() * total, cum = 0;
     for (size_t i = 0; i < n; ++i) {
         cum += weight[i];
         if (weight[i] > 0 && cum > target)
@@ -204,7 +198,7 @@ int afm_skeleton_kmeans(const afm_skeleton_t *samples, size_t n, int k, uint64_t
         SplitMix64 rng{seed};
         std::vector<double> d2(n, std::numeric_limits<double>::infinity());
         for (size_t m = 0; m < K; ++m) {
-            size_t pick = m == 0 ? static_cast<size_t>(rng.unit() * static_cast<double>(n)) % n : weighted_pick(d2, rng);
+            size_t pick = m == 0 ? static_cast<size_t>(rng.uniform() * static_cast<double>(n)) % n : weighted_pick(d2, rng);
             std::copy(&x[pick * kDim], &x[pick * kDim] + kDim, &c[m * kDim]);
             for (size_t i = 0; i < n; ++i)
                 d2[i] = std::min(d2[i], dist2(&x[i * kDim], &c[m * kDim]));

@@ -2,6 +2,7 @@
 #include "io/mesh_sampler.h"
 
 #include "common/internal.h"
+#include "common/splitmix64.h"
 
 #include <algorithm>
 #include <cfloat>
@@ -104,7 +105,7 @@ void sample_mesh(const std::vector<double> &v, const std::vector<uint32_t> &tri,
     if (labelled)
         lab.reserve(cap);
 
-    SplitMix64 rng(p.seed);
+    afm::SplitMix64 rng(p.seed); // the same points on every machine
     size_t skipped = 0;
     for (size_t k = 0; k < ntri; ++k) {
         if (!make_tri(v, &tri[3 * k], t)) {

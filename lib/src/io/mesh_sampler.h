@@ -5,7 +5,6 @@
 #define AFM_SRC_IO_MESH_SAMPLER_H
 
 #include "io/cloud_impl.h"
-#include "common/splitmix64.h"
 
 #include <cstdint>
 #include <string>
@@ -13,23 +12,6 @@
 
 namespace afm {
 namespace io {
-
-// A small deterministic generator (splitmix64, Steele, Lea & Flood, "Fast
-// splittable pseudorandom number generators", OOPSLA 2014). Written out here
-// because the standard distributions are implementation-defined and loading
-// must give the same points on every machine.
-class SplitMix64 {
-  public:
-    explicit SplitMix64(uint64_t seed) : s_(seed) {}
-    uint64_t next() {
-        return afm::splitmix64(s_);
-    }
-    // Uniform in [0, 1): the top 53 bits as a double's mantissa.
-    double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
-
-  private:
-    uint64_t s_;
-};
 
 // Samples the triangles tri (3 vertex indices each, all < vertices.size()/3)
 // of a mesh with vertices (3 doubles each; may hold non-finite values).

@@ -49,8 +49,7 @@ Sample draw_sample(const Dataset &d, size_t max_negatives, uint64_t seed) {
     const uint64_t total_neg = d.poses() - d.positives();
     out.negatives_total = static_cast<double>(total_neg);
     uint64_t need = std::min<uint64_t>(max_negatives, total_neg), left = total_neg;
-    uint64_t state = seed * 0x9E3779B97F4A7C15ull + 1;
-    auto uniform = [&state] { return afm::unit53(afm::splitmix64(state)); };
+    afm::SplitMix64 rng(seed * 0x9E3779B97F4A7C15ull + 1);
     std::vector<float> row(out.dims);
     for (size_t s = 0; s < d.size(); ++s) {
         const SceneData &sd = d.scene(s);
@@ -59,7 +58,7 @@ Sample draw_sample(const Dataset &d, size_t max_negatives, uint64_t seed) {
             if (sd.positive[i]) {
                 take = true;
             } else {
-                take = need > 0 && uniform() * static_cast<double>(left) < static_cast<double>(need);
+                take = need > 0 && rng.uniform() * static_cast<double>(left) < static_cast<double>(need);
                 --left;
                 need -= take;
             }

@@ -27,8 +27,7 @@ std::vector<RowRef> sample_rows(const Dataset &d, size_t max_negatives, uint64_t
     if (negatives_total)
         *negatives_total = total_neg;
     uint64_t need = std::min<uint64_t>(max_negatives, total_neg), left = total_neg;
-    uint64_t state = seed * 0x9E3779B97F4A7C15ull + 0x632BE59BD9B4E019ull;
-    auto uniform = [&state] { return afm::unit53(afm::splitmix64(state)); };
+    afm::SplitMix64 rng(seed * 0x9E3779B97F4A7C15ull + 0x632BE59BD9B4E019ull);
     neg.reserve(need);
     for (size_t s = 0; s < d.size(); ++s) {
         const SceneData &sd = d.scene(s);
@@ -38,7 +37,7 @@ std::vector<RowRef> sample_rows(const Dataset &d, size_t max_negatives, uint64_t
                 pos.push_back(r);
                 continue;
             }
-            const bool take = need > 0 && uniform() * static_cast<double>(left) < static_cast<double>(need);
+            const bool take = need > 0 && rng.uniform() * static_cast<double>(left) < static_cast<double>(need);
             --left;
             if (take) {
                 --need;

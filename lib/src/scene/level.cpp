@@ -32,14 +32,6 @@ constexpr int kRefinements = 3;     // least-squares rounds on the inliers
 constexpr double kColumn = 0.25;    // metres: candidates come from each column's lowest point
 constexpr uint64_t kSeed = 0x6166'6d5f'6c65'7665ull; // "afm_leve": fixed, so the result is too
 
-// splitmix64: small, fast and the same on every platform (std::
-// distributions are not specified bit for bit).
-struct Rng {
-    uint64_t s;
-    uint64_t next() { return afm::splitmix64(s); }
-    size_t below(size_t n) { return static_cast<size_t>(next() % n); }
-};
-
 struct Plane {
     Eigen::Vector3d n; // unit, n.z() > 0
     double d;          // n · p + d = 0 on the plane
@@ -115,7 +107,7 @@ constexpr double kSteeper = 10;
 Candidate ransac(const std::vector<Eigen::Vector3d> &from, const std::vector<Eigen::Vector3d> &s,
                  const afm_level_params_t &p, const Eigen::Vector3d *sensor) {
     const double cos_max = std::cos(p.max_tilt * kPi / 180);
-    Rng rng{kSeed};
+    afm::SplitMix64 rng{kSeed};
     Candidate best;
     for (int it = 0; it < p.iterations; ++it) {
         const Eigen::Vector3d &a = from[rng.below(from.size())], &b = from[rng.below(from.size())],

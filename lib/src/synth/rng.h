@@ -13,8 +13,6 @@
 namespace afm {
 namespace synth {
 
-using afm::splitmix64;
-
 class Rng {
   public:
     // stream separates independent uses of one seed (layout, scan, ...), so
@@ -22,7 +20,7 @@ class Rng {
     explicit Rng(uint64_t seed, uint64_t stream = 0) {
         uint64_t x = seed ^ (stream * 0xd1b54a32d192ed03ull);
         for (auto &w : s_)
-            w = splitmix64(x);
+            w = afm::splitmix64(x);
     }
     uint64_t next() {
         const uint64_t result = rotl(s_[1] * 5, 7) * 9, t = s_[1] << 17;
@@ -35,7 +33,7 @@ class Rng {
         return result;
     }
     // Uniform in [0, 1), 53 bits.
-    double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
+    double uniform() { return afm::unit53(next()); }
     double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
     // Uniform integer in [lo, hi] (hi - lo small; the modulo bias is < 2^-50).
     int range(int lo, int hi) { return lo + static_cast<int>(next() % static_cast<uint64_t>(hi - lo + 1)); }

@@ -128,16 +128,14 @@ bool is_thin(const afm_synth_prim_t &p) {
 // from every viewpoint, so the choice is per 5 cm patch of the surface (a
 // hash of seed, primitive and patch), not per ray: per-ray dropout would be
 // filled in by the next frame, and screens would come out whole.
-uint64_t mix(uint64_t x) { return splitmix64(x); }
-
 bool patch_missing(const afm_synth_prim_t &prim, uint64_t index, const double hp[3], uint64_t seed, double p) {
     const double dx = hp[0] - prim.center[0], dy = hp[1] - prim.center[1];
     const double c = std::cos(prim.yaw), s = std::sin(prim.yaw);
     const double local[3] = {c * dx + s * dy, -s * dx + c * dy, hp[2] - prim.center[2]};
     uint64_t h = seed ^ (index * 0x9e3779b97f4a7c15ull);
     for (double v : local)
-        h = mix(h) ^ static_cast<uint64_t>(static_cast<int64_t>(std::floor(v / 0.05)));
-    return static_cast<double>(mix(h) >> 11) * 0x1.0p-53 < p;
+        h = afm::splitmix64_mix(h) ^ static_cast<uint64_t>(static_cast<int64_t>(std::floor(v / 0.05)));
+    return afm::unit53(afm::splitmix64_mix(h)) < p;
 }
 
 // One camera frame: appends the returns of every pixel to out.
