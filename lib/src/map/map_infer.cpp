@@ -2,6 +2,7 @@
 // one batch (one normal rotation per heading for all affordances), then
 // reduced into the map; and the map's accessors.
 #include "map/map_impl.h"
+#include "map/map_access.h"
 
 #include "common/internal.h"
 #include "features/pose_iter_impl.h"
@@ -404,3 +405,7 @@ int afm_map_dirty_region(const afm_map_t *map, const double changed_min[2], cons
 }
 
 } // extern "C"
+
+const afm_scene_info_t &afm::map::scene_info(const afm_map_t &m) { return m.scene; }
+
+double afm::map::threshold(const afm_map_t &m, size_t a) { return m.layers.at(a).model.threshold; }

@@ -6,7 +6,7 @@
 #include "common/checksum.h"
 #include "common/internal.h"
 #include "common/file_io.h"
-#include "render/canvas.h"
+#include "image/image.h"
 
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
@@ -105,7 +105,7 @@ void write_likelihood_png(const afm_map &m, size_t a, const std::string &path) {
             const double p = std::clamp(static_cast<double>(g.cells[static_cast<size_t>(iy) * g.nx + ix]), 0.0, 1.0);
             img.at<uint16_t>(g.ny - 1 - iy, ix) = static_cast<uint16_t>(std::lround(p * 65535.0));
         }
-    afm::render::write_png(img, path);
+    afm::image::write_png(img, path);
 }
 
 void make_dir(const std::string &dir) {

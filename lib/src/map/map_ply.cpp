@@ -6,7 +6,7 @@
 
 #include "common/internal.h"
 #include "common/file_io.h"
-#include "render/canvas.h"
+#include "image/image.h"
 
 #include <cstring>
 
@@ -52,7 +52,7 @@ extern "C" int afm_map_save_ply(const afm_map_t *map, const afm_cloud_t *cloud, 
         std::vector<std::array<unsigned char, 3>> colour;
         for (size_t a = 0; a < map->layers.size(); ++a) {
             const auto &L = map->layers[a];
-            const cv::Scalar c = afm::render::affordance_colour(L.model.skeleton.name, a); // BGR
+            const cv::Scalar c = afm::image::affordance_colour(L.model.skeleton.name, a); // BGR
             const unsigned char rgb[3] = {static_cast<unsigned char>(c[2]), static_cast<unsigned char>(c[1]),
                                           static_cast<unsigned char>(c[0])};
             for (const afm_map_skeleton_t &s : L.skeletons) {

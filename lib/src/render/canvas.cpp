@@ -1,10 +1,8 @@
-// Colour maps, the picture frame and PNG output shared by every plan view.
+// Colour maps and the picture frame shared by every plan view.
 #include "render/canvas.h"
 
 #include "common/internal.h"
-#include "common/file_io.h"
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -88,13 +86,6 @@ cv::Mat frame(const cv::Mat &plan, const afm_scene &s, int ppv, const Legend &le
                     0.4, kInk, 1, cv::LINE_AA);
     }
     return img;
-}
-
-void write_png(const cv::Mat &img, const std::string &path) {
-    std::vector<uchar> buf;
-    if (!cv::imencode(".png", img, buf))
-        fail(AFM_EIO, "%s: PNG encoding failed", path.c_str());
-    io::write_file_atomic(path, std::string(buf.begin(), buf.end()));
 }
 
 } // namespace render

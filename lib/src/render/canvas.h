@@ -1,10 +1,12 @@
-// Shared drawing for plan views: colour maps, the frame around a plan with a
-// scale bar and legend, and PNG output. Later pictures (affordance maps,
-// paths) draw on the same frame so that every afm picture reads alike.
+// Shared drawing for plan views: colour maps and the frame around a plan
+// with a scale bar and legend. Later pictures (affordance maps, paths) draw
+// on the same frame so that every afm picture reads alike. PNG output and
+// the affordance colours come from image/, which the map's files use too.
 #ifndef AFM_SRC_RENDER_CANVAS_H
 #define AFM_SRC_RENDER_CANVAS_H
 
 #include "afm/labels.h"
+#include "image/image.h"
 #include "scene/scene_impl.h"
 
 #include <opencv2/core.hpp>
@@ -48,9 +50,9 @@ inline PlanTransform plan_transform(const afm_scene &s, int ppv) {
     return PlanTransform{s.info.origin[0], s.info.origin[1], s.info.resolution, ppv, s.info.ny};
 }
 
-// The colour of an affordance in every picture (BGR): by name for the
-// thesis's three, else from a palette by index.
-cv::Scalar affordance_colour(const std::string &name, size_t index);
+// The colour of an affordance (BGR) and PNG output, for every picture.
+using image::affordance_colour;
+using image::write_png;
 
 // Draws labels (regions, then ground-truth torsos with headings) and a
 // legend of affordance colours onto a framed picture.
@@ -60,9 +62,6 @@ void draw_labels(cv::Mat &img, const PlanTransform &t, const afm_labels_t *label
 // occupied voxel up to max_height, in colour map cmap, or in light greys
 // when cmap < 0 (a quiet background for overlays); free columns white.
 cv::Mat height_plan(const afm_scene &s, double max_height, int cmap);
-
-// Encodes img as PNG and writes it atomically. Throws Error(AFM_EIO).
-void write_png(const cv::Mat &img, const std::string &path);
 
 } // namespace render
 } // namespace afm

@@ -20,17 +20,6 @@ using afm::fail;
 namespace afm {
 namespace render {
 
-cv::Scalar affordance_colour(const std::string &name, size_t index) {
-    if (name == "sitting-relaxing")
-        return cv::Scalar(200, 90, 20); // BGR: blue
-    if (name == "sitting-working")
-        return cv::Scalar(40, 40, 220); // red
-    if (name == "standing-working")
-        return cv::Scalar(40, 160, 40); // green
-    static const cv::Scalar palette[] = {{160, 40, 160}, {20, 140, 220}, {140, 140, 20}, {90, 90, 90}};
-    return palette[index % 4];
-}
-
 namespace {
 
 std::vector<cv::Point> corners(const PlanTransform &t, const afm_region_t &r) {

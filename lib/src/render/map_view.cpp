@@ -4,7 +4,7 @@
 #include "afm/render.h"
 
 #include "common/internal.h"
-#include "map/map_impl.h"
+#include "map/map_access.h"
 #include "render/canvas.h"
 
 #include <opencv2/imgproc.hpp>
@@ -65,15 +65,19 @@ void draw_heat(cv::Mat &img, const PlanTransform &t, const afm_grid_t &g, double
     }
 }
 
-void draw_skeletons(cv::Mat &img, const PlanTransform &t, const afm_map &m, int only) {
+void draw_skeletons(cv::Mat &img, const PlanTransform &t, const afm_map_t &m, int only) {
     const double stroke = 0.25 * t.px_per_m(), radius = std::max(2.0, 0.08 * t.px_per_m());
     int y = 44;
-    for (size_t a = 0; a < m.layers.size(); ++a) {
+    for (size_t a = 0; a < afm_map_count(&m); ++a) {
         if (only >= 0 && static_cast<size_t>(only) != a)
             continue;
-        const auto &L = m.layers[a];
-        const cv::Scalar c = affordance_colour(L.model.skeleton.name, a);
-        for (const afm_map_skeleton_t &s : L.skeletons) {
+        const char *name = afm_map_name(&m, a);
+        const afm_map_skeleton_t *skeletons;
+        size_t n;
+        afm_map_skeletons(&m, a, &skeletons, &n);
+        const cv::Scalar c = affordance_colour(name, a);
+        for (size_t i = 0; i < n; ++i) {
+            const afm_map_skeleton_t &s = skeletons[i];
             const cv::Point2d q = t.px(s.x, s.y);
             const cv::Point2d d(std::cos(s.theta) * stroke, -std::sin(s.theta) * stroke);
             const int r = static_cast<int>(std::lround(radius));
@@ -87,7 +91,7 @@ void draw_skeletons(cv::Mat &img, const PlanTransform &t, const afm_map &m, int 
             }
         }
         cv::rectangle(img, cv::Rect(img.cols - 190, y - 9, 10, 10), c, cv::FILLED);
-        cv::putText(img, format("%s (%zu)", L.model.skeleton.name, L.skeletons.size()), cv::Point(img.cols - 175, y),
+        cv::putText(img, format("%s (%zu)", name, n), cv::Point(img.cols - 175, y),
                     cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(40, 40, 40), 1, cv::LINE_AA);
         y += 16;
     }
@@ -110,14 +114,14 @@ extern "C" int afm_render_map_png(const afm_scene_t *scene, const afm_map_t *map
             p = *params;
         if (p.pixels_per_voxel < 1 || p.pixels_per_voxel > 64 || !(p.max_height > 0))
             fail(AFM_EINVAL, "render: pixels_per_voxel must be in [1, 64] and max_height > 0");
-        const int n = static_cast<int>(map->layers.size());
+        const int n = static_cast<int>(afm_map_count(map));
         if (affordance < -1 || affordance >= n)
             fail(AFM_EINVAL, "render: affordance %d, the map has %d", affordance, n);
         if (view != AFM_MAP_VIEW_SKELETONS && view != AFM_MAP_VIEW_SCORE && view != AFM_MAP_VIEW_LIKELIHOOD)
             fail(AFM_EINVAL, "render: unknown map view %d", view);
         if (view != AFM_MAP_VIEW_SKELETONS && affordance < 0)
             fail(AFM_EINVAL, "render: the heat maps show one affordance; give its index");
-        const afm_scene_info_t &g = scene->info, &mg = map->scene;
+        const afm_scene_info_t &g = scene->info, &mg = afm::map::scene_info(*map);
         if (g.nx != mg.nx || g.ny != mg.ny || g.resolution != mg.resolution || g.origin[0] != mg.origin[0] ||
             g.origin[1] != mg.origin[1])
             fail(AFM_EMISMATCH, "render: the map was not inferred on this scene's grid");
@@ -131,27 +135,27 @@ extern "C" int afm_render_map_png(const afm_scene_t *scene, const afm_map_t *map
             write_png(img, path);
             return;
         }
-        const auto &L = map->layers[static_cast<size_t>(affordance)];
+        const char *name = afm_map_name(map, static_cast<size_t>(affordance));
         afm_grid_t grid;
         if (view == AFM_MAP_VIEW_SCORE) {
             afm_map_layer(map, static_cast<size_t>(affordance), AFM_MAP_SCORE, &grid);
             // Colours from the 1st percentile of the scores to the highest
             // score or the threshold, whichever is higher, so that a map
             // with no positive still shows where it came closest.
-            const double thr = L.model.threshold;
-            std::vector<float> sorted(L.layers[AFM_MAP_SCORE]);
+            const double thr = afm::map::threshold(*map, static_cast<size_t>(affordance));
+            std::vector<float> sorted(grid.cells, grid.cells + static_cast<size_t>(grid.nx) * grid.ny);
             std::sort(sorted.begin(), sorted.end());
             const double lo = sorted[sorted.size() / 100];
             const double hi = std::max(static_cast<double>(sorted.back()), thr + 1e-3);
             const double span = hi - thr;
-            Legend legend{afm::format("%s score; contour at %.2f", L.model.skeleton.name, thr),
+            Legend legend{afm::format("%s score; contour at %.2f", name, thr),
                           std::round(lo * 100) / 100, std::round(hi * 100) / 100, "", cv::COLORMAP_JET};
             cv::Mat img = frame(background, *scene, ppv, legend);
             draw_heat(img, t, grid, lo, hi, cv::COLORMAP_JET, {thr, thr + span / 3, thr + 2 * span / 3});
             write_png(img, path);
         } else {
             afm_map_layer(map, static_cast<size_t>(affordance), AFM_MAP_LIKELIHOOD, &grid);
-            Legend legend{afm::format("%s P(a | pose); contour at 0.5", L.model.skeleton.name), 0, 1,
+            Legend legend{afm::format("%s P(a | pose); contour at 0.5", name), 0, 1,
                           "", cv::COLORMAP_INFERNO};
             cv::Mat img = frame(background, *scene, ppv, legend);
             draw_heat(img, t, grid, 0, 1, cv::COLORMAP_INFERNO, {0.5});
