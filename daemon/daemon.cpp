@@ -201,32 +201,24 @@ void Daemon::on_message(const lcm_recv_buf_t *rbuf, const std::string &ch) {
 void Daemon::refuse_busy(const Request &r) {
     const std::string msg = "request queue full (" + std::to_string(requests_.capacity()) + "): try again";
     ++replies_error_;
-    if (auto *p = std::get_if<afm::plan_request_t>(&r)) {
-        afm::plan_reply_t reply{};
-        reply.utime = now_utime();
-        reply.request_id = p->request_id;
-        reply.status = afm::plan_reply_t::STATUS_BUSY;
-        reply.message = msg;
-        reply.strategy = -1;
-        reply.shortest_length = reply.min_distraction_length = -1;
-        lcm_->publish(channel("PLAN_REPLY"), &reply);
-    } else if (auto *s = std::get_if<afm::search_request_t>(&r)) {
-        afm::search_reply_t reply{};
-        reply.utime = now_utime();
-        reply.request_id = s->request_id;
-        reply.status = afm::search_reply_t::STATUS_BUSY;
-        reply.message = msg;
-        lcm_->publish(channel("SEARCH_REPLY"), &reply);
-    } else if (auto *h = std::get_if<afm::human_detection_t>(&r); h && h->request_id != 0) {
-        afm::plan_reply_t reply{};
-        reply.utime = now_utime();
-        reply.request_id = h->request_id;
-        reply.status = afm::plan_reply_t::STATUS_BUSY;
-        reply.message = msg;
-        reply.strategy = -1;
-        reply.shortest_length = reply.min_distraction_length = -1;
-        lcm_->publish(channel("PLAN_REPLY"), &reply);
+    using afm::plan_reply_t, afm::search_reply_t;
+    if (auto *p = std::get_if<afm::plan_request_t>(&r))
+        publish_reply("PLAN_REPLY", reply_for<plan_reply_t>(p->request_id, plan_reply_t::STATUS_BUSY, msg));
+    else if (auto *s = std::get_if<afm::search_request_t>(&r))
+        publish_reply("SEARCH_REPLY", reply_for<search_reply_t>(s->request_id, search_reply_t::STATUS_BUSY, msg));
+    else if (auto *h = std::get_if<afm::human_detection_t>(&r); h && h->request_id != 0)
+        publish_reply("PLAN_REPLY", reply_for<plan_reply_t>(h->request_id, plan_reply_t::STATUS_BUSY, msg));
+}
+
+template <typename Reply> void Daemon::publish_reply(const char *name, Reply r, const ReplyTiming *timing) {
+    r.utime = now_utime();
+    if (timing) {
+        r.queue_ms = timing->queue_ms;
+        r.planning_ms = static_cast<float>(ms_between(timing->t0, Clock::now()));
+        timing->latency.add(r.planning_ms);
+        (r.status == Reply::STATUS_OK ? replies_ok_ : replies_error_)++;
     }
+    lcm_->publish(channel(name), &r);
 }
 
 void Daemon::integrate(ScanJob &job) {
@@ -370,32 +362,16 @@ void Daemon::request_loop() {
         }
         const auto t0 = Clock::now();
         const float queue_ms = static_cast<float>(ms_between(job->received, t0));
+        const ReplyTiming plan_timing{queue_ms, t0, plan_ms_}, search_timing{queue_ms, t0, search_ms_};
         if (auto *p = std::get_if<afm::plan_request_t>(&job->req)) {
-            afm::plan_reply_t r = answers_.plan(view.get(), *p);
-            r.utime = now_utime();
-            r.queue_ms = queue_ms;
-            r.planning_ms = static_cast<float>(ms_between(t0, Clock::now()));
-            plan_ms_.add(r.planning_ms);
-            (r.status == afm::plan_reply_t::STATUS_OK ? replies_ok_ : replies_error_)++;
-            lcm_->publish(channel("PLAN_REPLY"), &r);
+            publish_reply("PLAN_REPLY", answers_.plan(view.get(), *p), &plan_timing);
         } else if (auto *s = std::get_if<afm::search_request_t>(&job->req)) {
-            afm::search_reply_t r = answers_.search(view.get(), *s);
-            r.utime = now_utime();
-            r.queue_ms = queue_ms;
-            r.planning_ms = static_cast<float>(ms_between(t0, Clock::now()));
-            search_ms_.add(r.planning_ms);
-            (r.status == afm::search_reply_t::STATUS_OK ? replies_ok_ : replies_error_)++;
-            lcm_->publish(channel("SEARCH_REPLY"), &r);
+            publish_reply("SEARCH_REPLY", answers_.search(view.get(), *s), &search_timing);
         } else if (auto *h = std::get_if<afm::human_detection_t>(&job->req)) {
             afm::plan_reply_t r = answers_.humans(view.get(), *h);
             if (h->request_id == 0)
                 continue; // a detection nobody waits an answer for
-            r.utime = now_utime();
-            r.queue_ms = queue_ms;
-            r.planning_ms = static_cast<float>(ms_between(t0, Clock::now()));
-            plan_ms_.add(r.planning_ms);
-            (r.status == afm::plan_reply_t::STATUS_OK ? replies_ok_ : replies_error_)++;
-            lcm_->publish(channel("PLAN_REPLY"), &r);
+            publish_reply("PLAN_REPLY", std::move(r), &plan_timing);
         }
     }
 }

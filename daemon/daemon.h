@@ -92,6 +92,16 @@ class Daemon {
     void on_message(const lcm_recv_buf_t *rbuf, const std::string &channel);
     template <typename T> bool decode(const lcm_recv_buf_t *rbuf, const char *type, T &out);
     void refuse_busy(const Request &r);
+    // The one way a reply leaves afmd: stamped with the time, and, for an
+    // answer (timing given), its queue and planning times (since t0, when
+    // its work began) recorded in latency and the reply counted by its
+    // status; then published on the channel of name (PLAN_REPLY, ...).
+    struct ReplyTiming {
+        float queue_ms;
+        std::chrono::steady_clock::time_point t0;
+        Latency &latency;
+    };
+    template <typename Reply> void publish_reply(const char *name, Reply r, const ReplyTiming *timing = nullptr);
     void worker_loop();
     void request_loop();
     void integrate(ScanJob &job);

@@ -13,26 +13,6 @@ namespace {
 using PlanReply = afm::plan_reply_t;
 using SearchReply = afm::search_reply_t;
 
-template <typename Reply> Reply reply_for(int64_t id, int32_t status, const std::string &msg) {
-    Reply r{};
-    r.utime = 0;
-    r.request_id = id;
-    r.status = status;
-    r.message = msg;
-    return r;
-}
-
-// plan_reply_t.lcm: strategy -1 unless OK, candidate lengths -1 when not planned.
-template <> PlanReply reply_for<PlanReply>(int64_t id, int32_t status, const std::string &msg) {
-    PlanReply r{};
-    r.request_id = id;
-    r.status = status;
-    r.message = msg;
-    r.strategy = -1;
-    r.shortest_length = r.min_distraction_length = -1;
-    return r;
-}
-
 bool finite(double v) { return std::isfinite(v); }
 
 // The social cost g_S for the named affordances (empty: sitting-working

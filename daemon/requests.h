@@ -21,8 +21,25 @@
 #include <deque>
 #include <memory>
 #include <string>
+#include <type_traits>
 
 namespace afmd {
+
+// A reply to request id with a status and message and nothing else (utime
+// 0: the sender stamps it); a plan reply also as plan_reply_t.lcm has one
+// that planned nothing: strategy -1, candidate lengths -1. Every reply
+// that is not an answer (a refusal, a busy queue) starts here.
+template <typename Reply> Reply reply_for(int64_t id, int32_t status, const std::string &msg) {
+    Reply r{};
+    r.request_id = id;
+    r.status = status;
+    r.message = msg;
+    if constexpr (std::is_same_v<Reply, afm::plan_reply_t>) {
+        r.strategy = -1;
+        r.shortest_length = r.min_distraction_length = -1;
+    }
+    return r;
+}
 
 class Requests {
   public:
