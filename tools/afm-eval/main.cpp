@@ -30,7 +30,6 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
-#include <cstdarg>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -47,22 +46,9 @@ using afm_eval::SweepPoint;
 
 using afm_tools::usage_error;
 using afm_tools::die;
+using afm_tools::format;
 
 namespace {
-
-// printf-style formatting into a std::string.
-std::string format(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
-std::string format(const char *fmt, ...) {
-    va_list ap, again;
-    va_start(ap, fmt);
-    va_copy(again, ap);
-    const int n = std::vsnprintf(nullptr, 0, fmt, ap);
-    va_end(ap);
-    std::string out(n > 0 ? static_cast<size_t>(n) : 0, '\0');
-    std::vsnprintf(&out[0], out.size() + 1, fmt, again);
-    va_end(again);
-    return out;
-}
 
 struct SetDeleter {
     void operator()(afm_trainset_t *s) const { afm_trainset_destroy(s); }
@@ -448,18 +434,25 @@ double secs_since(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-} // namespace
+unsigned long long ull(uint64_t v) { return static_cast<unsigned long long>(v); }
 
-int main(int argc, char **argv) {
-    afm_tools::program = "afm-eval";
+// The command line: what to run, on which rooms, and where to write it.
+struct Args {
     int folds = 4, valid_every = 4, sweep = -1;
     bool valid_stratified = false;
     std::vector<int> only_folds;
     std::vector<std::string> affordances, learners;
     std::string csv_path, curve_csv_path, plots_dir;
     bool learners_given = false, group_by_parent = false;
-    std::vector<std::string> train_also;
+    std::vector<std::string> rooms, train_also;
     Options o;
+};
+
+// The options as given (--help prints the usage and exits 0; an unknown
+// option exits 2).
+Args parse_options(int argc, char **argv) {
+    Args a;
+    Options &o = a.o;
     enum {
         kIterations = 256,
         kValidEvery,
@@ -505,12 +498,12 @@ int main(int argc, char **argv) {
     int ch;
     while ((ch = getopt_long(argc, argv, "k:a:l:c:f:qh", opts, nullptr)) != -1) {
         switch (ch) {
-        case 'k': folds = parse_int(optarg, "--folds"); break;
-        case kFold: only_folds.push_back(parse_int(optarg, "--fold")); break;
-        case 'a': affordances.push_back(optarg); break;
+        case 'k': a.folds = parse_int(optarg, "--folds"); break;
+        case kFold: a.only_folds.push_back(parse_int(optarg, "--fold")); break;
+        case 'a': a.affordances.push_back(optarg); break;
         case 'l':
-            learners = split(optarg);
-            learners_given = true;
+            a.learners = split(optarg);
+            a.learners_given = true;
             break;
         case 'c': o.cs = parse_cs(optarg); break;
         case 'f':
@@ -531,286 +524,364 @@ int main(int argc, char **argv) {
             o.ssvm_tune = std::string(optarg) == "tune";
             break;
         case kSsvmPlain: o.ssvm_plain = true; break;
-        case kValidEvery: valid_every = parse_int(optarg, "--valid-every"); break;
-        case kValidStratified: valid_stratified = true; break;
-        case kCsv: csv_path = optarg; break;
-        case kSweep: sweep = parse_int(optarg, "--sweep"); break;
+        case kValidEvery: a.valid_every = parse_int(optarg, "--valid-every"); break;
+        case kValidStratified: a.valid_stratified = true; break;
+        case kCsv: a.csv_path = optarg; break;
+        case kSweep: a.sweep = parse_int(optarg, "--sweep"); break;
         case kSweepCap: o.sweep_cap = static_cast<size_t>(std::max(1, parse_int(optarg, "--sweep-cap"))); break;
         case kCurve: o.curve = true; break;
         case kCurveCsv:
-            curve_csv_path = optarg;
+            a.curve_csv_path = optarg;
             o.curve = true;
             break;
-        case kPlots: plots_dir = optarg; break;
+        case kPlots: a.plots_dir = optarg; break;
         case kThreads: o.threads = parse_int(optarg, "--threads"); break;
-        case kGroupByParent: group_by_parent = true; break;
-        case kTrainAlso: train_also.push_back(optarg); break;
+        case kGroupByParent: a.group_by_parent = true; break;
+        case kTrainAlso: a.train_also.push_back(optarg); break;
         case 'q': o.quiet = true; break;
-        case 'h': std::fputs(kUsage, stdout); return 0;
-        default: std::fputs("Try 'afm-eval --help'.\n", stderr); return 2;
+        case 'h': std::fputs(kUsage, stdout); std::exit(0);
+        default: std::fputs("Try 'afm-eval --help'.\n", stderr); std::exit(2);
         }
     }
-    const int n_rooms = argc - optind;
+    a.rooms.assign(argv + optind, argv + argc);
+    return a;
+}
+
+// Checks the options against each other (a usage error exits 2), fills in
+// the defaults that depend on others (folds, learners, affordances, the
+// CSV files of --plots) and creates the --plots directory.
+void settle_options(Args &a) {
+    Options &o = a.o;
+    const int n_rooms = static_cast<int>(a.rooms.size());
     std::set<std::string> parents;
-    for (int i = optind; i < argc; ++i)
-        parents.insert(parent_of(argv[i]));
-    const int n_groups = group_by_parent ? static_cast<int>(parents.size()) : n_rooms;
-    if (folds < 2 || folds > n_groups)
-        usage_error(group_by_parent ? "need at least 2 folds and one parent directory of rooms per fold"
-                                    : "need at least 2 folds and one room per fold");
-    if (valid_every < 2 || o.iterations < 1)
+    for (const std::string &dir : a.rooms)
+        parents.insert(parent_of(dir));
+    const int n_groups = a.group_by_parent ? static_cast<int>(parents.size()) : n_rooms;
+    if (a.folds < 2 || a.folds > n_groups)
+        usage_error(a.group_by_parent ? "need at least 2 folds and one parent directory of rooms per fold"
+                                      : "need at least 2 folds and one room per fold");
+    if (a.valid_every < 2 || o.iterations < 1)
         usage_error("--valid-every must be at least 2 and --iterations at least 1");
-    if (sweep > 30 || (sweep < 0 && sweep != -1))
+    if (a.sweep > 30 || (a.sweep < 0 && a.sweep != -1))
         usage_error("--sweep K needs 0 <= K <= 30");
-    for (int f : only_folds)
-        if (f < 0 || f >= folds)
+    for (int f : a.only_folds)
+        if (f < 0 || f >= a.folds)
             usage_error("--fold F needs 0 <= F < folds");
-    if (only_folds.empty())
-        for (int f = 0; f < folds; ++f)
-            only_folds.push_back(f);
-    std::sort(only_folds.begin(), only_folds.end());
-    only_folds.erase(std::unique(only_folds.begin(), only_folds.end()), only_folds.end());
-    if (!learners_given)
-        learners = sweep >= 0 ? std::vector<std::string>{"svm-undersample", "svm-focused", "zsvm", "svm-cost", "logreg-f1"}
-                              : std::vector<std::string>{"ssvm", "logreg-f1"};
+    if (a.only_folds.empty())
+        for (int f = 0; f < a.folds; ++f)
+            a.only_folds.push_back(f);
+    std::sort(a.only_folds.begin(), a.only_folds.end());
+    a.only_folds.erase(std::unique(a.only_folds.begin(), a.only_folds.end()), a.only_folds.end());
+    if (!a.learners_given)
+        a.learners = a.sweep >= 0
+                         ? std::vector<std::string>{"svm-undersample", "svm-focused", "zsvm", "svm-cost", "logreg-f1"}
+                         : std::vector<std::string>{"ssvm", "logreg-f1"};
     const std::vector<std::string> known = {"ssvm",        "logreg-f1", "svm-undersample", "svm-cost",
                                             "svm-focused", "zsvm",      "nb-gauss",        "nb-kde"};
-    for (const std::string &l : learners)
+    for (const std::string &l : a.learners)
         if (std::find(known.begin(), known.end(), l) == known.end())
             usage_error("unknown learner '" + l + "'");
     if (!o.ssvm_init.empty() && (o.ssvm_init == "ssvm" || std::find(known.begin(), known.end(), o.ssvm_init) == known.end() ||
                                  o.ssvm_init.rfind("nb-", 0) == 0))
         usage_error("--ssvm-init needs a linear baseline (logreg-f1, svm-undersample, svm-cost, svm-focused, zsvm)");
-    if (sweep >= 0) {
-        learners.erase(std::remove(learners.begin(), learners.end(), "ssvm"), learners.end());
-        if (learners.empty())
+    if (a.sweep >= 0) {
+        a.learners.erase(std::remove(a.learners.begin(), a.learners.end(), "ssvm"), a.learners.end());
+        if (a.learners.empty())
             usage_error("--sweep needs a learner other than ssvm");
         if (o.curve)
             usage_error("--sweep and --curve do not go together (the sweep trains no S-SVM)");
         if (o.squares < 0)
             usage_error("--sweep takes --features raw or squares, not choose");
     }
-    if (o.curve && std::find(learners.begin(), learners.end(), "ssvm") == learners.end())
+    if (o.curve && std::find(a.learners.begin(), a.learners.end(), "ssvm") == a.learners.end())
         usage_error("--curve needs the ssvm learner");
-    if (!plots_dir.empty()) {
-        if (mkdir(plots_dir.c_str(), 0777) != 0 && errno != EEXIST)
-            die("cannot create " + plots_dir);
-        if (sweep >= 0 && csv_path.empty())
-            csv_path = plots_dir + "/sweep.csv";
-        if (o.curve && curve_csv_path.empty())
-            curve_csv_path = plots_dir + "/curve.csv";
+    if (!a.plots_dir.empty()) {
+        if (mkdir(a.plots_dir.c_str(), 0777) != 0 && errno != EEXIST)
+            die("cannot create " + a.plots_dir);
+        if (a.sweep >= 0 && a.csv_path.empty())
+            a.csv_path = a.plots_dir + "/sweep.csv";
+        if (o.curve && a.curve_csv_path.empty())
+            a.curve_csv_path = a.plots_dir + "/curve.csv";
     }
-    if (affordances.empty())
+    if (a.affordances.empty())
         for (int i = 0; i < afm_skeleton_builtin_count(); ++i) {
             afm_skeleton_t sk;
             afm_skeleton_builtin(i, &sk);
-            affordances.push_back(sk.name);
+            a.affordances.push_back(sk.name);
         }
-    for (const std::string &name : affordances) {
+    for (const std::string &name : a.affordances) {
         afm_skeleton_t sk;
         if (afm_skeleton_builtin_by_name(name.c_str(), &sk) != AFM_OK)
             usage_error("unknown affordance '" + name + "'");
     }
-    const auto t_start = std::chrono::steady_clock::now();
+}
+
+// The rooms of the command line, then the --train-also ones, in groups.
+std::vector<Room> load_rooms(const Args &a) {
     std::vector<Room> rooms;
-    for (int i = optind; i < argc; ++i) {
-        say(o, format("loading %s (%d of %d)", argv[i], i - optind + 1, n_rooms));
-        rooms.push_back(load_room(argv[i]));
+    const int n_rooms = static_cast<int>(a.rooms.size());
+    for (int i = 0; i < n_rooms; ++i) {
+        const std::string &dir = a.rooms[static_cast<size_t>(i)];
+        say(a.o, format("loading %s (%d of %d)", dir.c_str(), i + 1, n_rooms));
+        rooms.push_back(load_room(dir));
     }
-    for (const std::string &dir : train_also) {
-        say(o, format("loading %s (trains in every fold)", dir.c_str()));
+    for (const std::string &dir : a.train_also) {
+        say(a.o, format("loading %s (trains in every fold)", dir.c_str()));
         rooms.push_back(load_room(dir));
         rooms.back().train_only = true;
     }
-    assign_groups(rooms, group_by_parent);
-    FILE *csv = nullptr, *curve_csv = nullptr;
-    if (!csv_path.empty())
-        csv = open_csv(csv_path, sweep >= 0 ? "affordance,learner,fold,log2_ratio,full,negatives_per_positive,rows,"
-                                              "negative_weight,c,predicted,tp,truth,found,precision,recall,f1,"
-                                              "accuracy,seconds"
-                                            : "affordance,learner,fold,test_rooms,predicted,tp,truth,found,precision,"
-                                              "recall,f1,accuracy,seconds");
-    if (!curve_csv_path.empty())
-        curve_csv = open_csv(curve_csv_path, "affordance,fold,c,iteration,objective,slack,violation,loss,norm,"
-                                             "train_f1,valid_f1,test_f1,seconds,selected,risk,dual,gap,lambda");
-    auto ull = [](uint64_t v) { return static_cast<unsigned long long>(v); };
+    assign_groups(rooms, a.group_by_parent);
+    return rooms;
+}
 
-    std::string fold_note;
-    if (static_cast<int>(only_folds.size()) < folds) {
-        fold_note = " (folds";
-        for (int f : only_folds)
-            fold_note += format(" %d", f);
-        fold_note += " only)";
+// The CSV files of --csv and --curve-csv (null when not asked for).
+struct Outputs {
+    FILE *csv = nullptr, *curve_csv = nullptr;
+};
+
+Outputs open_outputs(const Args &a) {
+    Outputs out;
+    if (!a.csv_path.empty())
+        out.csv = open_csv(a.csv_path, a.sweep >= 0 ? "affordance,learner,fold,log2_ratio,full,negatives_per_positive,rows,"
+                                                      "negative_weight,c,predicted,tp,truth,found,precision,recall,f1,"
+                                                      "accuracy,seconds"
+                                                    : "affordance,learner,fold,test_rooms,predicted,tp,truth,found,precision,"
+                                                      "recall,f1,accuracy,seconds");
+    if (!a.curve_csv_path.empty())
+        out.curve_csv = open_csv(a.curve_csv_path, "affordance,fold,c,iteration,objective,slack,violation,loss,norm,"
+                                                   "train_f1,valid_f1,test_f1,seconds,selected,risk,dual,gap,lambda");
+    return out;
+}
+
+// " (folds 0 2 only)" when --fold left some out, else "".
+std::string fold_note(const Args &a) {
+    std::string note;
+    if (static_cast<int>(a.only_folds.size()) < a.folds) {
+        note = " (folds";
+        for (int f : a.only_folds)
+            note += format(" %d", f);
+        note += " only)";
     }
-    if (sweep >= 0) {
-        // --- the imbalance sweep ---
-        std::printf("Imbalance sweep, %d-fold split over %d rooms%s: F1 on the test rooms (thesis protocol, ±30°)\n",
-                    folds, n_rooms, fold_note.c_str());
-        std::printf("%-18s %-16s %10s %6s %9s %9s %9s\n", "affordance", "learner", "log2(n/p)", "folds", "precision",
-                    "recall", "F1");
-        for (const std::string &name : affordances) {
-            afm_skeleton_t sk;
-            afm_skeleton_builtin_by_name(name.c_str(), &sk);
-            // (learner, r) → pooled point; r = sweep + 1 is the full ratio.
-            std::map<std::pair<std::string, int>, SweepPoint> pooled;
-            for (int f : only_folds) {
-                Split sp(sk);
-                fill_split(sp, rooms, folds, f, valid_every, valid_stratified, name);
-                const uint64_t positives = afm_trainset_positives(sp.tr.get());
-                if (positives == 0) {
-                    say(o, format("%s fold %d: no positive training pose; skipped", name.c_str(), f));
-                    continue;
-                }
-                const double full = static_cast<double>(afm_trainset_poses(sp.tr.get()) - positives) /
-                                    static_cast<double>(positives);
-                for (const std::string &learner : learners)
-                    for (int r = 0; r <= sweep + 1; ++r) {
-                        const bool is_full = r == sweep + 1;
-                        const double ratio = is_full ? full : std::ldexp(1.0, r);
-                        if (!is_full && ratio >= full)
-                            continue; // the full point covers it
-                        const auto t0 = std::chrono::steady_clock::now();
-                        afm_train_report_t rep;
-                        Classifier c;
-                        try {
-                            c = train_baseline(learner, sp.tr.get(), sp.va.get(), o, ratio, &rep);
-                        } catch (const std::exception &e) {
-                            die(name + " " + learner + ": " + e.what());
-                        }
-                        const afm_eval_t k = test(c.get(), sp.te.get(), o.threads);
-                        const double secs = secs_since(t0);
-                        say(o, format("%s %s fold %d %s (%.0f negatives per positive, %zu rows, weight %.3g): P "
-                                           "%.3f R %.3f F1 %.3f (%.0f s)",
-                                           name.c_str(), label(learner, o).c_str(), f,
-                                           is_full ? "full" : format("2^%d", r).c_str(), ratio,
-                                           static_cast<size_t>(rep.rows), rep.negative_weight, k.precision, k.recall,
-                                           k.f1, secs));
-                        SweepPoint &pt = pooled[{learner, r}];
-                        pt.learner = label(learner, o);
-                        pt.full = is_full;
-                        pt.log2_ratio += std::log2(ratio);
-                        pt.folds += 1;
-                        afm_eval_add(&pt.counts, &k);
-                        if (csv) {
-                            std::fprintf(csv, "%s,%s,%d,%.4f,%d,%.3f,%zu,%.4f,%g,%llu,%llu,%llu,%llu,%.4f,%.4f,%.4f,%.6f,%.1f\n",
-                                         name.c_str(), label(learner, o).c_str(), f, std::log2(ratio),
-                                         is_full ? 1 : 0, ratio, static_cast<size_t>(rep.rows), rep.negative_weight,
-                                         rep.c, ull(k.predicted), ull(k.true_positives), ull(k.truth), ull(k.found),
-                                         k.precision, k.recall, k.f1, k.accuracy, secs);
-                            std::fflush(csv);
-                        }
-                    }
+    return note;
+}
+
+// The sweep's points of one affordance, (learner, r) → pooled over the
+// folds; r = sweep + 1 is the full ratio.
+using SweepPool = std::map<std::pair<std::string, int>, SweepPoint>;
+
+// One fold of the sweep for affordance name: every learner at every ratio,
+// tested on the fold's rooms, into pooled and the CSV.
+void sweep_fold(const Args &a, const std::vector<Room> &rooms, const std::string &name, const afm_skeleton_t &sk,
+                int f, FILE *csv, SweepPool &pooled) {
+    const Options &o = a.o;
+    Split sp(sk);
+    fill_split(sp, rooms, a.folds, f, a.valid_every, a.valid_stratified, name);
+    const uint64_t positives = afm_trainset_positives(sp.tr.get());
+    if (positives == 0) {
+        say(o, format("%s fold %d: no positive training pose; skipped", name.c_str(), f));
+        return;
+    }
+    const double full = static_cast<double>(afm_trainset_poses(sp.tr.get()) - positives) /
+                        static_cast<double>(positives);
+    for (const std::string &learner : a.learners)
+        for (int r = 0; r <= a.sweep + 1; ++r) {
+            const bool is_full = r == a.sweep + 1;
+            const double ratio = is_full ? full : std::ldexp(1.0, r);
+            if (!is_full && ratio >= full)
+                continue; // the full point covers it
+            const auto t0 = std::chrono::steady_clock::now();
+            afm_train_report_t rep;
+            Classifier c;
+            try {
+                c = train_baseline(learner, sp.tr.get(), sp.va.get(), o, ratio, &rep);
+            } catch (const std::exception &e) {
+                die(name + " " + learner + ": " + e.what());
             }
-            std::vector<SweepPoint> points;
-            for (const std::string &learner : learners)
-                for (int r = 0; r <= sweep + 1; ++r) {
-                    auto it = pooled.find({learner, r});
-                    if (it == pooled.end())
-                        continue;
-                    SweepPoint p = it->second;
-                    p.log2_ratio /= p.folds;
-                    const afm_eval_t &k = p.counts;
-                    std::printf("%-18s %-16s %10.2f %6d %9.3f %9.3f %9.3f%s\n", name.c_str(),
-                                label(learner, o).c_str(),
-                                p.log2_ratio, p.folds, k.precision, k.recall, k.f1, p.full ? "  (full)" : "");
-                    if (csv)
-                        std::fprintf(csv, "%s,%s,all,%.4f,%d,%.3f,,,,%llu,%llu,%llu,%llu,%.4f,%.4f,%.4f,%.6f,\n",
-                                     name.c_str(), label(learner, o).c_str(), p.log2_ratio, p.full ? 1 : 0,
-                                     std::exp2(p.log2_ratio), ull(k.predicted), ull(k.true_positives), ull(k.truth),
-                                     ull(k.found), k.precision, k.recall, k.f1, k.accuracy);
-                    points.push_back(p);
-                }
-            std::fflush(stdout);
-            if (!plots_dir.empty() && !points.empty()) {
-                const std::string png = plots_dir + "/sweep-" + file_safe(name) + ".png";
-                try {
-                    afm_eval::plot_sweep(name, points, png);
-                } catch (const std::exception &e) {
-                    die(e.what());
-                }
-                say(o, "wrote " + png);
+            const afm_eval_t k = test(c.get(), sp.te.get(), o.threads);
+            const double secs = secs_since(t0);
+            say(o, format("%s %s fold %d %s (%.0f negatives per positive, %zu rows, weight %.3g): P "
+                          "%.3f R %.3f F1 %.3f (%.0f s)",
+                          name.c_str(), label(learner, o).c_str(), f, is_full ? "full" : format("2^%d", r).c_str(),
+                          ratio, static_cast<size_t>(rep.rows), rep.negative_weight, k.precision, k.recall, k.f1,
+                          secs));
+            SweepPoint &pt = pooled[{learner, r}];
+            pt.learner = label(learner, o);
+            pt.full = is_full;
+            pt.log2_ratio += std::log2(ratio);
+            pt.folds += 1;
+            afm_eval_add(&pt.counts, &k);
+            if (csv) {
+                std::fprintf(csv, "%s,%s,%d,%.4f,%d,%.3f,%zu,%.4f,%g,%llu,%llu,%llu,%llu,%.4f,%.4f,%.4f,%.6f,%.1f\n",
+                             name.c_str(), label(learner, o).c_str(), f, std::log2(ratio), is_full ? 1 : 0, ratio,
+                             static_cast<size_t>(rep.rows), rep.negative_weight, rep.c, ull(k.predicted),
+                             ull(k.true_positives), ull(k.truth), ull(k.found), k.precision, k.recall, k.f1,
+                             k.accuracy, secs);
+                std::fflush(csv);
             }
         }
-    } else {
-        // --- the k-fold table (and the S-SVM's curve) ---
-        std::printf("%d-fold cross-validation over %d rooms%s (thesis protocol, ±30°)\n", folds, n_rooms,
-                    fold_note.c_str());
-        std::printf("%-18s %-16s %9s %9s %9s %9s %14s\n", "affordance", "learner", "precision", "recall", "F1",
-                    "accuracy", "F1 per fold");
-        for (const std::string &name : affordances) {
-            afm_skeleton_t sk;
-            afm_skeleton_builtin_by_name(name.c_str(), &sk);
-            for (const std::string &learner : learners) {
-                afm_eval_t pooled{};
-                std::vector<double> per_fold;
-                std::vector<CurveRow> first_curve;
-                for (int f : only_folds) {
-                    const auto t0 = std::chrono::steady_clock::now();
-                    Split sp(sk);
-                    fill_split(sp, rooms, folds, f, valid_every, valid_stratified, name);
-                    say(o, format("%s %s fold %d: %s", name.c_str(), learner.c_str(), f, describe(sp).c_str()));
-                    if (afm_trainset_positives(sp.tr.get()) == 0) {
-                        say(o, format("%s fold %d: no positive training pose; skipped", name.c_str(), f));
-                        continue;
-                    }
-                    Trained t;
-                    try {
-                        t = train(learner, sp.tr.get(), sp.va.get(), sp.te.get(), f, o);
-                    } catch (const std::exception &e) {
-                        die(name + " " + learner + ": " + e.what());
-                    }
-                    const afm_eval_t r = test(t.classifier.get(), sp.te.get(), o.threads);
-                    const double secs = secs_since(t0);
-                    afm_eval_add(&pooled, &r);
-                    per_fold.push_back(r.f1);
-                    say(o, format("%s %s fold %d: %sP %.3f R %.3f F1 %.3f (%.0f s)", name.c_str(),
-                                  label(learner, o).c_str(), f, t.note.c_str(), r.precision, r.recall, r.f1, secs));
-                    if (csv) {
-                        std::fprintf(csv, "%s,%s,%d,%zu,%llu,%llu,%llu,%llu,%.4f,%.4f,%.4f,%.6f,%.1f\n", name.c_str(),
-                                     label(learner, o).c_str(), f, afm_trainset_rooms(sp.te.get()), ull(r.predicted),
-                                     ull(r.true_positives), ull(r.truth), ull(r.found), r.precision, r.recall, r.f1,
-                                     r.accuracy, secs);
-                        std::fflush(csv);
-                    }
-                    if (curve_csv) {
-                        for (const CurveRow &c : t.curve)
-                            std::fprintf(curve_csv,
-                                         "%s,%d,%g,%d,%.8g,%.8g,%.8g,%.8g,%.8g,%.4f,%.4f,%.4f,%.2f,%d,%.8g,%.8g,%.8g,"
-                                         "%.6f\n",
-                                         name.c_str(), c.fold, c.c, c.iteration, c.objective, c.slack, c.violation,
-                                         c.loss, c.norm, c.train_f1, c.valid_f1, c.test_f1, c.seconds,
-                                         c.selected ? 1 : 0, c.risk, c.dual, c.gap, c.lambda);
-                        std::fflush(curve_csv);
-                    }
-                    if (first_curve.empty())
-                        first_curve = t.curve;
-                }
-                double mean = 0, sd = 0;
-                for (double v : per_fold)
-                    mean += v / per_fold.size();
-                for (double v : per_fold)
-                    sd += (v - mean) * (v - mean) / per_fold.size();
-                std::printf("%-18s %-16s %9.3f %9.3f %9.3f %9.4f %8.3f ± %.3f\n", name.c_str(),
-                            label(learner, o).c_str(),
-                            pooled.precision, pooled.recall, pooled.f1, pooled.accuracy, mean, std::sqrt(sd));
-                std::fflush(stdout);
-                if (!plots_dir.empty() && !first_curve.empty()) {
-                    const std::string png = plots_dir + "/curve-" + file_safe(name) + ".png";
-                    try {
-                        afm_eval::plot_curve(name, first_curve, png);
-                    } catch (const std::exception &e) {
-                        die(e.what());
-                    }
-                    say(o, "wrote " + png);
-                }
-            }
+}
+
+// The sweep's pooled points of affordance name: a table row and a CSV row
+// each, in learner and ratio order; returns them with log2_ratio averaged.
+std::vector<SweepPoint> print_sweep(const Args &a, const std::string &name, const SweepPool &pooled, FILE *csv) {
+    std::vector<SweepPoint> points;
+    for (const std::string &learner : a.learners)
+        for (int r = 0; r <= a.sweep + 1; ++r) {
+            auto it = pooled.find({learner, r});
+            if (it == pooled.end())
+                continue;
+            SweepPoint p = it->second;
+            p.log2_ratio /= p.folds;
+            const afm_eval_t &k = p.counts;
+            std::printf("%-18s %-16s %10.2f %6d %9.3f %9.3f %9.3f%s\n", name.c_str(), label(learner, a.o).c_str(),
+                        p.log2_ratio, p.folds, k.precision, k.recall, k.f1, p.full ? "  (full)" : "");
+            if (csv)
+                std::fprintf(csv, "%s,%s,all,%.4f,%d,%.3f,,,,%llu,%llu,%llu,%llu,%.4f,%.4f,%.4f,%.6f,\n",
+                             name.c_str(), label(learner, a.o).c_str(), p.log2_ratio, p.full ? 1 : 0,
+                             std::exp2(p.log2_ratio), ull(k.predicted), ull(k.true_positives), ull(k.truth),
+                             ull(k.found), k.precision, k.recall, k.f1, k.accuracy);
+            points.push_back(p);
+        }
+    std::fflush(stdout);
+    return points;
+}
+
+// A plot of --plots DIR: drawn into png, or exit 1.
+template <typename Draw> void write_plot(const Options &o, const std::string &png, Draw draw) {
+    try {
+        draw(png);
+    } catch (const std::exception &e) {
+        die(e.what());
+    }
+    say(o, "wrote " + png);
+}
+
+// --sweep: the class-imbalance sweep (thesis Figs. 4.1-4.5).
+void run_sweep(const Args &a, const std::vector<Room> &rooms, FILE *csv) {
+    std::printf("Imbalance sweep, %d-fold split over %d rooms%s: F1 on the test rooms (thesis protocol, ±30°)\n",
+                a.folds, static_cast<int>(a.rooms.size()), fold_note(a).c_str());
+    std::printf("%-18s %-16s %10s %6s %9s %9s %9s\n", "affordance", "learner", "log2(n/p)", "folds", "precision",
+                "recall", "F1");
+    for (const std::string &name : a.affordances) {
+        afm_skeleton_t sk;
+        afm_skeleton_builtin_by_name(name.c_str(), &sk);
+        SweepPool pooled;
+        for (int f : a.only_folds)
+            sweep_fold(a, rooms, name, sk, f, csv, pooled);
+        const std::vector<SweepPoint> points = print_sweep(a, name, pooled, csv);
+        if (!a.plots_dir.empty() && !points.empty())
+            write_plot(a.o, a.plots_dir + "/sweep-" + file_safe(name) + ".png",
+                       [&](const std::string &png) { afm_eval::plot_sweep(name, points, png); });
+    }
+}
+
+// One learner on one affordance over the folds: the counts pooled, each
+// fold's F1, and the S-SVM's curve of the first fold that has one.
+struct TableResult {
+    afm_eval_t pooled{};
+    std::vector<double> per_fold;
+    std::vector<CurveRow> first_curve;
+};
+
+// One fold of the table: learner trains on the fold's training rooms and is
+// tested on its rooms, into res and the CSV files.
+void table_fold(const Args &a, const std::vector<Room> &rooms, const std::string &name, const afm_skeleton_t &sk,
+                const std::string &learner, int f, const Outputs &out, TableResult &res) {
+    const Options &o = a.o;
+    const auto t0 = std::chrono::steady_clock::now();
+    Split sp(sk);
+    fill_split(sp, rooms, a.folds, f, a.valid_every, a.valid_stratified, name);
+    say(o, format("%s %s fold %d: %s", name.c_str(), learner.c_str(), f, describe(sp).c_str()));
+    if (afm_trainset_positives(sp.tr.get()) == 0) {
+        say(o, format("%s fold %d: no positive training pose; skipped", name.c_str(), f));
+        return;
+    }
+    Trained t;
+    try {
+        t = train(learner, sp.tr.get(), sp.va.get(), sp.te.get(), f, o);
+    } catch (const std::exception &e) {
+        die(name + " " + learner + ": " + e.what());
+    }
+    const afm_eval_t r = test(t.classifier.get(), sp.te.get(), o.threads);
+    const double secs = secs_since(t0);
+    afm_eval_add(&res.pooled, &r);
+    res.per_fold.push_back(r.f1);
+    say(o, format("%s %s fold %d: %sP %.3f R %.3f F1 %.3f (%.0f s)", name.c_str(), label(learner, o).c_str(), f,
+                  t.note.c_str(), r.precision, r.recall, r.f1, secs));
+    if (out.csv) {
+        std::fprintf(out.csv, "%s,%s,%d,%zu,%llu,%llu,%llu,%llu,%.4f,%.4f,%.4f,%.6f,%.1f\n", name.c_str(),
+                     label(learner, o).c_str(), f, afm_trainset_rooms(sp.te.get()), ull(r.predicted),
+                     ull(r.true_positives), ull(r.truth), ull(r.found), r.precision, r.recall, r.f1, r.accuracy, secs);
+        std::fflush(out.csv);
+    }
+    if (out.curve_csv) {
+        for (const CurveRow &c : t.curve)
+            std::fprintf(out.curve_csv,
+                         "%s,%d,%g,%d,%.8g,%.8g,%.8g,%.8g,%.8g,%.4f,%.4f,%.4f,%.2f,%d,%.8g,%.8g,%.8g,"
+                         "%.6f\n",
+                         name.c_str(), c.fold, c.c, c.iteration, c.objective, c.slack, c.violation, c.loss, c.norm,
+                         c.train_f1, c.valid_f1, c.test_f1, c.seconds, c.selected ? 1 : 0, c.risk, c.dual, c.gap,
+                         c.lambda);
+        std::fflush(out.curve_csv);
+    }
+    if (res.first_curve.empty())
+        res.first_curve = t.curve;
+}
+
+// The table's row of one learner on one affordance: pooled counts and the
+// mean and spread of the per-fold F1.
+void print_table_row(const Options &o, const std::string &name, const std::string &learner, const TableResult &res) {
+    double mean = 0, sd = 0;
+    for (double v : res.per_fold)
+        mean += v / res.per_fold.size();
+    for (double v : res.per_fold)
+        sd += (v - mean) * (v - mean) / res.per_fold.size();
+    const afm_eval_t &pooled = res.pooled;
+    std::printf("%-18s %-16s %9.3f %9.3f %9.3f %9.4f %8.3f ± %.3f\n", name.c_str(), label(learner, o).c_str(),
+                pooled.precision, pooled.recall, pooled.f1, pooled.accuracy, mean, std::sqrt(sd));
+    std::fflush(stdout);
+}
+
+// The k-fold table (Tables 3.1 and 5.2), and with --curve the S-SVM's
+// training curve (Fig. 5.1).
+void run_table(const Args &a, const std::vector<Room> &rooms, const Outputs &out) {
+    std::printf("%d-fold cross-validation over %d rooms%s (thesis protocol, ±30°)\n", a.folds,
+                static_cast<int>(a.rooms.size()), fold_note(a).c_str());
+    std::printf("%-18s %-16s %9s %9s %9s %9s %14s\n", "affordance", "learner", "precision", "recall", "F1",
+                "accuracy", "F1 per fold");
+    for (const std::string &name : a.affordances) {
+        afm_skeleton_t sk;
+        afm_skeleton_builtin_by_name(name.c_str(), &sk);
+        for (const std::string &learner : a.learners) {
+            TableResult res;
+            for (int f : a.only_folds)
+                table_fold(a, rooms, name, sk, learner, f, out, res);
+            print_table_row(a.o, name, learner, res);
+            if (!a.plots_dir.empty() && !res.first_curve.empty())
+                write_plot(a.o, a.plots_dir + "/curve-" + file_safe(name) + ".png",
+                           [&](const std::string &png) { afm_eval::plot_curve(name, res.first_curve, png); });
         }
     }
-    if (csv)
-        std::fclose(csv);
-    if (curve_csv)
-        std::fclose(curve_csv);
-    say(o, format("done in %.0f s", secs_since(t_start)));
+}
+
+} // namespace
+
+int main(int argc, char **argv) {
+    afm_tools::program = "afm-eval";
+    Args a = parse_options(argc, argv);
+    settle_options(a);
+    const auto t_start = std::chrono::steady_clock::now();
+    std::vector<Room> rooms = load_rooms(a);
+    const Outputs out = open_outputs(a);
+    if (a.sweep >= 0)
+        run_sweep(a, rooms, out.csv);
+    else
+        run_table(a, rooms, out);
+    if (out.csv)
+        std::fclose(out.csv);
+    if (out.curve_csv)
+        std::fclose(out.curve_csv);
+    say(a.o, format("done in %.0f s", secs_since(t_start)));
     for (Room &r : rooms) {
         afm_labels_destroy(r.labels);
         afm_scene_destroy(r.scene);

@@ -164,7 +164,8 @@ std::string command_line(const Options &o) {
     return s + " --print-c";
 }
 
-int run(const Options &o) {
+// The recordings of --data (and --raw), with a line on what was read.
+std::vector<cad60::Recording> read_recordings(const Options &o) {
     std::vector<cad60::Recording> recs = cad60::read_dir(o.data, o.raw);
     size_t frames = 0, dropped = 0;
     for (const auto &r : recs) {
@@ -173,53 +174,62 @@ int run(const Options &o) {
     }
     std::fprintf(stderr, "afm-skeletons: read %zu recordings from %s: %zu frames (%zu untracked frames left out)\n",
                  recs.size(), o.data.c_str(), frames, dropped);
+    return recs;
+}
 
-    // 1. The vertical (see frame.h): from the sideways tilt of every standing
-    // frame pooled, and per session to show the spread.
-    std::vector<std::vector<frame::World>> lv(recs.size());
+// 1. The vertical (see frame.h): from the sideways tilt of every standing
+// frame pooled, and per session to show the spread; or --pitch. lv: the
+// frames of each recording, levelled by frame::level.
+frame::Up find_up(const Options &o, const std::vector<cad60::Recording> &recs,
+                  const std::vector<std::vector<frame::World>> &lv) {
     std::vector<frame::World> standing;
-    for (size_t i = 0; i < recs.size(); ++i) {
-        for (const auto &f : recs[i].frames)
-            lv[i].push_back(frame::level(f));
+    for (size_t i = 0; i < recs.size(); ++i)
         if (recs[i].group == cad60::STANDING_WORKING)
             standing.insert(standing.end(), lv[i].begin(), lv[i].end());
-    }
     frame::Up up;
     if (o.have_pitch) {
         up.a = std::tan(o.pitch_deg / kDeg);
         std::fprintf(stderr, "afm-skeletons: camera pitch %.2f deg (given), roll 0\n", o.pitch_deg);
-    } else {
-        up = frame::estimate_up(standing);
-        std::fprintf(stderr,
-                     "afm-skeletons: camera pitch %+.2f deg (positive: looking up), roll %+.2f deg, from the sideways "
-                     "tilt of %zu standing frames (observability: pitch %.0f, roll %.0f frame-equivalents)\n",
-                     std::atan(up.a) * kDeg, std::atan(up.b) * kDeg, standing.size(), up.observed_a, up.observed_b);
-        // Per session (activity and person): the camera was set up anew for each.
-        std::map<std::pair<std::string, int>, std::vector<frame::World>> sessions;
-        for (size_t i = 0; i < recs.size(); ++i)
-            if (recs[i].group == cad60::STANDING_WORKING) {
-                auto &s = sessions[{recs[i].activity, recs[i].person}];
-                s.insert(s.end(), lv[i].begin(), lv[i].end());
-            }
-        double lo = 1e9, hi = -1e9;
-        for (const auto &s : sessions) {
-            frame::Up u = frame::estimate_up(s.second);
-            double p = std::atan(u.a) * kDeg, r = std::atan(u.b) * kDeg;
-            lo = std::min(lo, p);
-            hi = std::max(hi, p);
-            std::fprintf(stderr, "afm-skeletons:   session %s p%d: pitch %+.1f deg, roll %+.1f deg\n",
-                         s.first.first.c_str(), s.first.second, p, r);
-        }
-        if (lo <= hi)
-            std::fprintf(stderr, "afm-skeletons: per-session pitch ranges from %+.1f to %+.1f deg\n", lo, hi);
+        return up;
     }
-    frame::Leveller leveller(up);
+    up = frame::estimate_up(standing);
+    std::fprintf(stderr,
+                 "afm-skeletons: camera pitch %+.2f deg (positive: looking up), roll %+.2f deg, from the sideways "
+                 "tilt of %zu standing frames (observability: pitch %.0f, roll %.0f frame-equivalents)\n",
+                 std::atan(up.a) * kDeg, std::atan(up.b) * kDeg, standing.size(), up.observed_a, up.observed_b);
+    // Per session (activity and person): the camera was set up anew for each.
+    std::map<std::pair<std::string, int>, std::vector<frame::World>> sessions;
+    for (size_t i = 0; i < recs.size(); ++i)
+        if (recs[i].group == cad60::STANDING_WORKING) {
+            auto &s = sessions[{recs[i].activity, recs[i].person}];
+            s.insert(s.end(), lv[i].begin(), lv[i].end());
+        }
+    double lo = 1e9, hi = -1e9;
+    for (const auto &s : sessions) {
+        frame::Up u = frame::estimate_up(s.second);
+        double p = std::atan(u.a) * kDeg, r = std::atan(u.b) * kDeg;
+        lo = std::min(lo, p);
+        hi = std::max(hi, p);
+        std::fprintf(stderr, "afm-skeletons:   session %s p%d: pitch %+.1f deg, roll %+.1f deg\n",
+                     s.first.first.c_str(), s.first.second, p, r);
+    }
+    if (lo <= hi)
+        std::fprintf(stderr, "afm-skeletons: per-session pitch ranges from %+.1f to %+.1f deg\n", lo, hi);
+    return up;
+}
 
-    // 2. Floor per segment file (per 30 frames of a raw recording), then
-    // normalise every frame (afm_skeleton_normalize: torso at the origin,
-    // facing +x, left +y).
+// Every usable frame, normalised, and where each came from.
+struct Frames {
     std::vector<afm_skeleton_t> templ;
     std::vector<Sample> from;
+};
+
+// 2. Floor per segment file (per 30 frames of a raw recording), then
+// normalise every frame (afm_skeleton_normalize: torso at the origin,
+// facing +x, left +y). Throws when fewer than k frames are usable.
+Frames normalise(const Options &o, const std::vector<cad60::Recording> &recs,
+                 const std::vector<std::vector<frame::World>> &lv, const frame::Leveller &leveller) {
+    Frames out;
     size_t unusable = 0;
     for (size_t i = 0; i < recs.size(); ++i) {
         std::vector<frame::World> w;
@@ -238,22 +248,34 @@ int run(const Options &o) {
                     ++unusable;
                     continue;
                 }
-                templ.push_back(t);
-                from.push_back({i, f});
+                out.templ.push_back(t);
+                out.from.push_back({i, f});
             }
         }
     }
     if (unusable)
         std::fprintf(stderr, "afm-skeletons: %zu frames without a heading left out\n", unusable);
-    if (templ.size() < static_cast<size_t>(o.k))
-        throw std::runtime_error("only " + std::to_string(templ.size()) + " usable frames for k = " +
+    if (out.templ.size() < static_cast<size_t>(o.k))
+        throw std::runtime_error("only " + std::to_string(out.templ.size()) + " usable frames for k = " +
                                  std::to_string(o.k));
+    return out;
+}
 
-    // 3. k-means (§3.2.7.1), restarted from several seeds, keeping the
-    // partition of least within-cluster squared distance (the k-means
-    // objective): one k-means++ start can stop in a poor local minimum.
-    std::vector<afm_skeleton_t> cent(static_cast<size_t>(o.k)), c2(cent.size());
-    std::vector<int> assign(templ.size()), a2(templ.size());
+// The partition k-means kept: centroids, and each frame's cluster.
+struct Clusters {
+    std::vector<afm_skeleton_t> cent;
+    std::vector<int> assign;
+};
+
+// 3. k-means (§3.2.7.1), restarted from several seeds, keeping the
+// partition of least within-cluster squared distance (the k-means
+// objective): one k-means++ start can stop in a poor local minimum.
+Clusters cluster(const Options &o, const std::vector<afm_skeleton_t> &templ) {
+    Clusters out;
+    out.cent.resize(static_cast<size_t>(o.k));
+    out.assign.resize(templ.size());
+    std::vector<afm_skeleton_t> c2(out.cent.size());
+    std::vector<int> a2(templ.size());
     double best_sse = -1;
     uint64_t best_seed = o.seed;
     for (int r = 0; r < o.restarts; ++r) {
@@ -268,54 +290,71 @@ int run(const Options &o) {
         if (best_sse < 0 || sse < best_sse) {
             best_sse = sse;
             best_seed = seed;
-            cent = c2;
-            assign = a2;
+            out.cent = c2;
+            out.assign = a2;
         }
     }
     std::fprintf(stderr, "afm-skeletons: kept seed %llu\n", static_cast<unsigned long long>(best_seed));
-    {
-        // For comparison: the same objective for the partition by activity group.
-        std::vector<afm_skeleton_t> g(cad60::GROUP_COUNT);
-        std::vector<double> acc(cad60::GROUP_COUNT * 46, 0.0);
-        std::vector<size_t> cnt(cad60::GROUP_COUNT, 0);
-        for (size_t i = 0; i < templ.size(); ++i) {
-            size_t gi = static_cast<size_t>(recs[from[i].rec].group);
-            ++cnt[gi];
-            for (int j = 0; j < AFM_JOINT_COUNT; ++j)
-                for (int c = 0; c < 3; ++c)
-                    acc[gi * 46 + static_cast<size_t>(j * 3 + c)] += templ[i].joints[j][c];
-            acc[gi * 46 + 45] += templ[i].torso_height;
-        }
-        double sse = 0;
-        for (size_t gi = 0; gi < g.size(); ++gi) {
-            for (int j = 0; j < AFM_JOINT_COUNT; ++j)
-                for (int c = 0; c < 3; ++c)
-                    g[gi].joints[j][c] = cnt[gi] ? static_cast<float>(acc[gi * 46 + static_cast<size_t>(j * 3 + c)] / static_cast<double>(cnt[gi])) : 0.0f;
-            g[gi].torso_height = cnt[gi] ? static_cast<float>(acc[gi * 46 + 45] / static_cast<double>(cnt[gi])) : 0.0f;
-        }
-        for (size_t i = 0; i < templ.size(); ++i)
-            sse += dist2(templ[i], g[static_cast<size_t>(recs[from[i].rec].group)]);
-        std::fprintf(stderr, "afm-skeletons: (partition by activity group: %.5f m^2)\n",
-                     sse / static_cast<double>(templ.size()));
-    }
+    return out;
+}
 
-    // 4. Name the clusters after activity groups. With k = 3 the names are
-    // the one-to-one assignment of the three groups that puts the most frames
-    // in a cluster of their own group's name (a plain majority vote can give
-    // two clusters one name); otherwise each cluster takes its majority
-    // group, numbered when repeated.
-    const size_t K = static_cast<size_t>(o.k), G = cad60::GROUP_COUNT;
-    std::vector<std::vector<size_t>> count(K, std::vector<size_t>(G, 0));
-    std::vector<size_t> size(K, 0);
+// For comparison: the k-means objective of the partition by activity group.
+void report_group_partition(const std::vector<cad60::Recording> &recs, const Frames &fr) {
+    const std::vector<afm_skeleton_t> &templ = fr.templ;
+    std::vector<afm_skeleton_t> g(cad60::GROUP_COUNT);
+    std::vector<double> acc(cad60::GROUP_COUNT * 46, 0.0);
+    std::vector<size_t> cnt(cad60::GROUP_COUNT, 0);
     for (size_t i = 0; i < templ.size(); ++i) {
-        ++count[static_cast<size_t>(assign[i])][static_cast<size_t>(recs[from[i].rec].group)];
-        ++size[static_cast<size_t>(assign[i])];
+        size_t gi = static_cast<size_t>(recs[fr.from[i].rec].group);
+        ++cnt[gi];
+        for (int j = 0; j < AFM_JOINT_COUNT; ++j)
+            for (int c = 0; c < 3; ++c)
+                acc[gi * 46 + static_cast<size_t>(j * 3 + c)] += templ[i].joints[j][c];
+        acc[gi * 46 + 45] += templ[i].torso_height;
     }
+    double sse = 0;
+    for (size_t gi = 0; gi < g.size(); ++gi) {
+        for (int j = 0; j < AFM_JOINT_COUNT; ++j)
+            for (int c = 0; c < 3; ++c)
+                g[gi].joints[j][c] = cnt[gi] ? static_cast<float>(acc[gi * 46 + static_cast<size_t>(j * 3 + c)] / static_cast<double>(cnt[gi])) : 0.0f;
+        g[gi].torso_height = cnt[gi] ? static_cast<float>(acc[gi * 46 + 45] / static_cast<double>(cnt[gi])) : 0.0f;
+    }
+    for (size_t i = 0; i < templ.size(); ++i)
+        sse += dist2(templ[i], g[static_cast<size_t>(recs[fr.from[i].rec].group)]);
+    std::fprintf(stderr, "afm-skeletons: (partition by activity group: %.5f m^2)\n",
+                 sse / static_cast<double>(templ.size()));
+}
+
+// Each cluster's frames per activity group, its size, the group it is
+// named after, and how many frames fall in their cluster's majority group.
+struct Naming {
+    std::vector<std::vector<size_t>> count; // [cluster][group]
+    std::vector<size_t> size;
+    std::vector<int> group_of;
     size_t majority_total = 0;
-    std::vector<int> group_of(K);
+};
+
+// 4. Name the clusters after activity groups. With k = 3 the names are
+// the one-to-one assignment of the three groups that puts the most frames
+// in a cluster of their own group's name (a plain majority vote can give
+// two clusters one name); otherwise each cluster takes its majority
+// group, numbered when repeated.
+Naming name_clusters(const std::vector<cad60::Recording> &recs, const Frames &fr, const Clusters &cl) {
+    const std::vector<int> &assign = cl.assign;
+    const size_t K = cl.cent.size(), G = cad60::GROUP_COUNT;
+    Naming out;
+    std::vector<std::vector<size_t>> &count = out.count;
+    count.assign(K, std::vector<size_t>(G, 0));
+    out.size.assign(K, 0);
+    for (size_t i = 0; i < fr.templ.size(); ++i) {
+        ++count[static_cast<size_t>(assign[i])][static_cast<size_t>(recs[fr.from[i].rec].group)];
+        ++out.size[static_cast<size_t>(assign[i])];
+    }
+    std::vector<int> &group_of = out.group_of;
+    group_of.resize(K);
     for (size_t m = 0; m < K; ++m) {
         group_of[m] = static_cast<int>(std::max_element(count[m].begin(), count[m].end()) - count[m].begin());
-        majority_total += count[m][static_cast<size_t>(group_of[m])];
+        out.majority_total += count[m][static_cast<size_t>(group_of[m])];
     }
     if (K == G) {
         std::vector<int> perm = {0, 1, 2};
@@ -335,20 +374,29 @@ int run(const Options &o) {
                                      "the clusters do not follow the activity groups (try more --restarts)\n",
                              m, cad60::group_name(group_of[m]));
         std::fprintf(stderr, "afm-skeletons: %zu of %zu frames (%.3f) fall in the cluster named after their group\n",
-                     best_match, templ.size(), static_cast<double>(best_match) / static_cast<double>(templ.size()));
+                     best_match, fr.templ.size(), static_cast<double>(best_match) / static_cast<double>(fr.templ.size()));
     }
+    return out;
+}
 
-    // The template of a cluster is one recorded frame: of the cluster's
-    // members from the group it is named after, the one nearest their mean.
-    // A recorded pose, not an average (an average of differing poses can be
-    // one nobody takes, with shortened limbs); the densest part of the
-    // cluster, which is what "the most frequently seen pose in each cluster"
-    // (§3.2.7.1) asks for; and of the named activity even when the cluster
-    // also holds similar poses of another (see docs/skeletons.md).
+// The template of a cluster is one recorded frame: of the cluster's
+// members from the group it is named after, the one nearest their mean.
+// A recorded pose, not an average (an average of differing poses can be
+// one nobody takes, with shortened limbs); the densest part of the
+// cluster, which is what "the most frequently seen pose in each cluster"
+// (§3.2.7.1) asks for; and of the named activity even when the cluster
+// also holds similar poses of another (see docs/skeletons.md). In cluster
+// order, named, each reported.
+std::vector<afm_skeleton_t> pick_templates(const std::vector<cad60::Recording> &recs, const Frames &fr,
+                                           const Clusters &cl, const Naming &nm) {
+    const std::vector<afm_skeleton_t> &templ = fr.templ;
+    const std::vector<Sample> &from = fr.from;
+    const std::vector<int> &assign = cl.assign;
+    const std::vector<std::vector<size_t>> &count = nm.count;
     std::vector<afm_skeleton_t> result;
     std::vector<std::string> used;
-    for (size_t m = 0; m < K; ++m) {
-        const int g = group_of[m];
+    for (size_t m = 0; m < cl.cent.size(); ++m) {
+        const int g = nm.group_of[m];
         auto member = [&](size_t i) {
             return assign[i] == static_cast<int>(m) && (count[m][static_cast<size_t>(g)] == 0 || recs[from[i].rec].group == g);
         };
@@ -390,33 +438,99 @@ int run(const Options &o) {
         std::fprintf(stderr,
                      "afm-skeletons: cluster %zu '%s': %zu frames (sitting-relaxing %zu, sitting-working %zu, "
                      "standing-working %zu), purity %.3f; mean torso height %.3f m\n",
-                     m, name.c_str(), size[m], count[m][0], count[m][1], count[m][2],
+                     m, name.c_str(), nm.size[m], count[m][0], count[m][1], count[m][2],
                      static_cast<double>(*std::max_element(count[m].begin(), count[m].end())) /
-                         static_cast<double>(size[m]),
-                     static_cast<double>(cent[m].torso_height));
+                         static_cast<double>(nm.size[m]),
+                     static_cast<double>(cl.cent[m].torso_height));
         std::fprintf(stderr,
                      "afm-skeletons:   template: %s frame %zu, %.3f m from the mean of the cluster's %zu %s frames; "
                      "torso %.3f m above the floor\n",
                      src.path.c_str(), from[best].frame, std::sqrt(bd), n, cad60::group_name(g),
                      static_cast<double>(t.torso_height));
     }
-    {
-        // Which activities each cluster holds, for docs/skeletons.md.
-        std::map<std::string, std::vector<size_t>> by_activity;
-        for (size_t i = 0; i < templ.size(); ++i) {
-            auto &v = by_activity[recs[from[i].rec].activity];
-            v.resize(K, 0);
-            ++v[static_cast<size_t>(assign[i])];
-        }
-        for (const auto &a : by_activity) {
-            std::string line;
-            for (size_t m = 0; m < K; ++m)
-                line += " " + std::to_string(a.second[m]);
-            std::fprintf(stderr, "afm-skeletons:   %s frames per cluster:%s\n", a.first.c_str(), line.c_str());
-        }
+    return result;
+}
+
+// Which activities each cluster holds, for docs/skeletons.md, and the
+// clusters' purity.
+void report_activities(const std::vector<cad60::Recording> &recs, const Frames &fr, const Clusters &cl,
+                       const Naming &nm) {
+    const size_t K = cl.cent.size();
+    std::map<std::string, std::vector<size_t>> by_activity;
+    for (size_t i = 0; i < fr.templ.size(); ++i) {
+        auto &v = by_activity[recs[fr.from[i].rec].activity];
+        v.resize(K, 0);
+        ++v[static_cast<size_t>(cl.assign[i])];
+    }
+    for (const auto &a : by_activity) {
+        std::string line;
+        for (size_t m = 0; m < K; ++m)
+            line += " " + std::to_string(a.second[m]);
+        std::fprintf(stderr, "afm-skeletons:   %s frames per cluster:%s\n", a.first.c_str(), line.c_str());
     }
     std::fprintf(stderr, "afm-skeletons: purity %.3f (%zu of %zu frames in their cluster's majority group)\n",
-                 static_cast<double>(majority_total) / static_cast<double>(templ.size()), majority_total, templ.size());
+                 static_cast<double>(nm.majority_total) / static_cast<double>(fr.templ.size()), nm.majority_total,
+                 fr.templ.size());
+}
+
+// --print-c: the templates as the C table of lib/src/body/builtin_templates.cpp.
+void print_c_table(const Options &o, size_t recordings, size_t frames, const std::vector<afm_skeleton_t> &result) {
+    std::printf("// Made by `%s` (run from the repository root) from the CAD-60\n"
+                "// recordings in ../shared/data/cad60 (%zu recordings, %zu frames clustered); see\n"
+                "// docs/skeletons.md.\n",
+                command_line(o).c_str(), recordings, frames);
+    std::printf("static const afm_skeleton_t kBuiltin[] = {\n");
+    for (const auto &t : result) {
+        std::printf("    {\"%s\",\n     %s,\n     {\n", t.name, c_float(t.torso_height).c_str());
+        for (int j = 0; j < AFM_JOINT_COUNT; ++j)
+            std::printf("         {%s, %s, %s}, // %s\n", c_float(t.joints[j][0]).c_str(),
+                        c_float(t.joints[j][1]).c_str(), c_float(t.joints[j][2]).c_str(), afm_joint_name(j));
+        std::printf("     }},\n");
+    }
+    std::printf("};\n");
+}
+
+// --check: whether the templates equal the library's built-in ones.
+bool same_as_builtin(const std::vector<afm_skeleton_t> &result) {
+    bool same = afm_skeleton_builtin_count() == static_cast<int>(result.size());
+    if (!same)
+        std::fprintf(stderr, "afm-skeletons: check: %d built-in templates, %zu derived\n",
+                     afm_skeleton_builtin_count(), result.size());
+    for (const auto &t : result) {
+        afm_skeleton_t b;
+        if (afm_skeleton_builtin_by_name(t.name, &b) != AFM_OK) {
+            std::fprintf(stderr, "afm-skeletons: check: no built-in template '%s'\n", t.name);
+            same = false;
+            continue;
+        }
+        double worst = std::fabs(static_cast<double>(b.torso_height) - t.torso_height);
+        for (int j = 0; j < AFM_JOINT_COUNT; ++j)
+            for (int c = 0; c < 3; ++c)
+                worst = std::max(worst, std::fabs(static_cast<double>(b.joints[j][c]) - t.joints[j][c]));
+        if (worst != 0) {
+            std::fprintf(stderr, "afm-skeletons: check: '%s' differs from the built-in by up to %.3g m\n",
+                         t.name, worst);
+            same = false;
+        }
+    }
+    std::fprintf(stderr, "afm-skeletons: check: %s\n",
+                 same ? "the derived templates equal the built-in ones" : "MISMATCH with the built-in templates");
+    return same;
+}
+
+int run(const Options &o) {
+    const std::vector<cad60::Recording> recs = read_recordings(o);
+    std::vector<std::vector<frame::World>> lv(recs.size()); // every frame, levelled
+    for (size_t i = 0; i < recs.size(); ++i)
+        for (const auto &f : recs[i].frames)
+            lv[i].push_back(frame::level(f));
+    const frame::Leveller leveller(find_up(o, recs, lv));
+    const Frames fr = normalise(o, recs, lv, leveller);
+    const Clusters cl = cluster(o, fr.templ);
+    report_group_partition(recs, fr);
+    const Naming nm = name_clusters(recs, fr, cl);
+    std::vector<afm_skeleton_t> result = pick_templates(recs, fr, cl, nm);
+    report_activities(recs, fr, cl, nm);
     std::sort(result.begin(), result.end(),
               [](const afm_skeleton_t &a, const afm_skeleton_t &b) { return std::strcmp(a.name, b.name) < 0; });
 
@@ -426,47 +540,10 @@ int run(const Options &o) {
             throw std::runtime_error(afm_error_detail());
         std::fprintf(stderr, "afm-skeletons: wrote %zu templates to %s\n", result.size(), o.out.c_str());
     }
-    if (o.print_c) {
-        std::printf("// Made by `%s` (run from the repository root) from the CAD-60\n"
-                    "// recordings in ../shared/data/cad60 (%zu recordings, %zu frames clustered); see\n"
-                    "// docs/skeletons.md.\n",
-                    command_line(o).c_str(), recs.size(), templ.size());
-        std::printf("static const afm_skeleton_t kBuiltin[] = {\n");
-        for (const auto &t : result) {
-            std::printf("    {\"%s\",\n     %s,\n     {\n", t.name, c_float(t.torso_height).c_str());
-            for (int j = 0; j < AFM_JOINT_COUNT; ++j)
-                std::printf("         {%s, %s, %s}, // %s\n", c_float(t.joints[j][0]).c_str(),
-                            c_float(t.joints[j][1]).c_str(), c_float(t.joints[j][2]).c_str(), afm_joint_name(j));
-            std::printf("     }},\n");
-        }
-        std::printf("};\n");
-    }
-    if (o.check) {
-        bool same = afm_skeleton_builtin_count() == static_cast<int>(result.size());
-        if (!same)
-            std::fprintf(stderr, "afm-skeletons: check: %d built-in templates, %zu derived\n",
-                         afm_skeleton_builtin_count(), result.size());
-        for (const auto &t : result) {
-            afm_skeleton_t b;
-            if (afm_skeleton_builtin_by_name(t.name, &b) != AFM_OK) {
-                std::fprintf(stderr, "afm-skeletons: check: no built-in template '%s'\n", t.name);
-                same = false;
-                continue;
-            }
-            double worst = std::fabs(static_cast<double>(b.torso_height) - t.torso_height);
-            for (int j = 0; j < AFM_JOINT_COUNT; ++j)
-                for (int c = 0; c < 3; ++c)
-                    worst = std::max(worst, std::fabs(static_cast<double>(b.joints[j][c]) - t.joints[j][c]));
-            if (worst != 0) {
-                std::fprintf(stderr, "afm-skeletons: check: '%s' differs from the built-in by up to %.3g m\n",
-                             t.name, worst);
-                same = false;
-            }
-        }
-        std::fprintf(stderr, "afm-skeletons: check: %s\n",
-                     same ? "the derived templates equal the built-in ones" : "MISMATCH with the built-in templates");
-        return same ? 0 : 1;
-    }
+    if (o.print_c)
+        print_c_table(o, recs.size(), fr.templ.size(), result);
+    if (o.check)
+        return same_as_builtin(result) ? 0 : 1;
     return 0;
 }
 

@@ -1,7 +1,8 @@
 // What every afm command line does alike: messages start with the
 // program's name; bad usage exits 2 with a pointer to --help, a failure
 // exits 1; numbers on the command line are parsed strictly (the whole
-// argument, finite). Each tool names itself once, first thing in main:
+// argument, finite); messages are built with format (printf-style). Each
+// tool names itself once, first thing in main:
 //     afm_tools::program = "afm-map";
 #ifndef AFM_TOOLS_COMMON_CLI_H
 #define AFM_TOOLS_COMMON_CLI_H
@@ -10,6 +11,7 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdarg>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -17,6 +19,20 @@
 namespace afm_tools {
 
 inline const char *program = "afm";
+
+// printf-style formatting into a std::string.
+inline std::string format(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+inline std::string format(const char *fmt, ...) {
+    va_list ap, again;
+    va_start(ap, fmt);
+    va_copy(again, ap);
+    const int n = std::vsnprintf(nullptr, 0, fmt, ap);
+    va_end(ap);
+    std::string out(n > 0 ? static_cast<size_t>(n) : 0, '\0');
+    std::vsnprintf(&out[0], out.size() + 1, fmt, again);
+    va_end(again);
+    return out;
+}
 
 // "PROG: msg", "Try 'PROG --help'.", exit 2.
 [[noreturn]] inline void usage_error(const std::string &msg) {
