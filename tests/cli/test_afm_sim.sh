@@ -14,6 +14,13 @@ set +e
 "$bin/afm-sim" >/dev/null 2>&1; [ $? -eq 2 ] || { echo "no mode should exit 2"; exit 1; }
 "$bin/afm-sim" fly >/dev/null 2>&1; [ $? -eq 2 ] || { echo "an unknown mode should exit 2"; exit 1; }
 "$bin/afm-sim" --seeds 3:1 nav >/dev/null 2>&1; [ $? -eq 2 ] || { echo "bad --seeds should exit 2"; exit 1; }
+for bad in "--reading diagonal" "--weight -1" "--sweep-w 1,,2" "--sweep-w x" "--sweep-tp -0.5" "--threshold -1"; do
+  # shellcheck disable=SC2086
+  msg=$("$bin/afm-sim" $bad nav 2>&1); rc=$?
+  [ $rc -eq 2 ] || { echo "'$bad' should exit 2, got $rc"; exit 1; }
+  echo "$msg" | grep -q -- "${bad%% *}" || { echo "the error should name ${bad%% *}: $msg"; exit 1; }
+done
+"$bin/afm-sim" --help | grep -q -- "--reading R" || { echo "--help should describe --reading"; exit 1; }
 echo "afm-model 1" > "$tmp/bad.afm"
 msg=$("$bin/afm-sim" -m "$tmp/bad.afm" search 2>&1); rc=$?
 set -e
@@ -32,3 +39,24 @@ for s in "shortest path (w = 0)" "GPMD, affordance cost" "GPMD, proxemic cost" "
 done
 grep -q "^shortest path (w = 0)  *1.000 " "$tmp/nav" || { echo "the shortest path's ratio should be 1"; exit 1; }
 grep -q "means over 4 tasks" "$tmp/nav"
+
+# Both readings, the sweep and the picture: every row of the sweep, the
+# shortest path as its reference, and a PNG.
+"$bin/afm-sim" -m "$model" --seeds 2:3 --tasks 3 --people chairs --reading cell --weight 0.1 --sweep \
+  --sweep-w 0.1,1 --sweep-tp 0,0.25 --picture "$tmp/nav.png" nav > "$tmp/sweep"
+cat "$tmp/sweep"
+grep -q "GPMD and Alg. 3: cell reading, w = 0.1" "$tmp/sweep" || { echo "the header should name the reading"; exit 1; }
+for cost in "eq. 7.1" proxemic oracle; do
+  for r in line cell; do
+    for w in 0.1 1; do
+      grep -q "^GPMD $cost, $r, w = $w " "$tmp/sweep" || { echo "missing the sweep row GPMD $cost, $r, w = $w"; exit 1; }
+    done
+  done
+done
+for cost in "eq. 7.1" proxemic; do
+  for tp in 0 0.25; do
+    grep -q "^Alg. 3 $cost, T_p = $tp " "$tmp/sweep" || { echo "missing the sweep row Alg. 3 $cost, T_p = $tp"; exit 1; }
+  done
+done
+[ "$(grep -c '^shortest path (w = 0)  *1.000 ' "$tmp/sweep")" -eq 2 ] || { echo "both tables start with the shortest path"; exit 1; }
+head -c 8 "$tmp/nav.png" | od -An -c | grep -q "P   N   G" || { echo "--picture should write a PNG"; exit 1; }

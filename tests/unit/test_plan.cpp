@@ -56,10 +56,13 @@ struct PlannerDeleter {
 using Planner = std::unique_ptr<afm_planner_t, PlannerDeleter>;
 
 // The oracle: Dijkstra from (sx, sy) over the same moves and step costs as
-// afm/plan.h defines them (8 neighbours, no corner cutting, ℓ·(1 + w·mean
-// g_S)), with a std::priority_queue and no heuristic. Returns every cell's
-// cost, INFINITY where unreachable.
-std::vector<double> dijkstra(const Grid &obst, const Grid &soc, int sx, int sy, double w) {
+// afm/plan.h defines them (8 neighbours, no corner cutting; a step u→v
+// costs ℓ·(1 + w·(g_S(u) + g_S(v))/2) in the line reading and ℓ + w·g_S(v)
+// in the cell reading, each written out as the header says, directed), with
+// a std::priority_queue and no heuristic. Returns every cell's cost,
+// INFINITY where unreachable.
+std::vector<double> dijkstra(const Grid &obst, const Grid &soc, int sx, int sy, double w,
+                             int reading = AFM_PLAN_COST_LINE) {
     const int nx = obst.g.nx, ny = obst.g.ny;
     const double res = obst.g.resolution;
     auto blocked = [&](int x, int y) { return x < 0 || y < 0 || x >= nx || y >= ny || !(obst.at(x, y) < 0.5f); };
@@ -84,7 +87,9 @@ std::vector<double> dijkstra(const Grid &obst, const Grid &soc, int sx, int sy, 
                 if (dx != 0 && dy != 0 && (blocked(x + dx, y) || blocked(x, y + dy)))
                     continue;
                 const double l = (dx != 0 && dy != 0) ? res * std::sqrt(2.0) : res;
-                const double nd = d + l * (1 + w * 0.5 * (double(soc.at(x, y)) + double(soc.at(vx, vy))));
+                const double nd = reading == AFM_PLAN_COST_CELL
+                                      ? d + l + w * double(soc.at(vx, vy))
+                                      : d + l * (1 + w * 0.5 * (double(soc.at(x, y)) + double(soc.at(vx, vy))));
                 const size_t j = size_t(vy * nx + vx);
                 if (nd < dist[j]) {
                     dist[j] = nd;
@@ -99,7 +104,7 @@ std::vector<double> dijkstra(const Grid &obst, const Grid &soc, int sx, int sy, 
 // free, 8-adjacent cells without cutting corners, and that its length,
 // social and cost fields match its points.
 void expect_valid_path(const afm_path_t &p, const Grid &obst, const Grid &soc, int sx, int sy, int tx, int ty,
-                       double w, const std::string &what) {
+                       double w, const std::string &what, int reading = AFM_PLAN_COST_LINE) {
     ASSERT_GE(p.n, 1u) << what;
     const double res = obst.g.resolution;
     auto cell = [&](size_t i, int *ix, int *iy) {
@@ -113,7 +118,7 @@ void expect_valid_path(const afm_path_t &p, const Grid &obst, const Grid &soc, i
     cell(p.n - 1, &ix, &iy);
     EXPECT_EQ(ix, tx) << what;
     EXPECT_EQ(iy, ty) << what;
-    double length = 0, social = 0;
+    double length = 0, social = 0, entered = 0;
     for (size_t i = 0; i < p.n; ++i) {
         cell(i, &ix, &iy);
         ASSERT_TRUE(ix >= 0 && iy >= 0 && ix < obst.g.nx && iy < obst.g.ny) << what << " point " << i;
@@ -136,10 +141,12 @@ void expect_valid_path(const afm_path_t &p, const Grid &obst, const Grid &soc, i
         const double l = (dx != 0 && dy != 0) ? res * std::sqrt(2.0) : res;
         length += l;
         social += l * 0.5 * (double(soc.at(px, py)) + double(soc.at(ix, iy)));
+        entered += double(soc.at(ix, iy));
     }
     EXPECT_NEAR(p.length, length, 1e-9 * (1 + length)) << what;
     EXPECT_NEAR(p.social, social, 1e-9 * (1 + social)) << what;
-    EXPECT_NEAR(p.cost, length + w * social, 1e-9 * (1 + p.cost)) << what;
+    const double cost = length + w * (reading == AFM_PLAN_COST_CELL ? entered : social);
+    EXPECT_NEAR(p.cost, cost, 1e-9 * (1 + p.cost)) << what;
 }
 
 // A random grid: obstacles with the given density, a social cost field of
@@ -163,55 +170,75 @@ void random_world(Rng &rng, Grid &obst, Grid &soc, double density) {
             soc.at(rng.uniform(0, obst.g.nx - 1), rng.uniform(0, obst.g.ny - 1)) = 10.0f;
 }
 
+// Both readings of eq. 7.2, each against its own oracle. w = 0 is the
+// one-sided search, 0 < w the bidirectional one, w = 1e4 the heap (too many
+// buckets). The cell reading's costs are directed, and its bidirectional
+// search runs on a symmetric stand-in (engine.cpp), so every path is also
+// planned back from the target and checked against a Dijkstra from there.
 TEST(Plan, AStarCostEqualsDijkstraOnRandomGrids) {
     Rng rng(7);
-    int queries = 0, reachable = 0;
+    int queries = 0, reachable = 0, reversed = 0;
     for (int trial = 0; trial < 300; ++trial) {
         const int nx = rng.uniform(1, 40), ny = rng.uniform(1, 40);
         const double res = 0.05 + rng.unit() * 0.2;
         Grid obst(nx, ny, res, -3 + rng.unit() * 6, -3 + rng.unit() * 6, 0.0f);
         Grid soc(nx, ny, res, obst.g.origin_x, obst.g.origin_y, 0.0f);
         random_world(rng, obst, soc, rng.unit() * 0.45);
-        // w = 1e4 takes the planner's other open list (too many buckets).
-        const double ws[] = {0.0, 0.5, 1.0, 3.0, 1e4};
-        for (int q = 0; q < 5; ++q) {
-            int sx = rng.uniform(0, nx - 1), sy = rng.uniform(0, ny - 1);
-            obst.at(sx, sy) = 0.0f; // free the start in the oracle's view too
-            Planner p2(afm_planner_create(&obst.g, &soc.g));
-            ASSERT_TRUE(p2) << afm_error_detail();
-            const double w = ws[q];
-            const std::vector<double> dist = dijkstra(obst, soc, sx, sy, w);
-            double s[2];
-            obst.centre(sx, sy, s);
-            for (int k = 0; k < 5; ++k) {
-                const int tx = rng.uniform(0, nx - 1), ty = rng.uniform(0, ny - 1);
-                double t[2];
-                obst.centre(tx, ty, t);
-                const std::string what = "trial " + std::to_string(trial) + " w " + std::to_string(w) + " (" +
-                                         std::to_string(sx) + "," + std::to_string(sy) + ")->(" +
-                                         std::to_string(tx) + "," + std::to_string(ty) + ")";
-                afm_path_t path{};
-                const int rc = afm_planner_plan(p2.get(), s, t, w, &path);
-                ++queries;
-                if (obst.at(tx, ty) >= 0.5f) {
-                    EXPECT_EQ(rc, AFM_EINVAL) << what;
-                    continue;
+        for (const int reading : {AFM_PLAN_COST_LINE, AFM_PLAN_COST_CELL}) {
+            const double ws[] = {0.0, 0.5, 1.0, 3.0, 1e4};
+            const double cell_ws[] = {0.0, 0.01, 0.1, 3.0, 1e4};
+            for (int q = 0; q < 5; ++q) {
+                int sx = rng.uniform(0, nx - 1), sy = rng.uniform(0, ny - 1);
+                obst.at(sx, sy) = 0.0f; // free the start in the oracle's view too
+                Planner p2(afm_planner_create(&obst.g, &soc.g));
+                ASSERT_TRUE(p2) << afm_error_detail();
+                ASSERT_EQ(afm_planner_set_reading(p2.get(), reading), AFM_OK);
+                const double w = reading == AFM_PLAN_COST_CELL ? cell_ws[q] : ws[q];
+                const std::vector<double> dist = dijkstra(obst, soc, sx, sy, w, reading);
+                double s[2];
+                obst.centre(sx, sy, s);
+                for (int k = 0; k < 5; ++k) {
+                    const int tx = rng.uniform(0, nx - 1), ty = rng.uniform(0, ny - 1);
+                    double t[2];
+                    obst.centre(tx, ty, t);
+                    const std::string what = std::string(reading == AFM_PLAN_COST_CELL ? "cell" : "line") +
+                                             " trial " + std::to_string(trial) + " w " + std::to_string(w) + " (" +
+                                             std::to_string(sx) + "," + std::to_string(sy) + ")->(" +
+                                             std::to_string(tx) + "," + std::to_string(ty) + ")";
+                    afm_path_t path{};
+                    const int rc = afm_planner_plan(p2.get(), s, t, w, &path);
+                    ++queries;
+                    if (obst.at(tx, ty) >= 0.5f) {
+                        EXPECT_EQ(rc, AFM_EINVAL) << what;
+                        continue;
+                    }
+                    const double want = dist[size_t(ty * nx + tx)];
+                    if (std::isinf(want)) {
+                        EXPECT_EQ(rc, AFM_ENOTFOUND) << what;
+                        continue;
+                    }
+                    ASSERT_EQ(rc, AFM_OK) << what << ": " << afm_error_detail();
+                    ++reachable;
+                    EXPECT_NEAR(path.cost, want, 1e-9 * (1 + want)) << what;
+                    expect_valid_path(path, obst, soc, sx, sy, tx, ty, w, what, reading);
+                    afm_path_free(&path);
+                    EXPECT_EQ(path.xy, nullptr);
+                    if (reading != AFM_PLAN_COST_CELL)
+                        continue;
+                    // Back from the target: its own oracle, not the identity
+                    // the planner relies on.
+                    const double back = dijkstra(obst, soc, tx, ty, w, reading)[size_t(sy * nx + sx)];
+                    ASSERT_EQ(afm_planner_plan(p2.get(), t, s, w, &path), AFM_OK) << what << " back";
+                    EXPECT_NEAR(path.cost, back, 1e-9 * (1 + back)) << what << " back";
+                    expect_valid_path(path, obst, soc, tx, ty, sx, sy, w, what + " back", reading);
+                    afm_path_free(&path);
+                    reversed += double(soc.at(sx, sy)) != double(soc.at(tx, ty)) && w > 0;
                 }
-                const double want = dist[size_t(ty * nx + tx)];
-                if (std::isinf(want)) {
-                    EXPECT_EQ(rc, AFM_ENOTFOUND) << what;
-                    continue;
-                }
-                ASSERT_EQ(rc, AFM_OK) << what << ": " << afm_error_detail();
-                ++reachable;
-                EXPECT_NEAR(path.cost, want, 1e-9 * (1 + want)) << what;
-                expect_valid_path(path, obst, soc, sx, sy, tx, ty, w, what);
-                afm_path_free(&path);
-                EXPECT_EQ(path.xy, nullptr);
             }
         }
     }
     EXPECT_GT(reachable, queries / 3) << "the random grids should mostly connect";
+    EXPECT_GT(reversed, 100) << "the cell reading should often be tested where its two directions differ";
 }
 
 TEST(Plan, CostsMatchDijkstraForManyTargets) {
@@ -233,9 +260,12 @@ TEST(Plan, CostsMatchDijkstraForManyTargets) {
             cells.push_back(ty * nx + tx);
         }
         const double w = rng.unit() * 2;
-        const std::vector<double> dist = dijkstra(obst, soc, sx, sy, w);
+        const int reading = trial % 2 ? AFM_PLAN_COST_CELL : AFM_PLAN_COST_LINE;
+        const std::vector<double> dist = dijkstra(obst, soc, sx, sy, w, reading);
         Planner pl(afm_planner_create(&obst.g, &soc.g));
         ASSERT_TRUE(pl);
+        ASSERT_EQ(afm_planner_set_reading(pl.get(), reading), AFM_OK);
+        ASSERT_EQ(afm_planner_reading(pl.get()), reading);
         double s[2];
         obst.centre(sx, sy, s);
         std::vector<double> costs(cells.size());
@@ -388,6 +418,43 @@ TEST(Plan, Errors) {
     EXPECT_TRUE(std::isfinite(c[0]));
     EXPECT_TRUE(std::isinf(c[1]));
     EXPECT_EQ(afm_planner_costs(pl.get(), s, nullptr, 0, 0.0, nullptr), AFM_OK);
+
+    EXPECT_EQ(afm_planner_reading(pl.get()), AFM_PLAN_COST_LINE) << "the default reading";
+    EXPECT_EQ(afm_planner_set_reading(pl.get(), 2), AFM_EINVAL);
+    EXPECT_NE(std::string(afm_error_detail()).find("cost reading 2"), std::string::npos) << afm_error_detail();
+    EXPECT_EQ(afm_planner_reading(pl.get()), AFM_PLAN_COST_LINE) << "unchanged on failure";
+    EXPECT_EQ(afm_planner_set_reading(nullptr, AFM_PLAN_COST_CELL), AFM_EINVAL);
+    EXPECT_EQ(afm_planner_reading(nullptr), -1);
+}
+
+// The cell reading charges the cell entered, once per step whatever its
+// length: on one row of cells with g_S = 2 in the middle one, w = 0.5 adds
+// exactly 1 to the length, against 0.5·2·0.1 = 0.1 in the line reading
+// (the middle cell's cost met over one cell's length).
+TEST(Plan, CellReadingChargesTheCellEntered) {
+    Grid obst(3, 1, 0.1, 0, 0, 0.0f), soc(3, 1, 0.1, 0, 0, 0.0f);
+    soc.at(1, 0) = 2.0f;
+    Planner pl(afm_planner_create(&obst.g, &soc.g));
+    ASSERT_TRUE(pl);
+    const double a[2] = {0.05, 0.05}, b[2] = {0.25, 0.05}, m[2] = {0.15, 0.05};
+    afm_path_t p{};
+    ASSERT_EQ(afm_planner_plan(pl.get(), a, b, 0.5, &p), AFM_OK);
+    EXPECT_NEAR(p.cost, 0.2 + 0.1, 1e-12);
+    afm_path_free(&p);
+    ASSERT_EQ(afm_planner_set_reading(pl.get(), AFM_PLAN_COST_CELL), AFM_OK);
+    ASSERT_EQ(afm_planner_plan(pl.get(), a, b, 0.5, &p), AFM_OK);
+    EXPECT_NEAR(p.cost, 0.2 + 1.0, 1e-12);
+    EXPECT_NEAR(p.social, 0.2, 1e-12) << "social is the line integral in either reading";
+    afm_path_free(&p);
+    // Directed: into the expensive cell costs its g_S, out of it nothing.
+    double c = 0;
+    ASSERT_EQ(afm_planner_costs(pl.get(), a, m, 1, 0.5, &c), AFM_OK);
+    EXPECT_NEAR(c, 0.1 + 1.0, 1e-12);
+    ASSERT_EQ(afm_planner_costs(pl.get(), m, a, 1, 0.5, &c), AFM_OK);
+    EXPECT_NEAR(c, 0.1, 1e-12);
+    ASSERT_EQ(afm_planner_plan(pl.get(), m, a, 0.5, &p), AFM_OK);
+    EXPECT_NEAR(p.cost, 0.1, 1e-12);
+    afm_path_free(&p);
 }
 
 TEST(Plan, CreateChecksItsGrids) {

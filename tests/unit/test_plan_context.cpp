@@ -106,6 +106,37 @@ TEST(PlanContext, FollowsTheGpmdWhenItIsNotMuchLonger) {
     EXPECT_NEAR(path2.p.length, 9.0, 1e-9);
 }
 
+// The navigator plans its GPMD in the reading of its parameters: the same
+// path cost as a planner of that reading, and a cell-reading GPMD at a w
+// 1/resolution times smaller bends round the work space as the line
+// reading's w = 1 does.
+TEST(PlanContext, GpmdInTheCellReading) {
+    Grid obst(100, 40, 0.1, 0.0f), soc(100, 40, 0.1, 0.0f);
+    soc.fill(4, 1, 6, 3, 10.0f);
+    soc.fill(3, 3, 7, 3.5, 2.0f);
+    afm_navigator_params_t p;
+    afm_navigator_params_default(&p);
+    p.reading = AFM_PLAN_COST_CELL;
+    p.w = 0.1;
+    Nav nav(afm_navigator_create(&obst.g, &soc.g, &p));
+    ASSERT_TRUE(nav) << afm_error_detail();
+    afm_navigator_params_t got;
+    ASSERT_EQ(afm_navigator_get_params(nav.get(), &got), AFM_OK);
+    EXPECT_EQ(got.reading, AFM_PLAN_COST_CELL);
+    std::unique_ptr<afm_planner_t, void (*)(afm_planner_t *)> pl(afm_planner_create(&obst.g, &soc.g),
+                                                               afm_planner_destroy);
+    ASSERT_TRUE(pl);
+    ASSERT_EQ(afm_planner_set_reading(pl.get(), AFM_PLAN_COST_CELL), AFM_OK);
+    const double s[2] = {0.55, 2.05}, t[2] = {9.55, 2.05};
+    int mode = -1;
+    Path path, pa, want;
+    ASSERT_EQ(afm_navigator_start(nav.get(), s, t, &mode, &path.p, nullptr, &pa.p), AFM_OK) << afm_error_detail();
+    ASSERT_EQ(afm_planner_plan(pl.get(), s, t, 0.1, &want.p), AFM_OK);
+    EXPECT_NEAR(pa.p.cost, want.p.cost, 1e-9);
+    EXPECT_EQ(pa.p.social, 0.0) << "round the work space";
+    EXPECT_EQ(mode, AFM_NAV_GPMD);
+}
+
 // Thesis experiment 3: the only way round is much longer, so the robot
 // follows the shortest path through the work space and replans when it
 // detects a person near it.
@@ -181,6 +212,10 @@ TEST(PlanContext, StartErrors) {
     p.sensor_range = 3;
     p.w = -1;
     EXPECT_EQ(afm_navigator_create(&obst.g, &soc.g, &p), nullptr);
+    p.w = 1;
+    p.reading = 2;
+    EXPECT_EQ(afm_navigator_create(&obst.g, &soc.g, &p), nullptr);
+    EXPECT_NE(std::string(afm_error_detail()).find("reading = 2"), std::string::npos) << afm_error_detail();
     Grid wrong(20, 21, 0.1, 0.0f);
     EXPECT_EQ(afm_navigator_create(&obst.g, &wrong.g, nullptr), nullptr);
 

@@ -227,4 +227,60 @@ TEST(SearchTour, TourOverPlannedPaths) {
     EXPECT_EQ(afm_search_tour(pl.get(), start, vp, 7, -1.0, nullptr, order, &n_order, &total), AFM_EINVAL);
 }
 
+// On a planner of the cell reading the legs' costs are directed (entering
+// a costly viewpoint's cell costs, leaving it does not): the tour's total
+// is still the cost of the planned paths along its order, and no order is
+// cheaper (five viewpoints: solved exactly).
+TEST(SearchTour, TourOnDirectedCellCosts) {
+    const int nx = 40, ny = 30;
+    std::vector<float> cells(size_t(nx) * ny, 0.0f), soc(size_t(nx) * ny, 0.0f);
+    for (int iy = 0; iy < 22; ++iy)
+        cells[size_t(iy) * nx + 20] = 1.0f; // a wall with a gap at the top
+    const afm_viewpoint_t vp[] = {{0.55, 0.55, 0, 1}, {3.55, 0.55, 0, 1}, {1.55, 2.55, 0, 1},
+                                  {3.25, 2.75, 0, 1}, {2.55, 1.25, 0, 1}};
+    const float g[] = {9.0f, 0.0f, 4.0f, 1.0f, 7.0f};
+    for (size_t k = 0; k < 5; ++k) // a bump of g_S at each viewpoint, g[k] at its cell
+        for (int iy = 0; iy < ny; ++iy)
+            for (int ix = 0; ix < nx; ++ix) {
+                const double dx = (ix + 0.5) * 0.1 - vp[k].x, dy = (iy + 0.5) * 0.1 - vp[k].y;
+                float &c = soc[size_t(iy) * nx + size_t(ix)];
+                c = std::max(c, float(g[k] * std::exp(-(dx * dx + dy * dy) / 0.08)));
+            }
+    afm_grid_t og{nx, ny, 0.1, 0.0, 0.0, cells.data()}, sg{nx, ny, 0.1, 0.0, 0.0, soc.data()};
+    std::unique_ptr<afm_planner_t, PlannerDeleter> pl(afm_planner_create(&og, &sg));
+    ASSERT_TRUE(pl);
+    ASSERT_EQ(afm_planner_set_reading(pl.get(), AFM_PLAN_COST_CELL), AFM_OK);
+    const double w = 0.05, start[2] = {0.25, 2.05};
+    size_t order[5], n_order = 0;
+    double total = -1;
+    ASSERT_EQ(afm_search_tour(pl.get(), start, vp, 5, w, nullptr, order, &n_order, &total), AFM_OK)
+        << afm_error_detail();
+    ASSERT_EQ(n_order, 5u);
+    auto leg = [&](const double *a, const double *b) {
+        afm_path_t p{};
+        EXPECT_EQ(afm_planner_plan(pl.get(), a, b, w, &p), AFM_OK);
+        const double c = p.cost;
+        afm_path_free(&p);
+        return c;
+    };
+    auto tour = [&](const std::vector<size_t> &ord) {
+        double sum = 0;
+        const double *prev = start;
+        for (size_t k : ord) {
+            sum += leg(prev, &vp[k].x);
+            prev = &vp[k].x;
+        }
+        return sum;
+    };
+    EXPECT_NEAR(total, tour(std::vector<size_t>(order, order + 5)), 1e-9 * (1 + total));
+    std::vector<size_t> perm = {0, 1, 2, 3, 4};
+    double best = INFINITY;
+    do
+        best = std::min(best, tour(perm));
+    while (std::next_permutation(perm.begin(), perm.end()));
+    EXPECT_NEAR(total, best, 1e-9 * (1 + best));
+    EXPECT_NEAR(leg(&vp[0].x, &vp[1].x) - leg(&vp[1].x, &vp[0].x), w * (g[1] - g[0]), 1e-5)
+        << "the legs are directed: they differ by w·(g_S(end) − g_S(start))";
+}
+
 } // namespace

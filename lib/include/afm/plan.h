@@ -14,18 +14,28 @@
  *
  * The path cost. Eq. 7.2 writes the priority F(x) = g(x) + w·g_S(x) + h(x);
  * afm reads it as A* on a path cost that accumulates the social cost along
- * the path, so that the search minimises a well-defined quantity:
- *     C(P) = Σ over steps u→v of ℓ(u, v) · (1 + w · (g_S(u) + g_S(v)) / 2),
- * ℓ = resolution (4-neighbours) or √2·resolution (diagonals): the line
- * integral of (1 + w·g_S) with g_S linear along each step (the trapezoid
- * rule), so C is the same in both directions. g(x) is C of the best path
- * found to x, h(x) 31/32 of the octile distance to the goal in metres —
- * admissible and consistent because every metre costs at least 1 (g_S ≥ 0,
- * w ≥ 0); the 1/32 off lets the open list be buckets without a heap — and
- * A* returns a path of minimal C. With w > 0 the search runs from both ends
- * (bidirectional A*, the same minimal C). w = 0 gives the shortest path
- * (§7.5: "set to 0 if just the shortest path is required"), w = 1 the
- * thesis's minimum-distraction path (§7.5: "set to 1").
+ * the path, so that the search minimises a well-defined quantity. Two
+ * readings (afm_planner_set_reading), ℓ(u, v) = resolution (4-neighbours)
+ * or √2·resolution (diagonals):
+ *  - AFM_PLAN_COST_LINE (the default):
+ *        C(P) = Σ over steps u→v of ℓ(u, v) · (1 + w · (g_S(u) + g_S(v)) / 2),
+ *    the line integral of (1 + w·g_S) with g_S linear along each step (the
+ *    trapezoid rule): g_S is a cost per metre, C is the same both ways and
+ *    does not change with the grid's resolution.
+ *  - AFM_PLAN_COST_CELL:
+ *        C(P) = Σ over steps u→v of (ℓ(u, v) + w · g_S(v)),
+ *    each step adding w·g_S of the cell it enters, the usual grid A* with a
+ *    cost map: g_S is a cost per cell, about 1/resolution times stronger
+ *    than in the line reading at the same w (20 times at 0.05 m), and C
+ *    differs between the two directions by w·(g_S(goal) − g_S(start)).
+ * g(x) is C of the best path found to x, h(x) 31/32 of the octile distance
+ * to the goal in metres — admissible and consistent because every step
+ * costs at least its length (g_S ≥ 0, w ≥ 0); the 1/32 off lets the open
+ * list be buckets without a heap — and A* returns a path of minimal C. With
+ * w > 0 the search runs from both ends (bidirectional A*, the same minimal
+ * C). w = 0 gives the shortest path (§7.5: "set to 0 if just the shortest
+ * path is required"), w = 1 the thesis's minimum-distraction path (§7.5:
+ * "set to 1").
  * Moves are 8-connected; a diagonal move is allowed only when both cells it
  * passes between are free (no corner cutting).
  *
@@ -130,8 +140,8 @@ AFM_API int afm_plan_social_from_map(const afm_map_t *map, const char *const *na
  * use_probability is 0); the grid holds max_k c_k, clamped to
  * AFM_PLAN_SOCIAL_MAX, and 0 beyond cutoff standard deviations.
  * In synthetic offices this serves better than eq. 7.1's cost (afm-sim nav,
- * docs/planning.md: about a fifth to a third less path inside personal space
- * for some 10 % more length, where eq. 7.1 changes little): the likelihood
+ * docs/planning.md: at w = 1 about a fifth less path inside personal space
+ * for some 7 % more length, where eq. 7.1 changes nothing at any w): the likelihood
  * layer holds P at the torso's cell, the chair, which the robot cannot enter
  * anyway, while this spreads the cost over the cells around the person. */
 typedef struct {
@@ -162,8 +172,10 @@ typedef struct {
     double *xy;     /* 2·n doubles: x0, y0, x1, y1, …; malloc'd */
     size_t n;       /* points, >= 1 (1 when start and goal share a cell) */
     double length;  /* Σ ℓ over the steps, metres */
-    double social;  /* Σ ℓ·(g_S(u) + g_S(v))/2 over the steps: the social cost met, cost·metres */
-    double cost;    /* C(P) = length + w·social, as minimised */
+    double social;  /* Σ ℓ·(g_S(u) + g_S(v))/2 over the steps: the social cost met, cost·metres
+                     * (in either reading) */
+    double cost;    /* C(P) as minimised: length + w·social (line reading) or length +
+                     * w·Σ g_S(v) over the cells entered (cell reading) */
 } afm_path_t;
 
 /* Frees path->xy and zeroes *path. A no-op on NULL. */
@@ -186,6 +198,24 @@ AFM_API void afm_planner_destroy(afm_planner_t *planner);
  * as afm_planner_create. Returns 0, AFM_EINVAL or AFM_EMISMATCH (another
  * geometry); the planner is unchanged on failure. */
 AFM_API int afm_planner_set_social(afm_planner_t *planner, const afm_grid_t *social);
+
+/* The two readings of eq. 7.2's social term (the path cost above). */
+enum {
+    AFM_PLAN_COST_LINE = 0, /* ℓ·(1 + w·mean g_S) per step: g_S per metre (the default) */
+    AFM_PLAN_COST_CELL = 1  /* ℓ + w·g_S(v) per step into v: g_S per cell entered */
+};
+
+/* Sets how the planner's path cost charges the social cost:
+ * AFM_PLAN_COST_LINE or AFM_PLAN_COST_CELL. It applies to every later
+ * afm_planner_plan, afm_planner_costs and afm_search_tour on this planner
+ * (the cell reading's costs are directed: afm_planner_costs gives the cost
+ * from start to each target). Returns 0 or AFM_EINVAL (NULL, another
+ * value); the planner is unchanged on failure. */
+AFM_API int afm_planner_set_reading(afm_planner_t *planner, int reading);
+
+/* The planner's reading (AFM_PLAN_COST_LINE for a new planner), or −1 for
+ * NULL. */
+AFM_API int afm_planner_reading(const afm_planner_t *planner);
 
 /* The planner's grids, as views owned by the planner (valid until it is
  * changed or destroyed; do not afm_grid_free them): the obstacle grid (0/1)
@@ -238,6 +268,11 @@ typedef struct {
      * detector; the Kinect-class camera of afm/synth.h sees 4 m). Range
      * (0, 1e3]. */
     double sensor_range;
+    /* How the GPMD and the replanned paths charge g_S: AFM_PLAN_COST_LINE
+     * or AFM_PLAN_COST_CELL (the path cost above; the cell reading is
+     * about 1/resolution times stronger at the same w). Default
+     * AFM_PLAN_COST_LINE. */
+    int reading;
 } afm_navigator_params_t;
 
 /* Fills p with the documented defaults. */

@@ -16,6 +16,7 @@
 struct afm_navigator {
     afm_navigator(const afm_grid_t &obstacles, const afm_grid_t *social, const afm_navigator_params_t &p)
         : params(p), engine(obstacles, nullptr) {
+        engine.set_reading(p.reading);
         const afm_grid_t &g = engine.obstacles();
         full.assign(size_t(g.nx) * size_t(g.ny), 0.0f);
         if (social) {
@@ -47,6 +48,7 @@ extern "C" void afm_navigator_params_default(afm_navigator_params_t *p) {
     p->w = 1.0;
     p->path_threshold = 0.25;
     p->sensor_range = 3.0;
+    p->reading = AFM_PLAN_COST_LINE;
 }
 
 namespace {
@@ -58,6 +60,9 @@ void check_params(const afm_navigator_params_t &p) {
         afm::fail(AFM_EINVAL, "navigator: path_threshold = %g, expected a value in [0, 1e6]", p.path_threshold);
     if (!(p.sensor_range > 0) || !(p.sensor_range <= 1e3))
         afm::fail(AFM_EINVAL, "navigator: sensor_range = %g m, expected a value in (0, 1000]", p.sensor_range);
+    if (p.reading != AFM_PLAN_COST_LINE && p.reading != AFM_PLAN_COST_CELL)
+        afm::fail(AFM_EINVAL, "navigator: reading = %d, expected AFM_PLAN_COST_LINE (0) or AFM_PLAN_COST_CELL (1)",
+                  p.reading);
 }
 
 // Takes ownership of a path filled by the engine until released.

@@ -11,6 +11,21 @@
 // 2^16 buckets are there fewer, wider ones, the lowest a 4-ary heap. On a million
 // cells this is about twice as fast as a binary heap. With a social cost
 // (w > 0) a path is searched from both ends at once (search_both).
+//
+// The two readings of eq. 7.2 (afm/plan.h). The line reading's step cost
+// ℓ·(1 + w·(g_S(u) + g_S(v))/2) is the same both ways. The cell reading
+// charges ℓ + w·g_S(v) for entering v, which is not: u→v and v→u differ by
+// w·(g_S(v) − g_S(u)). But along any path s = u0, u1, …, un = t
+//     Σ (ℓ + w·g_S(u_i+1)) = Σ (ℓ + w·(g_S(u_i) + g_S(u_i+1))/2) + (w/2)·(g_S(t) − g_S(s)),
+// the last term fixed by the ends alone. So the search runs on the
+// symmetric step cost ℓ + w·(g_S(u) + g_S(v))/2, whose minimal paths are
+// exactly those of the cell reading, and adds (w/2)·(g_S(t) − g_S(s)) to
+// the costs it reports (end_correction). Every step of it still costs at
+// least ℓ, so the heuristic below stays admissible and consistent, every
+// reduced step cost stays at least kEps·ℓ, and Dinitz's rule, the FIFO
+// buckets and the bidirectional search (both sides on the one symmetric
+// graph) hold unchanged; only the dearest step, which sizes the ring, is
+// ℓ_max + 10·w instead of ℓ_max·(1 + 10·w).
 #include "plan/planner_impl.h"
 
 #include "common/internal.h"
@@ -299,8 +314,36 @@ constexpr double kEps = 0.03125;
 // How many FIFO buckets (a power of two) a search at weight w needs: a push
 // lands at most c_max (the dearest step) plus the heuristic's growth ahead
 // of the key just popped, in buckets of the least reduced step cost.
+void Engine::set_reading(int reading) {
+    if (reading != AFM_PLAN_COST_LINE && reading != AFM_PLAN_COST_CELL)
+        fail(AFM_EINVAL, "planner: cost reading %d, expected AFM_PLAN_COST_LINE (0) or AFM_PLAN_COST_CELL (1)",
+             reading);
+    reading_ = reading;
+}
+
+void Engine::step_factors(double a[8], double b[8]) const {
+    for (int d = 0; d < 8; ++d) {
+        const double l = d < 4 ? res_ : res_ * kSqrt2;
+        a[d] = reading_ == AFM_PLAN_COST_CELL ? 1.0 : l;
+        b[d] = reading_ == AFM_PLAN_COST_CELL ? l : 1.0;
+    }
+}
+
+double Engine::end_correction(uint32_t s, uint32_t t, double w) const {
+    if (reading_ != AFM_PLAN_COST_CELL)
+        return 0.0;
+    return 0.5 * w * (double(nodes_[t].social) - double(nodes_[s].social));
+}
+
+namespace {
+// The dearest step: a diagonal between two cells of the largest g_S.
+double dearest_step(const double a[8], const double b[8], double w) { return a[7] * (b[7] + w * AFM_PLAN_SOCIAL_MAX); }
+} // namespace
+
 size_t Engine::fifo_buckets(double w, bool heuristic) const {
-    const double c_max = res_ * kSqrt2 * (1.0 + w * AFM_PLAN_SOCIAL_MAX);
+    double a[8], b[8];
+    step_factors(a, b);
+    const double c_max = dearest_step(a, b, w);
     const double ahead = c_max + (heuristic ? (1.0 - kEps) * res_ * kSqrt2 : 0.0);
     const double delta = heuristic ? kEps * res_ : res_;
     const double nb = std::ceil(ahead / delta) + 2;
@@ -315,12 +358,15 @@ size_t Engine::fifo_buckets(double w, bool heuristic) const {
 // One search from s. With heuristic it is A* towards t and stops when t is
 // settled; without, Dijkstra that stops once n_targets nodes marked in
 // target_mask are settled. Every move from u to v costs
-// ℓ·(1 + w·(g_S(u) + g_S(v))/2).
+// ℓ·(1 + w·(g_S(u) + g_S(v))/2) (line reading) or ℓ + w·(g_S(u) + g_S(v))/2
+// (the cell reading's symmetric stand-in; see the top of this file).
 void Engine::search(uint32_t s, uint32_t t, bool heuristic, const uint8_t *target_mask, size_t n_targets, double w) {
     begin();
     // The dearest step, and how far ahead of the key just popped a push can
     // land: c_max, plus ℓ_max for the heuristic's growth.
-    const double c_max = res_ * kSqrt2 * (1.0 + w * AFM_PLAN_SOCIAL_MAX);
+    double a[8], b[8];
+    step_factors(a, b);
+    const double c_max = dearest_step(a, b, w);
     const double hscale = heuristic ? 1.0 - kEps : 0.0;
     const double delta = heuristic ? kEps * res_ : res_; // the least reduced step cost
     const size_t K = fifo_buckets(w, heuristic);
@@ -349,7 +395,8 @@ void Engine::run(Queue &q, double hscale, uint32_t s, uint32_t t, const uint8_t 
     const uint32_t open = 2 * gen_, closed = 2 * gen_ + 1; // closed < kBlocked
     const int W = W_;
     const int off[8] = {1, -1, W, -W, W + 1, W - 1, -W + 1, -W - 1};
-    const double len[8] = {res_, res_, res_, res_, res_ * kSqrt2, res_ * kSqrt2, res_ * kSqrt2, res_ * kSqrt2};
+    double a[8], b[8]; // step cost a·(b + (w/2)·(g_S(u) + g_S(v)))
+    step_factors(a, b);
     const double hw = 0.5 * w;
     const double h_straight = hscale * res_, h_diag = hscale * (kSqrt2 - 1.0) * res_;
     const int tx = int(t % uint32_t(W)), ty = int(t / uint32_t(W));
@@ -402,7 +449,7 @@ void Engine::run(Queue &q, double hscale, uint32_t s, uint32_t t, const uint8_t 
             Node &nv = nodes[v];
             if (nv.stamp[0] >= closed) // closed in this query, or blocked
                 return;
-            const double gv = gu + len[d] * (1.0 + hw * (su + double(nv.social)));
+            const double gv = gu + a[d] * (b[d] + hw * (su + double(nv.social)));
             if (nv.stamp[0] == open && gv >= nv.g[0])
                 return;
             nv.g[0] = gv;
@@ -430,7 +477,8 @@ uint32_t Engine::search_both(uint32_t s, uint32_t t, double w) {
     const uint32_t open = 2 * gen_, closed = 2 * gen_ + 1;
     const int W = W_;
     const int off[8] = {1, -1, W, -W, W + 1, W - 1, -W + 1, -W - 1};
-    const double len[8] = {res_, res_, res_, res_, res_ * kSqrt2, res_ * kSqrt2, res_ * kSqrt2, res_ * kSqrt2};
+    double a[8], b[8]; // step cost a·(b + (w/2)·(g_S(u) + g_S(v))), as in run()
+    step_factors(a, b);
     const double hw = 0.5 * w;
     const double hs = 0.5 * (1.0 - kEps) * res_, hd = 0.5 * (1.0 - kEps) * (kSqrt2 - 1.0) * res_;
     const int sx = int(s % uint32_t(W)), sy = int(s / uint32_t(W));
@@ -497,7 +545,7 @@ uint32_t Engine::search_both(uint32_t s, uint32_t t, double w) {
             Node &nv = nodes[v];
             if (nv.stamp[side] >= closed)
                 return;
-            const double gv = gu + len[d] * (1.0 + hw * (su + double(nv.social)));
+            const double gv = gu + a[d] * (b[d] + hw * (su + double(nv.social)));
             if (nv.stamp[side] == open && gv >= nv.g[side])
                 return;
             nv.g[side] = gv;
@@ -557,7 +605,7 @@ bool Engine::plan(uint32_t s, uint32_t t, double w, afm_path_t *path) {
     double *xy = static_cast<double *>(std::malloc(nodes.size() * 2 * sizeof(double)));
     if (!xy)
         throw std::bad_alloc();
-    double length = 0, social = 0;
+    double length = 0, social = 0, entered = 0;
     for (size_t i = 0; i < nodes.size(); ++i) {
         node_xy(nodes[i], &xy[2 * i], &xy[2 * i + 1]);
         if (i == 0)
@@ -567,12 +615,13 @@ bool Engine::plan(uint32_t s, uint32_t t, double w, afm_path_t *path) {
         const double l = (dx != 0 && dy != 0) ? res_ * kSqrt2 : res_;
         length += l;
         social += l * 0.5 * (double(nodes_[a].social) + double(nodes_[b].social));
+        entered += double(nodes_[b].social);
     }
     path->xy = xy;
     path->n = nodes.size();
     path->length = length;
     path->social = social;
-    path->cost = length + w * social;
+    path->cost = length + w * (reading_ == AFM_PLAN_COST_CELL ? entered : social);
     return true;
 }
 
@@ -590,7 +639,8 @@ void Engine::costs(uint32_t s, const uint32_t *targets, size_t n, double w, doub
         begin();
     const uint32_t closed = 2 * gen_ + 1;
     for (size_t i = 0; i < n; ++i)
-        out[i] = nodes_[targets[i]].stamp[0] == closed ? nodes_[targets[i]].g[0] : std::numeric_limits<double>::infinity();
+        out[i] = nodes_[targets[i]].stamp[0] == closed ? nodes_[targets[i]].g[0] + end_correction(s, targets[i], w)
+                                                       : std::numeric_limits<double>::infinity();
 }
 
 

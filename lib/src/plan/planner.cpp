@@ -40,6 +40,18 @@ extern "C" int afm_planner_set_social(afm_planner_t *planner, const afm_grid_t *
     });
 }
 
+extern "C" int afm_planner_set_reading(afm_planner_t *planner, int reading) {
+    return afm::guard([&] {
+        if (!planner)
+            afm::fail(AFM_EINVAL, "afm_planner_set_reading: planner is NULL");
+        planner->engine.set_reading(reading);
+    });
+}
+
+extern "C" int afm_planner_reading(const afm_planner_t *planner) {
+    return planner ? planner->engine.reading() : -1;
+}
+
 extern "C" int afm_planner_grids(const afm_planner_t *planner, afm_grid_t *obstacles, afm_grid_t *social) {
     return afm::guard([&] {
         if (!planner)

@@ -37,6 +37,11 @@ class Engine {
     // Replaces the social cost (NULL: zero). Throws without changing it.
     void set_social(const afm_grid_t *social);
 
+    // How a step's social cost is charged: AFM_PLAN_COST_LINE or
+    // AFM_PLAN_COST_CELL (afm/plan.h). Throws AFM_EINVAL on another value.
+    void set_reading(int reading);
+    int reading() const { return reading_; }
+
     // The node of a map-frame point; throws AFM_ERANGE (outside) or
     // AFM_EINVAL (blocked), naming `what` ("start", "goal", "target 3").
     uint32_t node_of(const double xy[2], const char *what) const;
@@ -76,6 +81,15 @@ class Engine {
         float g; // only orders equal f (deeper first); never part of a cost
         uint32_t node;
     };
+    // The step cost u→v in direction d is a[d]·(b[d] + (w/2)·(g_S(u) +
+    // g_S(v))): for the line reading a = ℓ, b = 1; for the cell reading
+    // a = 1, b = ℓ, the symmetric stand-in for ℓ + w·g_S(v) (see
+    // engine.cpp). Fills a and b for the current reading.
+    void step_factors(double a[8], double b[8]) const;
+    // What the cell reading's path cost adds to the symmetric cost the
+    // search minimises between s and t: (w/2)·(g_S(t) − g_S(s)); 0 for the
+    // line reading.
+    double end_correction(uint32_t s, uint32_t t, double w) const;
     void begin();
     size_t fifo_buckets(double w, bool heuristic) const;
     // Bidirectional A* from s and t at once; returns the meeting node, or
@@ -100,6 +114,7 @@ class Engine {
     std::vector<Item> heap_;
     uint32_t gen_ = 0;
     size_t expanded_ = 0;
+    int reading_ = AFM_PLAN_COST_LINE;
 };
 
 } // namespace plan

@@ -1,6 +1,7 @@
 // The object-search tour on the planning grid: path costs between the start
 // and every reachable viewpoint (one Dijkstra per node, so each entry equals
-// the A* cost), then the visiting order.
+// the A* cost, directed for the planner's cell reading), then the visiting
+// order.
 #include "afm/search.h"
 
 #include "common/internal.h"
@@ -52,7 +53,9 @@ extern "C" int afm_search_tour(afm_planner_t *planner, const double start[2], co
             rc = afm_planner_costs(planner, &nxy[2 * (a - 1)], nxy.data(), m - 1, w, row.data());
             if (rc != AFM_OK)
                 afm::fail(rc, "%s", afm_error_detail());
-            cost[a * m] = from_start[nodes[a - 1]]; // back to the start: the costs are symmetric
+            // Back to the start: never used by an open tour (and only the
+            // line reading's costs are symmetric), so any finite value.
+            cost[a * m] = from_start[nodes[a - 1]];
             for (size_t b = 1; b < m; ++b) {
                 if (!std::isfinite(row[b - 1]))
                     afm::fail(AFM_EINTERNAL, "tour: viewpoints %zu and %zu reach the start but not each other",
