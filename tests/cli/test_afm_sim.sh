@@ -14,7 +14,8 @@ set +e
 "$bin/afm-sim" >/dev/null 2>&1; [ $? -eq 2 ] || { echo "no mode should exit 2"; exit 1; }
 "$bin/afm-sim" fly >/dev/null 2>&1; [ $? -eq 2 ] || { echo "an unknown mode should exit 2"; exit 1; }
 "$bin/afm-sim" --seeds 3:1 nav >/dev/null 2>&1; [ $? -eq 2 ] || { echo "bad --seeds should exit 2"; exit 1; }
-for bad in "--reading diagonal" "--weight -1" "--sweep-w 1,,2" "--sweep-w x" "--sweep-tp -0.5" "--threshold -1"; do
+for bad in "--reading diagonal" "--weight -1" "--sweep-w 1,,2" "--sweep-w x" "--sweep-tp -0.5" "--threshold -1" \
+           "--poses skeletons,nms" "--poses" "--min-probability 1.5"; do
   # shellcheck disable=SC2086
   msg=$("$bin/afm-sim" $bad nav 2>&1); rc=$?
   [ $rc -eq 2 ] || { echo "'$bad' should exit 2, got $rc"; exit 1; }
@@ -27,10 +28,22 @@ set -e
 [ $rc -eq 1 ] || { echo "a bad model should exit 1, got $rc"; exit 1; }
 echo "$msg" | grep -q "bad.afm" || { echo "the error should name the model: $msg"; exit 1; }
 
-"$bin/afm-sim" -m "$model" --seeds 2:3 search > "$tmp/search"
+"$bin/afm-sim" -m "$model" --seeds 2:3 --poses skeletons search > "$tmp/search"
 cat "$tmp/search"
 seen=$(sed -n 's/^monitors seen  *\([0-9]*\)  *[0-9]*$/\1/p' "$tmp/search")
 [ "${seen:-0}" -ge 1 ] || { echo "eq. 6.4 views should see a monitor in office 2, got '${seen:-}'"; exit 1; }
+
+# Every pose source, each beside its even coverage: three column pairs, the
+# same monitors in each, and the positives outnumbering the skeletons.
+"$bin/afm-sim" -m "$model" --seeds 2:3 search > "$tmp/search3"
+cat "$tmp/search3"
+grep -q "^poses eq. 6.4 sums over  *skeletons  *positives  *likelihood" "$tmp/search3" \
+  || { echo "the table should name the three pose sources"; exit 1; }
+grep -Eq "^monitors in the offices( +4){6}$" "$tmp/search3" || { echo "office 2 has 4 monitors in every column"; exit 1; }
+read -r nsk npos nlik < <(sed -n 's/^poses in the offices  *\([0-9]*\)  *\([0-9]*\)  *\([0-9]*\)$/\1 \2 \3/p' "$tmp/search3")
+[ "${npos:-0}" -gt "${nsk:-0}" ] && [ "${nlik:-0}" -gt "${nsk:-0}" ] \
+  || { echo "positives ($npos) and likelihood cells ($nlik) should outnumber the skeletons ($nsk)"; exit 1; }
+grep -q "^8 work places .*, 4 of them facing a monitor" "$tmp/search3" || { echo "the work places line is missing"; exit 1; }
 
 "$bin/afm-sim" -m "$model" --seeds 2:3 --tasks 4 --people chairs nav > "$tmp/nav"
 cat "$tmp/nav"

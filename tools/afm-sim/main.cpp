@@ -3,6 +3,8 @@
 // active object search for monitors (§6.2.2, Table 6.1).
 #include "sim.h"
 
+#include "afm/search.h"
+
 #include "../common/cli.h"
 
 #include <getopt.h>
@@ -36,9 +38,9 @@ const char kUsage[] =
     "          against the shortest, length and time inside personal space (1.2 m)\n"
     "          and the least distance to a person.\n"
     "  search  active object search for monitors (§6.2.2): viewpoints from eq. 6.4\n"
-    "          against as many views covering the free floor evenly; prints the\n"
-    "          analogue of Table 6.1 (monitors, snaps, snaps with a monitor,\n"
-    "          monitors seen, tour length).\n"
+    "          summed over each pose source of --poses, each against as many views\n"
+    "          covering the free floor evenly; prints the analogue of Table 6.1\n"
+    "          (monitors, snaps, snaps with a monitor, monitors seen, tour length).\n"
     "\n"
     "options:\n"
     "  -m, --model FILE      the model (default data/models/default.afm)\n"
@@ -65,6 +67,14 @@ const char kUsage[] =
     "                        (PNG): of those with both ends outside everyone's\n"
     "                        personal space, the one whose shortest path spends\n"
     "                        the most inside it\n"
+    "      --poses LIST      search: the poses eq. 6.4 sums over, comma-separated:\n"
+    "                        'skeletons' (the skeleton map, one pose per 0.5 m),\n"
+    "                        'positives' (every pose above the model's threshold),\n"
+    "                        'likelihood' (every cell of the likelihood layer with\n"
+    "                        P >= --min-probability, at its best pose)\n"
+    "                        (default skeletons,positives,likelihood)\n"
+    "      --min-probability P  search: the likelihood source's least P (default 0: every\n"
+    "                        cell with P > 0)\n"
     "  -j, --threads N       threads for the map (default: every core)\n"
     "  -q, --quiet           print only the summary\n"
     "  -h, --help            show this help\n"
@@ -107,6 +117,30 @@ std::vector<double> number_list(const char *s, const char *option) {
     return out;
 }
 
+// --poses: a comma-separated list of pose sources, at least one.
+std::vector<int> source_list(const char *s) {
+    std::vector<int> out;
+    std::string item;
+    for (const char *p = s;; ++p) {
+        if (*p == ',' || *p == '\0') {
+            if (item == "skeletons")
+                out.push_back(AFM_SEARCH_POSES_SKELETONS);
+            else if (item == "positives")
+                out.push_back(AFM_SEARCH_POSES_POSITIVES);
+            else if (item == "likelihood")
+                out.push_back(AFM_SEARCH_POSES_LIKELIHOOD);
+            else
+                usage_error("--poses: expected skeletons, positives or likelihood separated by commas, got '%s'", s);
+            item.clear();
+            if (*p == '\0')
+                break;
+        } else {
+            item += *p;
+        }
+    }
+    return out;
+}
+
 } // namespace
 
 int main(int argc, char **argv) {
@@ -119,6 +153,7 @@ int main(int argc, char **argv) {
     o.threshold = np.path_threshold;
     o.sweep_w = {0.01, 0.03, 0.1, 0.3, 1, 3, 10, 30};
     o.sweep_tp = {0, 0.05, 0.1, 0.15, 0.25, 0.5};
+    o.sources = {AFM_SEARCH_POSES_SKELETONS, AFM_SEARCH_POSES_POSITIVES, AFM_SEARCH_POSES_LIKELIHOOD};
     static const option longs[] = {{"model", required_argument, nullptr, 'm'},
                                    {"seeds", required_argument, nullptr, 1},
                                    {"affordance", required_argument, nullptr, 2},
@@ -134,6 +169,8 @@ int main(int argc, char **argv) {
                                    {"sweep-w", required_argument, nullptr, 12},
                                    {"sweep-tp", required_argument, nullptr, 13},
                                    {"picture", required_argument, nullptr, 14},
+                                   {"poses", required_argument, nullptr, 15},
+                                   {"min-probability", required_argument, nullptr, 16},
                                    {"threads", required_argument, nullptr, 'j'},
                                    {"quiet", no_argument, nullptr, 'q'},
                                    {"help", no_argument, nullptr, 'h'},
@@ -176,6 +213,8 @@ int main(int argc, char **argv) {
         case 12: o.sweep_w = number_list(optarg, "--sweep-w"); break;
         case 13: o.sweep_tp = number_list(optarg, "--sweep-tp"); break;
         case 14: o.picture = optarg; break;
+        case 15: o.sources = source_list(optarg); break;
+        case 16: o.min_probability = number(optarg, "--min-probability"); break;
         case 'j': o.threads = int(number(optarg, "--threads")); break;
         case 'q': o.quiet = true; break;
         case 'h': print_usage(np); return 0;
@@ -193,6 +232,8 @@ int main(int argc, char **argv) {
         usage_error("--weight: expected a value in [0, 1e6]");
     if (!(o.threshold >= 0 && o.threshold <= 1e6))
         usage_error("--threshold: expected a value in [0, 1e6]");
+    if (!(o.min_probability >= 0 && o.min_probability <= 1))
+        usage_error("--min-probability: expected a value in [0, 1]");
     for (double w : o.sweep_w)
         if (!(w >= 0 && w <= 1e6))
             usage_error("--sweep-w: every w must lie in [0, 1e6]");

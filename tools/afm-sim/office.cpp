@@ -47,6 +47,7 @@ void build_office(const Options &o, const afm_model_t *model, int seed, Office &
     if (afm_map_skeletons(of.map.get(), a, &sk, &ns) != AFM_OK)
         die_detail("skeletons of office " + std::to_string(seed));
     of.skeletons.assign(sk, sk + ns);
+    of.affordance = a;
     if (afm_plan_proxemic_cost(of.skeletons.data(), ns, nullptr, &of.obstacles.g, &of.proxemic.g) != AFM_OK)
         die_detail("proxemic cost of office " + std::to_string(seed));
 }

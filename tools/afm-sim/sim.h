@@ -27,6 +27,10 @@ struct Options {
     bool sweep = false;
     std::vector<double> sweep_w, sweep_tp;
     std::string picture;
+    // search: the pose sources eq. 6.4 sums over (AFM_SEARCH_POSES_*), and
+    // the least P of the likelihood source's cells.
+    std::vector<int> sources;
+    double min_probability = 0;
     bool quiet = false;
 };
 
@@ -59,6 +63,7 @@ struct Office {
     Scene scene;
     Map map;
     GridOwner raw, obstacles, social, proxemic;
+    size_t affordance = 0; // o.affordance's index in the map
     std::vector<afm_map_skeleton_t> skeletons;
     double map_seconds = 0;
 };

@@ -91,6 +91,27 @@ AFM_API int afm_search_params_for_object(const char *object, afm_search_params_t
 AFM_API int afm_search_likelihood(const afm_map_skeleton_t *skeletons, size_t n, const afm_grid_t *obstacles,
                                   const afm_search_params_t *params, afm_grid_t *likelihood, afm_grid_t *heading);
 
+/* Which poses of an affordance map eq. 6.4 sums over
+ * (afm_search_poses_from_map). The thesis sums over "the skeletons in the
+ * map"; the skeleton map keeps one pose per nms_radius (0.5 m), so a desk
+ * the suppression thinned contributes one term however many poses there
+ * scored. */
+enum {
+    AFM_SEARCH_POSES_SKELETONS = 0, /* the skeleton map (after suppression) */
+    AFM_SEARCH_POSES_POSITIVES = 1, /* every (x, y, θ) pose above the model's threshold */
+    AFM_SEARCH_POSES_LIKELIHOOD = 2 /* every cell of the likelihood layer with P(a | x) >= min_probability,
+                                       at its best pose (the θ and z layers) */
+};
+
+/* The poses of affordance a of map that `source` names (above), as a
+ * malloc'd array *out of *n entries (free() it; NULL when *n is 0), to pass
+ * to afm_search_likelihood. For AFM_SEARCH_POSES_LIKELIHOOD, min_probability
+ * in [0, 1] chooses the cells (0: every cell with P > 0; the others ignore
+ * it). Returns 0, AFM_EINVAL (NULL, a out of range, another source, a bad
+ * min_probability) or AFM_ENOMEM; outputs untouched on failure. */
+AFM_API int afm_search_poses_from_map(const afm_map_t *map, size_t a, int source, double min_probability,
+                                      afm_map_skeleton_t **out, size_t *n);
+
 /* A viewpoint: where to stand and which way to look. */
 typedef struct {
     double x, y;    /* cell centre, map frame, metres */
@@ -155,8 +176,9 @@ AFM_API int afm_search_tour_order(const double *cost, size_t n, const afm_tour_p
                                   double *total);
 
 /* A tour from start through viewpoints vp[0..n−1] on the planner's grid:
- * the matrix of path costs C (afm/plan.h, weight w; w = 0: path lengths in
- * metres) between start and every viewpoint, by one Dijkstra search per
+ * the matrix of path costs C (afm/plan.h, weight w, the planner's reading,
+ * directed for AFM_PLAN_COST_CELL; w = 0: path lengths in metres) between
+ * start and every viewpoint, by one Dijkstra search per
  * node, then afm_search_tour_order. Viewpoints in blocked cells, outside the
  * grid or unreachable from start are left out. order receives the indices
  * into vp of the viewpoints visited, in visiting order, and *n_order their
