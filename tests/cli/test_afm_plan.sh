@@ -29,6 +29,8 @@ fails 2 "not both" "$bin/afm-plan" -m "$model" --map "$tmp" --start 1,1 --goal 2
 fails 2 "give --model" "$bin/afm-plan" --start 1,1 --goal 2,3 scan.ply
 fails 2 "affordance' or 'proxemic" "$bin/afm-plan" -m "$model" --cost fancy --start 1,1 --goal 2,3 scan.ply
 fails 2 "unknown option" "$bin/afm-plan" --bogus scan.ply
+fails 2 "spread must be in" "$bin/afm-plan" -m "$model" --spread -1 --start 1,1 --goal 2,3 scan.ply
+fails 2 "reading is 'line' or 'cell'" "$bin/afm-plan" -m "$model" --reading diagonal --start 1,1 --goal 2,3 scan.ply
 fails 1 "nothing.pcd" "$bin/afm-plan" -m "$model" --start 1,1 --goal 2,3 "$tmp/nothing.pcd"
 
 "$bin/afm-synth" -q --kind office --seed 3 --no-ply --out "$tmp/room"
@@ -58,6 +60,14 @@ for k in '"format": "afm-paths 1"' '"frame": "map"' '"grid": {"nx": ' '"robot_ra
   grep -q "$k" "$j" || { echo "paths.json lacks $k"; exit 1; }
 done
 grep -q "\"start\": \[${start/,/, }\]" "$j" || { echo "paths.json: start should be [$start]"; exit 1; }
+
+# Eq. 7.1's cost spread over a person's personal space, in the cell reading.
+"$bin/afm-plan" -q -m "$model" -j 1 --spread 1.2 --reading cell -w 0.05 --start "$start" --goal "$goal" \
+  -o "$tmp/spread" "$room" > "$tmp/log3"
+cat "$tmp/log3"
+grep -q '"spread": 1.2}' "$tmp/spread/paths.json" || { echo "paths.json should record the spread"; exit 1; }
+grep -q '"reading": "cell"' "$tmp/spread/paths.json" || { echo "paths.json should record the reading"; exit 1; }
+grep -q '"reading": "line"' "$j" || { echo "the default reading is line"; exit 1; }
 
 # From afm-map's directory, with the proxemic cost and a strict T_p.
 "$bin/afm-map" -q -j 1 -m "$model" -o "$tmp/map" --no-pictures "$room"

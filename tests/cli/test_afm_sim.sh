@@ -47,7 +47,8 @@ grep -q "^8 work places .*, 4 of them facing a monitor" "$tmp/search3" || { echo
 
 "$bin/afm-sim" -m "$model" --seeds 2:3 --tasks 4 --people chairs nav > "$tmp/nav"
 cat "$tmp/nav"
-for s in "shortest path (w = 0)" "GPMD, affordance cost" "GPMD, proxemic cost" "Alg. 3, cost round the robot"; do
+for s in "shortest path (w = 0)" "GPMD, affordance cost" "GPMD, eq. 7.1 spread over 1.2 m" "GPMD, proxemic cost" \
+         "Alg. 3, cost round the robot" "Alg. 3 on eq. 7.1 spread"; do
   grep -q "^$s" "$tmp/nav" || { echo "missing the row '$s'"; exit 1; }
 done
 grep -q "^shortest path (w = 0)  *1.000 " "$tmp/nav" || { echo "the shortest path's ratio should be 1"; exit 1; }
@@ -59,14 +60,14 @@ grep -q "means over 4 tasks" "$tmp/nav"
   --sweep-w 0.1,1 --sweep-tp 0,0.25 --picture "$tmp/nav.png" nav > "$tmp/sweep"
 cat "$tmp/sweep"
 grep -q "GPMD and Alg. 3: cell reading, w = 0.1" "$tmp/sweep" || { echo "the header should name the reading"; exit 1; }
-for cost in "eq. 7.1" proxemic oracle; do
+for cost in "eq. 7.1" "eq. 7.1 spread" proxemic oracle; do
   for r in line cell; do
     for w in 0.1 1; do
       grep -q "^GPMD $cost, $r, w = $w " "$tmp/sweep" || { echo "missing the sweep row GPMD $cost, $r, w = $w"; exit 1; }
     done
   done
 done
-for cost in "eq. 7.1" proxemic; do
+for cost in "eq. 7.1" "eq. 7.1 spread" proxemic; do
   for tp in 0 0.25; do
     grep -q "^Alg. 3 $cost, T_p = $tp " "$tmp/sweep" || { echo "missing the sweep row Alg. 3 $cost, T_p = $tp"; exit 1; }
   done

@@ -272,6 +272,57 @@ TEST(PlanGrids, SocialCostResamplesCombinesAndClamps) {
 
 // ---- proxemic cost ----------------------------------------------------------
 
+// The spread cost against its definition: every cell the max over the cells
+// whose centres lie within the radius, brute force over the whole grid.
+TEST(PlanGrids, SocialSpreadIsTheMaxWithinTheRadius) {
+    Rng rng(41);
+    for (int trial = 0; trial < 120; ++trial) {
+        const int nx = rng.uniform(1, 30), ny = rng.uniform(1, 30);
+        const double res = 0.05 + rng.unit() * 0.15;
+        Grid soc(nx, ny, res, -1 + rng.unit(), rng.unit(), 0.0f);
+        for (float &v : soc.cells) // sparse, as g_S: mostly 0
+            v = rng.unit() < 0.1 ? float(rng.unit() * 10) : 0.0f;
+        if (trial % 7 == 0)
+            soc.at(0, 0) = NAN; // counts as 0
+        if (trial % 11 == 0)
+            soc.at(nx - 1, ny - 1) = -3.0f;
+        const double radii[] = {0.0, res * 0.5, res, res * rng.uniform(1, 5) * (1 + 1e-12), rng.unit() * 2, 5.0};
+        const double r = radii[trial % 6];
+        Owned out;
+        ASSERT_EQ(afm_plan_social_spread(&soc.g, r, &out.g), AFM_OK) << afm_error_detail();
+        ASSERT_EQ(out.g.nx, nx);
+        ASSERT_EQ(out.g.ny, ny);
+        EXPECT_EQ(out.g.resolution, res);
+        EXPECT_EQ(out.g.origin_x, soc.g.origin_x);
+        for (int iy = 0; iy < ny; ++iy)
+            for (int ix = 0; ix < nx; ++ix) {
+                float want = 0;
+                for (int y = 0; y < ny; ++y)
+                    for (int x = 0; x < nx; ++x) {
+                        const double d2 = (double(x - ix) * (x - ix) + double(y - iy) * (y - iy)) * res * res;
+                        const float v = soc.at(x, y);
+                        if (d2 <= r * r * (1 + 1e-9) && std::isfinite(v) && v > 0)
+                            want = std::max(want, v);
+                    }
+                ASSERT_EQ(out.at(ix, iy), want) << "trial " << trial << " r " << r << " cell " << ix << "," << iy;
+            }
+    }
+}
+
+TEST(PlanGrids, SocialSpreadErrors) {
+    Grid soc(4, 3, 0.1, 0, 0, 1.0f);
+    Owned out;
+    EXPECT_EQ(afm_plan_social_spread(nullptr, 1.0, &out.g), AFM_EINVAL);
+    EXPECT_EQ(afm_plan_social_spread(&soc.g, 1.0, nullptr), AFM_EINVAL);
+    EXPECT_EQ(afm_plan_social_spread(&soc.g, -0.1, &out.g), AFM_EINVAL);
+    EXPECT_NE(std::string(afm_error_detail()).find("radius -0.1"), std::string::npos) << afm_error_detail();
+    EXPECT_EQ(afm_plan_social_spread(&soc.g, NAN, &out.g), AFM_EINVAL);
+    EXPECT_EQ(afm_plan_social_spread(&soc.g, 1e4, &out.g), AFM_EINVAL);
+    EXPECT_EQ(out.g.cells, nullptr) << "out untouched on failure";
+    soc.g.resolution = 0;
+    EXPECT_EQ(afm_plan_social_spread(&soc.g, 1.0, &out.g), AFM_EINVAL);
+}
+
 TEST(PlanGrids, ProxemicGaussianIsLongerInFront) {
     Grid geom(40, 40, 0.1, 0, 0, 0.0f);
     afm_map_skeleton_t sk{};

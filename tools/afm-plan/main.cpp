@@ -45,6 +45,13 @@ const char kUsage[] =
     "  -a, --affordance NAME   whose likelihood or skeletons make the cost; repeat\n"
     "                          for several (default sitting-working)\n"
     "      --combine max|sum   several affordances: max (default) or sum of P\n"
+    "      --spread M          give every cell the highest g_S within M metres\n"
+    "                          (default 0: none); 1.2, a person's personal space,\n"
+    "                          carries eq. 7.1's cost from the chairs to the floor\n"
+    "                          round them (docs/planning.md)\n"
+    "      --reading R         how eq. 7.2 charges g_S: 'line' (l(1 + w mean g_S)\n"
+    "                          per step, default) or 'cell' (l + w g_S(v) per step\n"
+    "                          into v; about 1/resolution times stronger)\n"
     "  -w, --weight W          social weight w of P_A (default 1; 0 = shortest)\n"
     "      --path-threshold T  T_p of Alg. 3: follow P_A when it is at most T x 100 %\n"
     "                          longer than P_S (default 0.25)\n"
@@ -143,7 +150,8 @@ int main(int argc, char **argv) {
     afm_render_params_default(&rp);
     afm_navigator_params_t np;
     afm_navigator_params_default(&np);
-    enum { kMap = 256, kScan, kRadius, kCost, kCombine, kThreshold, kFree, kPpv, kFloor };
+    enum { kMap = 256, kScan, kRadius, kCost, kCombine, kThreshold, kFree, kPpv, kFloor, kSpread, kReading };
+    double spread = 0;
     static const option opts[] = {{"model", required_argument, nullptr, 'm'},
                                   {"map", required_argument, nullptr, kMap},
                                   {"scan", required_argument, nullptr, kScan},
@@ -151,6 +159,8 @@ int main(int argc, char **argv) {
                                   {"goal", required_argument, nullptr, 'g'},
                                   {"robot-radius", required_argument, nullptr, kRadius},
                                   {"cost", required_argument, nullptr, kCost},
+                                  {"spread", required_argument, nullptr, kSpread},
+                                  {"reading", required_argument, nullptr, kReading},
                                   {"affordance", required_argument, nullptr, 'a'},
                                   {"combine", required_argument, nullptr, kCombine},
                                   {"weight", required_argument, nullptr, 'w'},
@@ -185,6 +195,12 @@ int main(int argc, char **argv) {
             else
                 usage_error(std::string("--cost is 'affordance' or 'proxemic', got '") + optarg + "'");
             break;
+        case kSpread:
+            spread = number(optarg, "--spread");
+            if (spread < 0 || spread > 100)
+                usage_error("--spread must be in [0, 100] metres");
+            break;
+        case kReading: np.reading = afmtool::parse_reading(optarg, "--reading"); break;
         case 'a': affordances.push_back(optarg); break;
         case kCombine:
             if (std::strcmp(optarg, "max") == 0)
@@ -294,6 +310,15 @@ int main(int argc, char **argv) {
                         ? fmt("10 x P(%s)", names.c_str())
                         : fmt("10 x %s P of %s", combine == AFM_PLAN_COMBINE_MAX ? "max" : "sum", names.c_str());
     }
+    if (spread > 0) {
+        GridOwner spread_cost;
+        if (afm_plan_social_spread(&social.g, spread, &spread_cost.g) != AFM_OK)
+            die("spread social cost");
+        std::swap(social.g, spread_cost.g);
+        cost_desc += fmt(", spread over %g m", spread);
+    }
+    if (np.reading == AFM_PLAN_COST_CELL)
+        cost_desc += "; cell reading";
     const size_t ncells = size_t(social.g.nx) * size_t(social.g.ny);
     double peak = 0;
     size_t positive = 0;
@@ -380,10 +405,12 @@ int main(int argc, char **argv) {
     j += std::string(" \"map\": ") + (map_dir ? "{\"dir\": " + jstr(map_dir) + "}" : "{\"model\": " + jstr(model_path) + "}") +
          ",\n";
     j += " \"grid\": " + jgrid(obst.g) + ", \"robot_radius\": " + jnum(radius) + ",\n";
-    j += fmt(" \"social_cost\": {\"kind\": \"%s\", \"affordances\": [%s], \"combine\": \"%s\", \"max\": %s},\n",
+    j += fmt(" \"social_cost\": {\"kind\": \"%s\", \"affordances\": [%s], \"combine\": \"%s\", \"max\": %s, "
+             "\"spread\": %s},\n",
              proxemic ? "proxemic" : "affordance", aff_list.c_str(),
-             proxemic || combine == AFM_PLAN_COMBINE_MAX ? "max" : "sum", jnum(peak).c_str());
-    j += " \"w\": " + jnum(np.w) + ", \"path_threshold\": " + jnum(np.path_threshold) + ",\n";
+             proxemic || combine == AFM_PLAN_COMBINE_MAX ? "max" : "sum", jnum(peak).c_str(), jnum(spread).c_str());
+    j += " \"w\": " + jnum(np.w) + ", \"path_threshold\": " + jnum(np.path_threshold) + ", \"reading\": \"" +
+         (np.reading == AFM_PLAN_COST_CELL ? "cell" : "line") + "\",\n";
     j += " \"start\": [" + jcoord(start[0]) + ", " + jcoord(start[1]) + "], \"goal\": [" + jcoord(goal[0]) + ", " +
          jcoord(goal[1]) + "],\n";
     j += " \"chosen\": " + jstr(gpmd ? "gpmd" : "shortest") + ", \"excess\": " + jnum(excess) +

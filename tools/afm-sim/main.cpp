@@ -200,14 +200,7 @@ int main(int argc, char **argv) {
             if (o.people != "predicted" && o.people != "chairs")
                 usage_error("--people: expected predicted or chairs");
             break;
-        case 9:
-            if (std::strcmp(optarg, "line") == 0)
-                o.reading = AFM_PLAN_COST_LINE;
-            else if (std::strcmp(optarg, "cell") == 0)
-                o.reading = AFM_PLAN_COST_CELL;
-            else
-                usage_error("--reading: expected line or cell, got '%s'", optarg);
-            break;
+        case 9: o.reading = afmtool::parse_reading(optarg, "--reading"); break;
         case 10: o.weight = number(optarg, "--weight"); break;
         case 11: o.sweep = true; break;
         case 12: o.sweep_w = number_list(optarg, "--sweep-w"); break;

@@ -145,12 +145,14 @@ void simulate_or_die(afm_navigator_t *nav, const double s[2], const double g[2],
         die_detail("Alg. 3");
 }
 
-// The costs the sweep plans on: eq. 7.1's, the proxemic one, and an oracle
-// that knows where people sit: AFM_PLAN_SOCIAL_MAX inside their personal
-// space, 0 elsewhere, whose GPMD at a large w is about the least time in
-// personal space any path of the task can spend.
-constexpr int kCosts = 3;
-const char *const kCostNames[kCosts] = {"eq. 7.1", "proxemic", "oracle"};
+// The costs the sweep plans on: eq. 7.1's, eq. 7.1's spread over the
+// personal space, the proxemic one, and an oracle that knows where people
+// sit: AFM_PLAN_SOCIAL_MAX inside their personal space, 0 elsewhere, whose
+// GPMD at a large w is about the least time in personal space any path of
+// the task can spend.
+constexpr int kCosts = 4;
+const char *const kCostNames[kCosts] = {"eq. 7.1", "eq. 7.1 spread", "proxemic", "oracle"};
+constexpr int kAlg3Costs = 3; // Alg. 3 runs on the costs a robot could have
 
 void personal_space_cost(const afm_grid_t &geometry, const std::vector<afm_map_skeleton_t> &people,
                          GridOwner *out) {
@@ -182,9 +184,9 @@ struct Sweep {
                 for (double w : o.sweep_w)
                     rows.emplace_back(std::string("GPMD ") + cost + ", " + reading_name(r) + ", w = " + num(w));
         gpmd_rows = rows.size() - 1;
-        for (const char *cost : {"eq. 7.1", "proxemic"})
+        for (int c = 0; c < kAlg3Costs; ++c)
             for (double tp : o.sweep_tp)
-                rows.emplace_back(std::string("Alg. 3 ") + cost + ", T_p = " + num(tp));
+                rows.emplace_back(std::string("Alg. 3 ") + kCostNames[c] + ", T_p = " + num(tp));
     }
 };
 
@@ -192,14 +194,14 @@ struct Sweep {
 struct SweepOffice {
     GridOwner oracle;
     Planner pl[kCosts][2]; // [cost][reading]
-    std::vector<Navigator> nav[2];
+    std::vector<Navigator> nav[kAlg3Costs];
     SweepOffice(const Options &o, const Office &of, const std::vector<afm_map_skeleton_t> &people) {
         personal_space_cost(of.obstacles.g, people, &oracle);
-        const afm_grid_t *cost[kCosts] = {&of.social.g, &of.proxemic.g, &oracle.g};
+        const afm_grid_t *cost[kCosts] = {&of.social.g, &of.spread.g, &of.proxemic.g, &oracle.g};
         for (int c = 0; c < kCosts; ++c)
             for (int r = 0; r < 2; ++r)
                 pl[c][r] = planner_on(of.obstacles.g, *cost[c], r);
-        for (int c = 0; c < 2; ++c)
+        for (int c = 0; c < kAlg3Costs; ++c)
             for (double tp : o.sweep_tp)
                 nav[c].push_back(navigator_on(o, of.obstacles.g, *cost[c], tp));
     }
@@ -214,12 +216,12 @@ struct SweepOffice {
                     plan_or_die(pl[c][r].get(), s, g, w, &p.p);
                     sw.rows[row++].add(measure(p.p, people), shortest.length);
                 }
-        for (int c = 0; c < 2; ++c)
+        for (int c = 0; c < kAlg3Costs; ++c)
             for (Navigator &n : nav[c]) {
                 PathOwner p;
                 int mode = 0;
                 size_t d = 0;
-                simulate_or_die(n.get(), s, g, people, c == 0 ? AFM_NAV_REVEAL_ROBOT : AFM_NAV_REVEAL_PERSON, &p.p,
+                simulate_or_die(n.get(), s, g, people, c < 2 ? AFM_NAV_REVEAL_ROBOT : AFM_NAV_REVEAL_PERSON, &p.p,
                                 &mode, &d);
                 sw.rows[row++].add(measure(p.p, people), shortest.length);
             }
@@ -287,16 +289,18 @@ void draw(const Options &o, const Office &of, const Drawn &d, const std::vector<
 } // namespace
 
 int run_nav(const Options &o, const afm_model_t *model) {
-    enum { kShortest, kGpmd, kProxemic, kAlg3, kAlg3Person, kAlg3Proxemic, kCount };
+    enum { kShortest, kGpmd, kSpread, kProxemic, kAlg3, kAlg3Person, kAlg3Spread, kAlg3Proxemic, kCount };
     const std::string rw = std::string(reading_name(o.reading)) + ", w = " + num(o.weight);
     Tally t[kCount] = {Tally("shortest path (w = 0)"),
                        Tally("GPMD, affordance cost (eq. 7.1)"),
+                       Tally("GPMD, eq. 7.1 spread over 1.2 m"),
                        Tally("GPMD, proxemic cost"),
                        Tally("Alg. 3, cost round the robot"),
                        Tally("Alg. 3, cost round the person"),
+                       Tally("Alg. 3 on eq. 7.1 spread"),
                        Tally("Alg. 3 on the proxemic cost")};
     Sweep sweep(o);
-    size_t chose_gpmd = 0, chose_shortest = 0, replans = 0, people_total = 0;
+    size_t chose_gpmd = 0, chose_shortest = 0, replans = 0, people_total = 0, spread_gpmd = 0, proxemic_gpmd = 0;
     for (int seed = o.seed0; seed < o.seed1; ++seed) {
         Office of;
         build_office(o, model, seed, of);
@@ -309,6 +313,8 @@ int run_nav(const Options &o, const afm_model_t *model) {
         people_total += people.size();
         Navigator nav = navigator_on(o, of.obstacles.g, of.social.g, o.threshold);
         Navigator navp = navigator_on(o, of.obstacles.g, of.proxemic.g, o.threshold);
+        Navigator navs = navigator_on(o, of.obstacles.g, of.spread.g, o.threshold);
+        Planner pls = planner_on(of.obstacles.g, of.spread.g, o.reading);
         Planner pl = planner_on(of.obstacles.g, of.social.g, o.reading);
         Planner plp = planner_on(of.obstacles.g, of.proxemic.g, o.reading);
         Planner line = planner_on(of.obstacles.g, of.social.g, AFM_PLAN_COST_LINE);
@@ -324,15 +330,17 @@ int run_nav(const Options &o, const afm_model_t *model) {
             PathOwner ps;
             if (afm_planner_plan(pl.get(), s, g, 0.0, &ps.p) != AFM_OK)
                 continue; // not connected
-            PathOwner pa, pp, e1, e2, e3;
-            int mode = 0, m2 = 0, m3 = 0;
-            size_t d1 = 0, d2 = 0, d3 = 0;
+            PathOwner pa, pw, pp, e1, e2, e4, e3;
+            int mode = 0, m2 = 0, m3 = 0, m4 = 0;
+            size_t d1 = 0, d2 = 0, d3 = 0, d4 = 0;
             plan_or_die(pl.get(), s, g, o.weight, &pa.p);
+            plan_or_die(pls.get(), s, g, o.weight, &pw.p);
             plan_or_die(plp.get(), s, g, o.weight, &pp.p);
             simulate_or_die(nav.get(), s, g, people, AFM_NAV_REVEAL_ROBOT, &e1.p, &mode, &d1);
             simulate_or_die(nav.get(), s, g, people, AFM_NAV_REVEAL_PERSON, &e2.p, &m2, &d2);
+            simulate_or_die(navs.get(), s, g, people, AFM_NAV_REVEAL_ROBOT, &e4.p, &m4, &d4);
             simulate_or_die(navp.get(), s, g, people, AFM_NAV_REVEAL_PERSON, &e3.p, &m3, &d3);
-            const afm_path_t *paths[kCount] = {&ps.p, &pa.p, &pp.p, &e1.p, &e2.p, &e3.p};
+            const afm_path_t *paths[kCount] = {&ps.p, &pa.p, &pw.p, &pp.p, &e1.p, &e2.p, &e4.p, &e3.p};
             for (int k = 0; k < kCount; ++k)
                 t[k].add(measure(*paths[k], people), ps.p.length);
             if (so)
@@ -350,16 +358,19 @@ int run_nav(const Options &o, const afm_model_t *model) {
                     drawn.add(p1.p, "GPMD eq. 7.1, line, w = 1", 255, 200, 0, 4);
                 }
                 drawn.add(pa.p, "GPMD eq. 7.1, " + rw, 20, 200, 60, 3);
+                drawn.add(pw.p, "GPMD eq. 7.1 spread, " + rw, 0, 110, 40, 3);
                 drawn.add(pp.p, "GPMD proxemic, " + rw, 230, 0, 230, 3);
                 if (so) { // the oracle's GPMD: the least personal space the task allows
                     PathOwner po;
-                    plan_or_die(so->pl[2][AFM_PLAN_COST_LINE].get(), s, g, 30.0, &po.p);
+                    plan_or_die(so->pl[3][AFM_PLAN_COST_LINE].get(), s, g, 30.0, &po.p);
                     drawn.add(po.p, "GPMD oracle, line, w = 30", 120, 120, 120, 2);
                 }
-                drawn.add(e3.p, "Alg. 3 proxemic, T_p = " + num(o.threshold), 200, 30, 30, 1);
+                drawn.add(e4.p, "Alg. 3 eq. 7.1 spread, T_p = " + num(o.threshold), 200, 30, 30, 1);
             }
             (mode == AFM_NAV_GPMD ? chose_gpmd : chose_shortest)++;
             replans += d1;
+            spread_gpmd += m4 == AFM_NAV_GPMD;
+            proxemic_gpmd += m3 == AFM_NAV_GPMD;
             ++done;
         }
         if (!drawn.lines.empty())
@@ -385,8 +396,9 @@ int run_nav(const Options &o, const afm_model_t *model) {
     print_header("strategy");
     for (const Tally &x : t)
         print_row(x);
-    std::printf("\nAlg. 3 chose the GPMD in %zu tasks and the shortest path in %zu (%zu replans on detections).\n",
-                chose_gpmd, chose_shortest, replans);
+    std::printf("\nAlg. 3 chose the GPMD in %zu tasks and the shortest path in %zu (%zu replans on detections);\n"
+                "on eq. 7.1 spread it chose the GPMD in %zu tasks, on the proxemic cost in %zu.\n",
+                chose_gpmd, chose_shortest, replans, spread_gpmd, proxemic_gpmd);
     if (o.sweep) {
         std::printf("\nSweep: the GPMD at each w in both readings of eq. 7.2 (line: l(1 + w mean g_S) per step;\n"
                     "cell: l + w g_S(v) per step into v), and Alg. 3 (%s reading, w = %g; eq. 7.1's cost revealed\n"

@@ -2,6 +2,8 @@
 // planners and the search use.
 #include "sim.h"
 
+#include "afm/navsim.h"
+
 #include "../common/cli.h"
 
 #include <chrono>
@@ -39,6 +41,10 @@ void build_office(const Options &o, const afm_model_t *model, int seed, Office &
     if (afm_plan_social_from_map(of.map.get(), names, 1, AFM_PLAN_COMBINE_MAX, AFM_PLAN_SOCIAL_MAX, &of.obstacles.g,
                                  &of.social.g) != AFM_OK)
         die_detail("social cost of office " + std::to_string(seed));
+    afm_nav_measure_params_t nm;
+    afm_nav_measure_params_default(&nm);
+    if (afm_plan_social_spread(&of.social.g, nm.personal_radius, &of.spread.g) != AFM_OK)
+        die_detail("spread social cost of office " + std::to_string(seed));
     size_t a = 0;
     while (a < afm_map_count(of.map.get()) && o.affordance != afm_map_name(of.map.get(), a))
         ++a;

@@ -62,15 +62,16 @@ struct Office {
     Room room;
     Scene scene;
     Map map;
-    GridOwner raw, obstacles, social, proxemic;
+    GridOwner raw, obstacles, social, spread, proxemic; // spread: social over the personal space
     size_t affordance = 0; // o.affordance's index in the map
     std::vector<afm_map_skeleton_t> skeletons;
     double map_seconds = 0;
 };
 
 // Builds office `seed`: the synthetic room, its scan, the map of o.affordance,
-// the inflated obstacles, eq. 7.1's cost and the proxemic cost. Exits on
-// failure.
+// the inflated obstacles, eq. 7.1's cost, that cost spread over the
+// personal space (afm_nav_measure_params_t's radius) and the proxemic cost.
+// Exits on failure.
 void build_office(const Options &o, const afm_model_t *model, int seed, Office &of);
 
 // A free cell's centre, drawn uniformly; false after 10000 misses.

@@ -41,6 +41,15 @@ inline void parse_point(const char *s, const char *flag, double xy[2]) {
         usage_error(std::string(flag) + " needs X,Y in metres, got '" + s + "'");
 }
 
+// --reading: 'line' or 'cell', as AFM_PLAN_COST_LINE or _CELL.
+inline int parse_reading(const char *s, const char *flag) {
+    if (std::strcmp(s, "line") == 0)
+        return AFM_PLAN_COST_LINE;
+    if (std::strcmp(s, "cell") == 0)
+        return AFM_PLAN_COST_CELL;
+    usage_error(std::string(flag) + " is 'line' or 'cell', got '" + s + "'");
+}
+
 inline std::string fmt(const char *f, ...) __attribute__((format(printf, 1, 2)));
 inline std::string fmt(const char *f, ...) {
     va_list ap, copy;

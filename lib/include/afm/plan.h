@@ -130,6 +130,20 @@ AFM_API int afm_plan_social_cost(const afm_grid_t *likelihoods, size_t n, int co
 AFM_API int afm_plan_social_from_map(const afm_map_t *map, const char *const *names, size_t n_names, int combine,
                                      double scale, const afm_grid_t *geometry, afm_grid_t *out);
 
+/* A social cost spread over a disc: out(x) = the highest value of social
+ * at the cells whose centres lie within radius metres of x's centre
+ * (inclusive, to 1e-9 relative), a grey-scale dilation; non-finite and
+ * negative values count as 0, as in afm_plan_social_cost. Eq. 7.1's cost
+ * holds P(a | x) at the torso's cell, which the chair blocks; spread over a
+ * person's personal space (radius 1.2 m) it reaches the cells the robot
+ * passes: in synthetic offices (afm-sim nav, docs/planning.md) its GPMD
+ * at w = 1 spends 29 % less path in personal space than the shortest path
+ * for 10 % more length, where eq. 7.1's own cost changes nothing. out gets social's
+ * geometry; radius 0 copies it. Allocates out->cells (free with
+ * afm_grid_free()). Returns 0, AFM_EINVAL (bad grid, radius negative, not
+ * finite or over 1000) or AFM_ENOMEM. */
+AFM_API int afm_plan_social_spread(const afm_grid_t *social, double radius, afm_grid_t *out);
+
 /* A proxemic cost around people, shaped like the proxemic layer of ROS's
  * social_navigation_layers (Lu, Hershberger & Smart 2014): for a person at
  * (x_k, y_k) facing θ_k and a cell at offset d, with (f, s) the components
