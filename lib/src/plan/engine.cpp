@@ -25,7 +25,9 @@
 // reduced step cost stays at least kEps·ℓ, and Dinitz's rule, the FIFO
 // buckets and the bidirectional search (both sides on the one symmetric
 // graph) hold unchanged; only the dearest step, which sizes the ring, is
-// ℓ_max + 10·w instead of ℓ_max·(1 + 10·w).
+// ℓ_max + 10·w instead of ℓ_max·(1 + 10·w). The reading is a template
+// parameter of the inner loops (step_cost), so the line reading's loop is
+// the one it was before the cell reading came.
 #include "plan/planner_impl.h"
 
 #include "common/internal.h"
@@ -321,29 +323,32 @@ void Engine::set_reading(int reading) {
     reading_ = reading;
 }
 
-void Engine::step_factors(double a[8], double b[8]) const {
-    for (int d = 0; d < 8; ++d) {
-        const double l = d < 4 ? res_ : res_ * kSqrt2;
-        a[d] = reading_ == AFM_PLAN_COST_CELL ? 1.0 : l;
-        b[d] = reading_ == AFM_PLAN_COST_CELL ? l : 1.0;
-    }
-}
-
 double Engine::end_correction(uint32_t s, uint32_t t, double w) const {
     if (reading_ != AFM_PLAN_COST_CELL)
         return 0.0;
     return 0.5 * w * (double(nodes_[t].social) - double(nodes_[s].social));
 }
 
+double Engine::dearest_step(double w) const {
+    const double l = res_ * kSqrt2; // a diagonal between two cells of the largest g_S
+    return reading_ == AFM_PLAN_COST_CELL ? l + w * AFM_PLAN_SOCIAL_MAX : l * (1.0 + w * AFM_PLAN_SOCIAL_MAX);
+}
+
 namespace {
-// The dearest step: a diagonal between two cells of the largest g_S.
-double dearest_step(const double a[8], const double b[8], double w) { return a[7] * (b[7] + w * AFM_PLAN_SOCIAL_MAX); }
+// The cost of a step of length l between cells of social cost su and sv,
+// hw = w/2: the line reading's ℓ·(1 + w·(su + sv)/2), or the cell reading's
+// symmetric stand-in ℓ + w·(su + sv)/2. A template so that the line
+// reading's inner loop is what it was before the cell reading existed.
+template <bool kCell> inline double step_cost(double l, double hw, double su, double sv) {
+    if constexpr (kCell)
+        return l + hw * (su + sv);
+    else
+        return l * (1.0 + hw * (su + sv));
+}
 } // namespace
 
 size_t Engine::fifo_buckets(double w, bool heuristic) const {
-    double a[8], b[8];
-    step_factors(a, b);
-    const double c_max = dearest_step(a, b, w);
+    const double c_max = dearest_step(w);
     const double ahead = c_max + (heuristic ? (1.0 - kEps) * res_ * kSqrt2 : 0.0);
     const double delta = heuristic ? kEps * res_ : res_;
     const double nb = std::ceil(ahead / delta) + 2;
@@ -364,18 +369,19 @@ void Engine::search(uint32_t s, uint32_t t, bool heuristic, const uint8_t *targe
     begin();
     // The dearest step, and how far ahead of the key just popped a push can
     // land: c_max, plus ℓ_max for the heuristic's growth.
-    double a[8], b[8];
-    step_factors(a, b);
-    const double c_max = dearest_step(a, b, w);
+    const double c_max = dearest_step(w);
+    const bool cell = reading_ == AFM_PLAN_COST_CELL;
     const double hscale = heuristic ? 1.0 - kEps : 0.0;
     const double delta = heuristic ? kEps * res_ : res_; // the least reduced step cost
     const size_t K = fifo_buckets(w, heuristic);
     if (K <= kMaxBuckets) {
         FifoQueue q(fifo_, delta, K);
         if (heuristic)
-            run<true>(q, hscale, s, t, target_mask, n_targets, w);
+            cell ? run<true, true>(q, hscale, s, t, target_mask, n_targets, w)
+                 : run<true, false>(q, hscale, s, t, target_mask, n_targets, w);
         else
-            run<false>(q, hscale, s, t, target_mask, n_targets, w);
+            cell ? run<false, true>(q, hscale, s, t, target_mask, n_targets, w)
+                 : run<false, false>(q, hscale, s, t, target_mask, n_targets, w);
     } else {
         // Very large w: as many buckets would not fit; fewer, wider buckets
         // with a heap in the lowest, and the full octile heuristic.
@@ -383,20 +389,21 @@ void Engine::search(uint32_t s, uint32_t t, bool heuristic, const uint8_t *targe
         const double ahead1 = c_max + (heuristic ? res_ * kSqrt2 : 0.0);
         HeapQueue<Item> q(buckets_, heap_, ahead1 / double(kHeapBuckets - 2), kHeapBuckets);
         if (heuristic)
-            run<true>(q, 1.0, s, t, target_mask, n_targets, w);
+            cell ? run<true, true>(q, 1.0, s, t, target_mask, n_targets, w)
+                 : run<true, false>(q, 1.0, s, t, target_mask, n_targets, w);
         else
-            run<false>(q, 0.0, s, t, target_mask, n_targets, w);
+            cell ? run<false, true>(q, 0.0, s, t, target_mask, n_targets, w)
+                 : run<false, false>(q, 0.0, s, t, target_mask, n_targets, w);
     }
 }
 
-template <bool kHeuristic, typename Queue>
+template <bool kHeuristic, bool kCell, typename Queue>
 void Engine::run(Queue &q, double hscale, uint32_t s, uint32_t t, const uint8_t *target_mask, size_t n_targets,
                  double w) {
     const uint32_t open = 2 * gen_, closed = 2 * gen_ + 1; // closed < kBlocked
     const int W = W_;
     const int off[8] = {1, -1, W, -W, W + 1, W - 1, -W + 1, -W - 1};
-    double a[8], b[8]; // step cost a·(b + (w/2)·(g_S(u) + g_S(v)))
-    step_factors(a, b);
+    const double len[8] = {res_, res_, res_, res_, res_ * kSqrt2, res_ * kSqrt2, res_ * kSqrt2, res_ * kSqrt2};
     const double hw = 0.5 * w;
     const double h_straight = hscale * res_, h_diag = hscale * (kSqrt2 - 1.0) * res_;
     const int tx = int(t % uint32_t(W)), ty = int(t / uint32_t(W));
@@ -449,7 +456,7 @@ void Engine::run(Queue &q, double hscale, uint32_t s, uint32_t t, const uint8_t 
             Node &nv = nodes[v];
             if (nv.stamp[0] >= closed) // closed in this query, or blocked
                 return;
-            const double gv = gu + a[d] * (b[d] + hw * (su + double(nv.social)));
+            const double gv = gu + step_cost<kCell>(len[d], hw, su, double(nv.social));
             if (nv.stamp[0] == open && gv >= nv.g[0])
                 return;
             nv.g[0] = gv;
@@ -472,13 +479,12 @@ void Engine::run(Queue &q, double hscale, uint32_t s, uint32_t t, const uint8_t 
 // social cost makes the heuristic weak, A* from one side settles a disc
 // around s that reaches t; the two sides settle two discs of half the
 // radius between them: about half the cells.
-uint32_t Engine::search_both(uint32_t s, uint32_t t, double w) {
+template <bool kCell> uint32_t Engine::search_both(uint32_t s, uint32_t t, double w) {
     begin();
     const uint32_t open = 2 * gen_, closed = 2 * gen_ + 1;
     const int W = W_;
     const int off[8] = {1, -1, W, -W, W + 1, W - 1, -W + 1, -W - 1};
-    double a[8], b[8]; // step cost a·(b + (w/2)·(g_S(u) + g_S(v))), as in run()
-    step_factors(a, b);
+    const double len[8] = {res_, res_, res_, res_, res_ * kSqrt2, res_ * kSqrt2, res_ * kSqrt2, res_ * kSqrt2};
     const double hw = 0.5 * w;
     const double hs = 0.5 * (1.0 - kEps) * res_, hd = 0.5 * (1.0 - kEps) * (kSqrt2 - 1.0) * res_;
     const int sx = int(s % uint32_t(W)), sy = int(s / uint32_t(W));
@@ -545,7 +551,7 @@ uint32_t Engine::search_both(uint32_t s, uint32_t t, double w) {
             Node &nv = nodes[v];
             if (nv.stamp[side] >= closed)
                 return;
-            const double gv = gu + a[d] * (b[d] + hw * (su + double(nv.social)));
+            const double gv = gu + step_cost<kCell>(len[d], hw, su, double(nv.social));
             if (nv.stamp[side] == open && gv >= nv.g[side])
                 return;
             nv.g[side] = gv;
@@ -582,7 +588,7 @@ bool Engine::plan(uint32_t s, uint32_t t, double w, afm_path_t *path) {
     // Bidirectional when a social cost weakens the heuristic; with w = 0 the
     // octile heuristic is nearly exact and one side expands fewer cells.
     if (w > 0 && fifo_buckets(w, true) <= kMaxBuckets) {
-        const uint32_t m = search_both(s, t, w);
+        const uint32_t m = reading_ == AFM_PLAN_COST_CELL ? search_both<true>(s, t, w) : search_both<false>(s, t, w);
         if (m == kNone)
             return false;
         for (uint32_t v = m; v != s; v = uint32_t(int(v) - off[nodes_[v].parent[0]]))

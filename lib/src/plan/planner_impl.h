@@ -81,11 +81,9 @@ class Engine {
         float g; // only orders equal f (deeper first); never part of a cost
         uint32_t node;
     };
-    // The step cost u→v in direction d is a[d]·(b[d] + (w/2)·(g_S(u) +
-    // g_S(v))): for the line reading a = ℓ, b = 1; for the cell reading
-    // a = 1, b = ℓ, the symmetric stand-in for ℓ + w·g_S(v) (see
-    // engine.cpp). Fills a and b for the current reading.
-    void step_factors(double a[8], double b[8]) const;
+    // The dearest step at weight w in the current reading: a diagonal
+    // between two cells of the largest g_S (it sizes the bucket ring).
+    double dearest_step(double w) const;
     // What the cell reading's path cost adds to the symmetric cost the
     // search minimises between s and t: (w/2)·(g_S(t) − g_S(s)); 0 for the
     // line reading.
@@ -94,9 +92,10 @@ class Engine {
     size_t fifo_buckets(double w, bool heuristic) const;
     // Bidirectional A* from s and t at once; returns the meeting node, or
     // kNone when t cannot be reached. Only for the bucket-queue case.
-    uint32_t search_both(uint32_t s, uint32_t t, double w);
+    // kCell: the cell reading's symmetric stand-in for the step cost.
+    template <bool kCell> uint32_t search_both(uint32_t s, uint32_t t, double w);
     void search(uint32_t s, uint32_t t, bool heuristic, const uint8_t *target_mask, size_t n_targets, double w);
-    template <bool kHeuristic, typename Queue>
+    template <bool kHeuristic, bool kCell, typename Queue>
     void run(Queue &q, double hscale, uint32_t s, uint32_t t, const uint8_t *target_mask, size_t n_targets,
              double w);
     void node_xy(uint32_t node, double *x, double *y) const;
