@@ -1,8 +1,9 @@
 /* afm/plan.h — context-aware path planning on the floor plane (thesis
  * chapter 7): a 2D obstacle grid from the scene, inflated by the robot's
- * radius; a social cost g_S from the affordance map (eq. 7.1) or from
- * predicted people (a proxemic Gaussian); A* with the cost of eq. 7.2; and
- * the context-aware strategy of Alg. 3.
+ * radius; a social cost g_S from the affordance map (eq. 7.1), optionally
+ * spread over a disc, or from predicted people (a proxemic Gaussian); A*
+ * with the cost of eq. 7.2 in either of its two readings; and the
+ * context-aware strategy of Alg. 3.
  *
  * Grids are afm_grid_t (afm/grid.h), map frame, metres.
  *  - An obstacle grid holds 0 where the robot's centre may be and 1 where it
