@@ -1,11 +1,10 @@
 // afm-sim nav: context-aware path planning among seated people (thesis
-// §7.5, Alg. 3): the human-aware measures of every strategy, a sweep of w
-// over both readings of eq. 7.2 and of Alg. 3's T_p, and a picture of one
-// task.
-#include "sim.h"
+// §7.5, Alg. 3): the human-aware measures of every strategy over random
+// tasks in each office, with the sweep (nav_sweep.cpp) and the picture
+// (nav_picture.cpp) when asked.
+#include "nav.h"
 
 #include "afm/navsim.h"
-#include "afm/render.h"
 #include "afm/synth.h"
 #include "../common/cli.h"
 
@@ -20,46 +19,6 @@ namespace afm_sim {
 using afm_tools::die_detail;
 
 namespace {
-
-const char *reading_name(int r) { return r == AFM_PLAN_COST_CELL ? "cell" : "line"; }
-
-std::string num(double v) {
-    char b[32];
-    std::snprintf(b, sizeof b, "%g", v);
-    return b;
-}
-
-struct Tally {
-    std::string name;
-    double ratio = 0, personal_length = 0, personal_time = 0, min_distance = 0, worst_distance = INFINITY;
-    size_t tasks = 0, with_people = 0, intrusions = 0;
-    explicit Tally(std::string n = "") : name(std::move(n)) {}
-    void add(const afm_nav_measures_t &m, double shortest) {
-        ratio += shortest > 0 ? m.length / shortest : 1.0;
-        personal_length += m.personal_length;
-        personal_time += m.personal_time;
-        if (std::isfinite(m.min_distance)) { // only tasks among people
-            min_distance += m.min_distance;
-            ++with_people;
-        }
-        worst_distance = std::min(worst_distance, m.min_distance);
-        intrusions += m.personal_length > 0;
-        ++tasks;
-    }
-};
-
-void print_header(const char *first) {
-    std::printf("%-40s %9s %10s %10s %10s %9s %8s\n", first, "len/short", "personal m", "personal s", "min dist m",
-                "worst min", "intrude");
-}
-
-void print_row(const Tally &x) {
-    const double n = x.tasks ? double(x.tasks) : 1.0;
-    std::printf("%-40s %9.3f %10.2f %10.2f %10.2f %9.2f %7.0f%%\n", x.name.c_str(), x.ratio / n,
-                x.personal_length / n, x.personal_time / n,
-                x.with_people ? x.min_distance / double(x.with_people) : 0.0,
-                std::isfinite(x.worst_distance) ? x.worst_distance : 0, 100.0 * double(x.intrusions) / n);
-}
 
 // Where a social cost lies: its peak on blocked and on free cells, and how
 // many free cells hold at least 1.
@@ -104,186 +63,6 @@ std::vector<afm_map_skeleton_t> places_of(const Options &o, const Office &of) {
         }
     }
     return places;
-}
-
-Planner planner_on(const afm_grid_t &obst, const afm_grid_t &cost, int reading) {
-    Planner p(afm_planner_create(&obst, &cost));
-    if (!p || afm_planner_set_reading(p.get(), reading) != AFM_OK)
-        die_detail("planner");
-    return p;
-}
-
-Navigator navigator_on(const Options &o, const afm_grid_t &obst, const afm_grid_t &cost, double threshold) {
-    afm_navigator_params_t np;
-    afm_navigator_params_default(&np);
-    np.path_threshold = threshold;
-    np.sensor_range = o.range;
-    np.w = o.weight;
-    np.reading = o.reading;
-    Navigator n(afm_navigator_create(&obst, &cost, &np));
-    if (!n)
-        die_detail("navigator");
-    return n;
-}
-
-afm_nav_measures_t measure(const afm_path_t &p, const std::vector<afm_map_skeleton_t> &people) {
-    afm_nav_measures_t m;
-    if (afm_nav_measure(&p, people.data(), people.size(), nullptr, &m) != AFM_OK)
-        die_detail("measures");
-    return m;
-}
-
-void plan_or_die(afm_planner_t *pl, const double s[2], const double g[2], double w, afm_path_t *out) {
-    if (afm_planner_plan(pl, s, g, w, out) != AFM_OK)
-        die_detail("planning");
-}
-
-void simulate_or_die(afm_navigator_t *nav, const double s[2], const double g[2],
-                     const std::vector<afm_map_skeleton_t> &people, int reveal, afm_path_t *out, int *mode,
-                     size_t *replans) {
-    if (afm_navigator_simulate(nav, s, g, people.data(), people.size(), reveal, out, mode, replans) != AFM_OK)
-        die_detail("Alg. 3");
-}
-
-// The costs the sweep plans on: eq. 7.1's, eq. 7.1's spread over the
-// personal space, the proxemic one, and an oracle that knows where people
-// sit: AFM_PLAN_SOCIAL_MAX inside their personal space, 0 elsewhere, whose
-// GPMD at a large w is about the least time in personal space any path of
-// the task can spend.
-constexpr int kCosts = 4;
-const char *const kCostNames[kCosts] = {"eq. 7.1", "eq. 7.1 spread", "proxemic", "oracle"};
-constexpr int kAlg3Costs = 3; // Alg. 3 runs on the costs a robot could have
-
-void personal_space_cost(const afm_grid_t &geometry, const std::vector<afm_map_skeleton_t> &people,
-                         GridOwner *out) {
-    afm_nav_measure_params_t mp;
-    afm_nav_measure_params_default(&mp);
-    if (afm_grid_create(&out->g, geometry.nx, geometry.ny, geometry.resolution, geometry.origin_x,
-                        geometry.origin_y, 0.0f) != AFM_OK)
-        die_detail("oracle cost");
-    const double r2 = mp.personal_radius * mp.personal_radius;
-    for (int iy = 0; iy < geometry.ny; ++iy)
-        for (int ix = 0; ix < geometry.nx; ++ix) {
-            const double x = geometry.origin_x + (ix + 0.5) * geometry.resolution;
-            const double y = geometry.origin_y + (iy + 0.5) * geometry.resolution;
-            for (const afm_map_skeleton_t &k : people)
-                if ((x - k.x) * (x - k.x) + (y - k.y) * (y - k.y) <= r2)
-                    out->g.cells[size_t(iy) * size_t(geometry.nx) + size_t(ix)] = float(AFM_PLAN_SOCIAL_MAX);
-        }
-}
-
-// The sweep's rows: GPMD on each cost × {line, cell} × w, then Alg. 3 on
-// eq. 7.1's and the proxemic cost × T_p, in the main reading and w.
-struct Sweep {
-    std::vector<Tally> rows;
-    size_t gpmd_rows = 0;
-    Sweep(const Options &o) {
-        rows.emplace_back("shortest path (w = 0)");
-        for (const char *cost : kCostNames)
-            for (int r : {AFM_PLAN_COST_LINE, AFM_PLAN_COST_CELL})
-                for (double w : o.sweep_w)
-                    rows.emplace_back(std::string("GPMD ") + cost + ", " + reading_name(r) + ", w = " + num(w));
-        gpmd_rows = rows.size() - 1;
-        for (int c = 0; c < kAlg3Costs; ++c)
-            for (double tp : o.sweep_tp)
-                rows.emplace_back(std::string("Alg. 3 ") + kCostNames[c] + ", T_p = " + num(tp));
-    }
-};
-
-// One office's part of the sweep: every row's paths of one task.
-struct SweepOffice {
-    GridOwner oracle;
-    Planner pl[kCosts][2]; // [cost][reading]
-    std::vector<Navigator> nav[kAlg3Costs];
-    SweepOffice(const Options &o, const Office &of, const std::vector<afm_map_skeleton_t> &people) {
-        personal_space_cost(of.obstacles.g, people, &oracle);
-        const afm_grid_t *cost[kCosts] = {&of.social.g, &of.spread.g, &of.proxemic.g, &oracle.g};
-        for (int c = 0; c < kCosts; ++c)
-            for (int r = 0; r < 2; ++r)
-                pl[c][r] = planner_on(of.obstacles.g, *cost[c], r);
-        for (int c = 0; c < kAlg3Costs; ++c)
-            for (double tp : o.sweep_tp)
-                nav[c].push_back(navigator_on(o, of.obstacles.g, *cost[c], tp));
-    }
-    void task(const Options &o, Sweep &sw, const double s[2], const double g[2], const afm_path_t &shortest,
-              const std::vector<afm_map_skeleton_t> &people) {
-        size_t row = 0;
-        sw.rows[row++].add(measure(shortest, people), shortest.length);
-        for (int c = 0; c < kCosts; ++c)
-            for (int r = 0; r < 2; ++r)
-                for (double w : o.sweep_w) {
-                    PathOwner p;
-                    plan_or_die(pl[c][r].get(), s, g, w, &p.p);
-                    sw.rows[row++].add(measure(p.p, people), shortest.length);
-                }
-        for (int c = 0; c < kAlg3Costs; ++c)
-            for (Navigator &n : nav[c]) {
-                PathOwner p;
-                int mode = 0;
-                size_t d = 0;
-                simulate_or_die(n.get(), s, g, people, c < 2 ? AFM_NAV_REVEAL_ROBOT : AFM_NAV_REVEAL_PERSON, &p.p,
-                                &mode, &d);
-                sw.rows[row++].add(measure(p.p, people), shortest.length);
-            }
-    }
-};
-
-// True when neither end of a task lies in someone's personal space, so that
-// a path could keep out of it.
-bool avoidable(const double s[2], const double g[2], const std::vector<afm_map_skeleton_t> &people) {
-    afm_nav_measure_params_t mp;
-    afm_nav_measure_params_default(&mp);
-    for (const afm_map_skeleton_t &k : people)
-        if (std::hypot(s[0] - k.x, s[1] - k.y) <= mp.personal_radius ||
-            std::hypot(g[0] - k.x, g[1] - k.y) <= mp.personal_radius)
-            return false;
-    return true;
-}
-
-// The paths of the task drawn in the picture.
-struct Drawn {
-    struct Line {
-        std::vector<double> xy;
-        std::string label;
-        unsigned char rgb[3];
-        int width;
-    };
-    std::vector<Line> lines;
-    double start[2] = {0, 0}, goal[2] = {0, 0}, score = -1;
-    void add(const afm_path_t &p, const std::string &label, unsigned char r, unsigned char g, unsigned char b,
-             int width) {
-        lines.push_back(Line{std::vector<double>(p.xy, p.xy + 2 * p.n),
-                             label + " (" + num(std::round(p.length * 100) / 100) + " m)", {r, g, b}, width});
-    }
-};
-
-void draw(const Options &o, const Office &of, const Drawn &d, const std::vector<afm_map_skeleton_t> &people) {
-    std::vector<afm_render_line_t> lines;
-    for (const Drawn::Line &l : d.lines)
-        lines.push_back(afm_render_line_t{l.xy.data(), l.xy.size() / 2, {l.rgb[0], l.rgb[1], l.rgb[2]}, l.width,
-                                          l.label.c_str()});
-    const std::string title = "afm-sim nav, office " + std::to_string(of.seed);
-    const std::string people_label = "people (" + std::to_string(people.size()) + ")";
-    afm_render_overlay_t ov{};
-    ov.title = title.c_str();
-    ov.blocked = &of.obstacles.g;
-    ov.blocked_label = "robot cannot stand";
-    ov.heat = &of.social.g;
-    ov.heat_lo = 0;
-    ov.heat_hi = AFM_PLAN_SOCIAL_MAX;
-    ov.heat_label = "eq. 7.1 g_S";
-    ov.lines = lines.data();
-    ov.n_lines = lines.size();
-    ov.skeletons = people.data();
-    ov.n_skeletons = people.size();
-    ov.skeleton_affordance = o.affordance.c_str();
-    ov.skeleton_label = people_label.c_str();
-    ov.start = d.start;
-    ov.goal = d.goal;
-    afm_render_params_t rp;
-    afm_render_params_default(&rp);
-    if (afm_render_plan_png(of.scene.get(), &ov, &rp, o.picture.c_str()) != AFM_OK)
-        die_detail(o.picture);
 }
 
 } // namespace
@@ -362,7 +141,7 @@ int run_nav(const Options &o, const afm_model_t *model) {
                 drawn.add(pp.p, "GPMD proxemic, " + rw, 230, 0, 230, 3);
                 if (so) { // the oracle's GPMD: the least personal space the task allows
                     PathOwner po;
-                    plan_or_die(so->pl[3][AFM_PLAN_COST_LINE].get(), s, g, 30.0, &po.p);
+                    plan_or_die(so->pl[kOracle][AFM_PLAN_COST_LINE].get(), s, g, 30.0, &po.p);
                     drawn.add(po.p, "GPMD oracle, line, w = 30", 120, 120, 120, 2);
                 }
                 drawn.add(e4.p, "Alg. 3 eq. 7.1 spread, T_p = " + num(o.threshold), 200, 30, 30, 1);
