@@ -25,6 +25,9 @@ fails 2 "start is required" "$bin/afm-search" -m "$model" scan.ply
 fails 2 "give --model" "$bin/afm-search" --start 1,1 scan.ply
 fails 2 "no view model for the object 'cup'" "$bin/afm-search" -m "$model" --object cup --start 1,1 scan.ply
 fails 2 "max-viewpoints must be" "$bin/afm-search" -m "$model" -n 0 --start 1,1 scan.ply
+fails 2 "poses is 'skeletons', 'positives' or 'likelihood'" "$bin/afm-search" -m "$model" --poses all --start 1,1 scan.ply
+fails 2 "need --model" "$bin/afm-search" --map "$tmp" --poses positives --start 1,1 scan.ply
+fails 2 "min-probability must be in" "$bin/afm-search" -m "$model" --min-probability 2 --start 1,1 scan.ply
 
 "$bin/afm-synth" -q --kind office --seed 3 --no-ply --out "$tmp/room"
 room=$tmp/room/room.pcd
@@ -47,6 +50,15 @@ for k in '"format": "afm-viewpoints 1"' '"frame": "map"' '"object": "monitor"' '
   grep -q "$k" "$j" || { echo "viewpoints.json lacks $k"; exit 1; }
 done
 [ "$(grep -c '"order": ' "$j")" -eq "$n" ] || { echo "viewpoints.json should hold the $n viewpoints"; exit 1; }
+
+grep -q '"poses": {"source": "skeletons", "n": ' "$j" || { echo "viewpoints.json should name the pose source"; exit 1; }
+
+# Eq. 6.4 over every positive pose: more poses than skeletons, still viewpoints.
+"$bin/afm-search" -q -m "$model" -j 1 --poses positives --start "$start" -o "$tmp/pos" "$room" > "$tmp/log4"
+npos=$(sed -n 's/.*"poses": {"source": "positives", "n": \([0-9]*\)}.*/\1/p' "$tmp/pos/viewpoints.json")
+nsk=$(sed -n 's/.*"skeletons": \([0-9]*\),.*/\1/p' "$tmp/pos/viewpoints.json")
+[ "${npos:-0}" -gt "${nsk:-0}" ] || { echo "the positives ($npos) should outnumber the skeletons ($nsk)"; exit 1; }
+[ "$(grep -c '"order": ' "$tmp/pos/viewpoints.json")" -ge 3 ] || { echo "the positives should give viewpoints"; exit 1; }
 
 # From afm-map's directory: the same viewpoints and tour.
 "$bin/afm-map" -q -j 1 -m "$model" -o "$tmp/map" --no-pictures "$room"

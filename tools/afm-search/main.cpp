@@ -34,6 +34,12 @@ const char kUsage[] =
     "  -s, --start X,Y         where the robot starts (required)\n"
     "      --object NAME       what to look for: its view model (default monitor)\n"
     "  -a, --affordance NAME   whose skeletons use it (default sitting-working)\n"
+    "      --poses SOURCE      the poses eq. 6.4 sums over: 'skeletons' (the\n"
+    "                          skeleton map, default), 'positives' (every pose\n"
+    "                          above the model's threshold) or 'likelihood' (every\n"
+    "                          cell of the likelihood layer with P >= --min-probability\n"
+    "                          at its best pose); the last two need --model\n"
+    "      --min-probability P the likelihood source's least P (default 0: P > 0)\n"
     "      --robot-radius M    grow obstacles by this, metres (default 0.3)\n"
     "  -n, --max-viewpoints N  most viewpoints (default 20)\n"
     "      --radius M          least distance between viewpoints (default 1.0)\n"
@@ -94,13 +100,17 @@ int main(int argc, char **argv) {
     afm_render_params_default(&rp);
     afm_viewpoint_params_t vpp;
     afm_viewpoint_params_default(&vpp);
-    enum { kMap = 256, kScan, kObject, kRadius, kSuppress, kMinRel, kPpv, kFloor };
+    enum { kMap = 256, kScan, kObject, kRadius, kSuppress, kMinRel, kPpv, kFloor, kPoses, kMinP };
+    int source = AFM_SEARCH_POSES_SKELETONS;
+    double min_probability = 0;
     static const option opts[] = {{"model", required_argument, nullptr, 'm'},
                                   {"map", required_argument, nullptr, kMap},
                                   {"scan", required_argument, nullptr, kScan},
                                   {"start", required_argument, nullptr, 's'},
                                   {"object", required_argument, nullptr, kObject},
                                   {"affordance", required_argument, nullptr, 'a'},
+                                  {"poses", required_argument, nullptr, kPoses},
+                                  {"min-probability", required_argument, nullptr, kMinP},
                                   {"robot-radius", required_argument, nullptr, kRadius},
                                   {"max-viewpoints", required_argument, nullptr, 'n'},
                                   {"radius", required_argument, nullptr, kSuppress},
@@ -118,6 +128,21 @@ int main(int argc, char **argv) {
         switch (c) {
         case 'm': model_path = optarg; break;
         case kMap: map_dir = optarg; break;
+        case kPoses:
+            if (std::strcmp(optarg, "skeletons") == 0)
+                source = AFM_SEARCH_POSES_SKELETONS;
+            else if (std::strcmp(optarg, "positives") == 0)
+                source = AFM_SEARCH_POSES_POSITIVES;
+            else if (std::strcmp(optarg, "likelihood") == 0)
+                source = AFM_SEARCH_POSES_LIKELIHOOD;
+            else
+                usage_error(std::string("--poses is 'skeletons', 'positives' or 'likelihood', got '") + optarg + "'");
+            break;
+        case kMinP:
+            min_probability = number(optarg, "--min-probability");
+            if (!(min_probability >= 0 && min_probability <= 1))
+                usage_error("--min-probability must be in [0, 1]");
+            break;
         case kScan: scan_opt = optarg; break;
         case 's': parse_point(optarg, "--start", start), have_start = true; break;
         case kObject: object = optarg; break;
@@ -164,6 +189,8 @@ int main(int argc, char **argv) {
         usage_error("give --model (infer the map) or --map (afm-map's output)");
     if (!have_start)
         usage_error("--start is required");
+    if (map_dir && source != AFM_SEARCH_POSES_SKELETONS)
+        usage_error("--poses positives and likelihood need --model: afm-map's directory holds the skeleton map only");
     if (rp.pixels_per_voxel < 1 || rp.pixels_per_voxel > 64)
         usage_error("--ppv must be in [1, 64]");
     afm_search_params_t sparams;
@@ -189,11 +216,27 @@ int main(int argc, char **argv) {
     MapSource src;
     open_map(map_dir ? nullptr : model_path, map_dir, {affordance}, scene.get(), threads, say, &src);
     const std::vector<afm_map_skeleton_t> sk = src.skeletons(affordance);
-    say(fmt("%zu %s skeletons\n", sk.size(), affordance.c_str()));
+    // The poses eq. 6.4 sums over: the skeleton map, or (an inferred map)
+    // every positive or every likelihood cell.
+    std::vector<afm_map_skeleton_t> poses = sk;
+    static const char *const kSourceNames[] = {"skeletons", "positives", "likelihood"};
+    if (source != AFM_SEARCH_POSES_SKELETONS) {
+        size_t a = 0;
+        while (a < afm_map_count(src.map.get()) && affordance != afm_map_name(src.map.get(), a))
+            ++a;
+        afm_map_skeleton_t *p = nullptr;
+        size_t np = 0;
+        if (afm_search_poses_from_map(src.map.get(), a, source, min_probability, &p, &np) != AFM_OK)
+            die("poses of " + affordance);
+        poses.assign(p, p + np);
+        std::free(p);
+    }
+    say(fmt("%zu %s skeletons; eq. 6.4 over %zu poses (%s)\n", sk.size(), affordance.c_str(), poses.size(),
+            kSourceNames[source]));
 
     // Eq. 6.4 over the reachable floor, the viewpoints, the tour.
     GridOwner lik, head;
-    if (afm_search_likelihood(sk.data(), sk.size(), &floor.g, &sparams, &lik.g, &head.g) != AFM_OK)
+    if (afm_search_likelihood(poses.data(), poses.size(), &floor.g, &sparams, &lik.g, &head.g) != AFM_OK)
         die("viewpoint likelihood");
     std::vector<afm_viewpoint_t> vp(vpp.max_count);
     size_t nv = 0;
@@ -279,7 +322,9 @@ int main(int argc, char **argv) {
          (map_dir ? "{\"dir\": " + jstr(map_dir) + "}" : "{\"model\": " + jstr(model_path) + "}") + ",\n";
     j += " \"grid\": " + jgrid(floor.g) + ", \"robot_radius\": " + jnum(radius) + ",\n";
     j += " \"object\": " + jstr(object) + ", \"affordance\": " + jstr(affordance) +
-         fmt(", \"skeletons\": %zu, \"max_likelihood\": ", sk.size()) + jnum(lmax) + ",\n";
+         fmt(", \"skeletons\": %zu, \"poses\": {\"source\": \"%s\", \"n\": %zu}, \"max_likelihood\": ", sk.size(),
+             kSourceNames[source], poses.size()) +
+         jnum(lmax) + ",\n";
     j += " \"start\": [" + jcoord(start[0]) + ", " + jcoord(start[1]) + "], \"tour_length\": " + jnum(total) + ",\n";
     j += " \"viewpoints\": [";
     for (size_t k = 0; k < norder; ++k) {
