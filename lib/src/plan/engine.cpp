@@ -11,6 +11,23 @@
 // 2^16 buckets are there fewer, wider ones, the lowest a 4-ary heap. On a million
 // cells this is about twice as fast as a binary heap. With a social cost
 // (w > 0) a path is searched from both ends at once (search_both).
+//
+// The two readings of eq. 7.2 (afm/plan.h). The line reading's step cost
+// ℓ·(1 + w·(g_S(u) + g_S(v))/2) is the same both ways. The cell reading
+// charges ℓ + w·g_S(v) for entering v, which is not: u→v and v→u differ by
+// w·(g_S(v) − g_S(u)). But along any path s = u0, u1, …, un = t
+//     Σ (ℓ + w·g_S(u_i+1)) = Σ (ℓ + w·(g_S(u_i) + g_S(u_i+1))/2) + (w/2)·(g_S(t) − g_S(s)),
+// the last term fixed by the ends alone. So the search runs on the
+// symmetric step cost ℓ + w·(g_S(u) + g_S(v))/2, whose minimal paths are
+// exactly those of the cell reading, and adds (w/2)·(g_S(t) − g_S(s)) to
+// the costs it reports (end_correction). Every step of it still costs at
+// least ℓ, so the heuristic below stays admissible and consistent, every
+// reduced step cost stays at least kEps·ℓ, and Dinitz's rule, the FIFO
+// buckets and the bidirectional search (both sides on the one symmetric
+// graph) hold unchanged; only the dearest step, which sizes the ring, is
+// ℓ_max + 10·w instead of ℓ_max·(1 + 10·w). The reading is a template
+// parameter of the inner loops (step_cost), so the line reading's loop is
+// the one it was before the cell reading came.
 #include "plan/planner_impl.h"
 
 #include "common/internal.h"
@@ -299,8 +316,39 @@ constexpr double kEps = 0.03125;
 // How many FIFO buckets (a power of two) a search at weight w needs: a push
 // lands at most c_max (the dearest step) plus the heuristic's growth ahead
 // of the key just popped, in buckets of the least reduced step cost.
+void Engine::set_reading(int reading) {
+    if (reading != AFM_PLAN_COST_LINE && reading != AFM_PLAN_COST_CELL)
+        fail(AFM_EINVAL, "planner: cost reading %d, expected AFM_PLAN_COST_LINE (0) or AFM_PLAN_COST_CELL (1)",
+             reading);
+    reading_ = reading;
+}
+
+double Engine::end_correction(uint32_t s, uint32_t t, double w) const {
+    if (reading_ != AFM_PLAN_COST_CELL)
+        return 0.0;
+    return 0.5 * w * (double(nodes_[t].social) - double(nodes_[s].social));
+}
+
+double Engine::dearest_step(double w) const {
+    const double l = res_ * kSqrt2; // a diagonal between two cells of the largest g_S
+    return reading_ == AFM_PLAN_COST_CELL ? l + w * AFM_PLAN_SOCIAL_MAX : l * (1.0 + w * AFM_PLAN_SOCIAL_MAX);
+}
+
+namespace {
+// The cost of a step of length l between cells of social cost su and sv,
+// hw = w/2: the line reading's ℓ·(1 + w·(su + sv)/2), or the cell reading's
+// symmetric stand-in ℓ + w·(su + sv)/2. A template so that the line
+// reading's inner loop is what it was before the cell reading existed.
+template <bool kCell> inline double step_cost(double l, double hw, double su, double sv) {
+    if constexpr (kCell)
+        return l + hw * (su + sv);
+    else
+        return l * (1.0 + hw * (su + sv));
+}
+} // namespace
+
 size_t Engine::fifo_buckets(double w, bool heuristic) const {
-    const double c_max = res_ * kSqrt2 * (1.0 + w * AFM_PLAN_SOCIAL_MAX);
+    const double c_max = dearest_step(w);
     const double ahead = c_max + (heuristic ? (1.0 - kEps) * res_ * kSqrt2 : 0.0);
     const double delta = heuristic ? kEps * res_ : res_;
     const double nb = std::ceil(ahead / delta) + 2;
@@ -315,21 +363,25 @@ size_t Engine::fifo_buckets(double w, bool heuristic) const {
 // One search from s. With heuristic it is A* towards t and stops when t is
 // settled; without, Dijkstra that stops once n_targets nodes marked in
 // target_mask are settled. Every move from u to v costs
-// ℓ·(1 + w·(g_S(u) + g_S(v))/2).
+// ℓ·(1 + w·(g_S(u) + g_S(v))/2) (line reading) or ℓ + w·(g_S(u) + g_S(v))/2
+// (the cell reading's symmetric stand-in; see the top of this file).
 void Engine::search(uint32_t s, uint32_t t, bool heuristic, const uint8_t *target_mask, size_t n_targets, double w) {
     begin();
     // The dearest step, and how far ahead of the key just popped a push can
     // land: c_max, plus ℓ_max for the heuristic's growth.
-    const double c_max = res_ * kSqrt2 * (1.0 + w * AFM_PLAN_SOCIAL_MAX);
+    const double c_max = dearest_step(w);
+    const bool cell = reading_ == AFM_PLAN_COST_CELL;
     const double hscale = heuristic ? 1.0 - kEps : 0.0;
     const double delta = heuristic ? kEps * res_ : res_; // the least reduced step cost
     const size_t K = fifo_buckets(w, heuristic);
     if (K <= kMaxBuckets) {
         FifoQueue q(fifo_, delta, K);
         if (heuristic)
-            run<true>(q, hscale, s, t, target_mask, n_targets, w);
+            cell ? run<true, true>(q, hscale, s, t, target_mask, n_targets, w)
+                 : run<true, false>(q, hscale, s, t, target_mask, n_targets, w);
         else
-            run<false>(q, hscale, s, t, target_mask, n_targets, w);
+            cell ? run<false, true>(q, hscale, s, t, target_mask, n_targets, w)
+                 : run<false, false>(q, hscale, s, t, target_mask, n_targets, w);
     } else {
         // Very large w: as many buckets would not fit; fewer, wider buckets
         // with a heap in the lowest, and the full octile heuristic.
@@ -337,13 +389,15 @@ void Engine::search(uint32_t s, uint32_t t, bool heuristic, const uint8_t *targe
         const double ahead1 = c_max + (heuristic ? res_ * kSqrt2 : 0.0);
         HeapQueue<Item> q(buckets_, heap_, ahead1 / double(kHeapBuckets - 2), kHeapBuckets);
         if (heuristic)
-            run<true>(q, 1.0, s, t, target_mask, n_targets, w);
+            cell ? run<true, true>(q, 1.0, s, t, target_mask, n_targets, w)
+                 : run<true, false>(q, 1.0, s, t, target_mask, n_targets, w);
         else
-            run<false>(q, 0.0, s, t, target_mask, n_targets, w);
+            cell ? run<false, true>(q, 0.0, s, t, target_mask, n_targets, w)
+                 : run<false, false>(q, 0.0, s, t, target_mask, n_targets, w);
     }
 }
 
-template <bool kHeuristic, typename Queue>
+template <bool kHeuristic, bool kCell, typename Queue>
 void Engine::run(Queue &q, double hscale, uint32_t s, uint32_t t, const uint8_t *target_mask, size_t n_targets,
                  double w) {
     const uint32_t open = 2 * gen_, closed = 2 * gen_ + 1; // closed < kBlocked
@@ -402,7 +456,7 @@ void Engine::run(Queue &q, double hscale, uint32_t s, uint32_t t, const uint8_t 
             Node &nv = nodes[v];
             if (nv.stamp[0] >= closed) // closed in this query, or blocked
                 return;
-            const double gv = gu + len[d] * (1.0 + hw * (su + double(nv.social)));
+            const double gv = gu + step_cost<kCell>(len[d], hw, su, double(nv.social));
             if (nv.stamp[0] == open && gv >= nv.g[0])
                 return;
             nv.g[0] = gv;
@@ -425,7 +479,7 @@ void Engine::run(Queue &q, double hscale, uint32_t s, uint32_t t, const uint8_t 
 // social cost makes the heuristic weak, A* from one side settles a disc
 // around s that reaches t; the two sides settle two discs of half the
 // radius between them: about half the cells.
-uint32_t Engine::search_both(uint32_t s, uint32_t t, double w) {
+template <bool kCell> uint32_t Engine::search_both(uint32_t s, uint32_t t, double w) {
     begin();
     const uint32_t open = 2 * gen_, closed = 2 * gen_ + 1;
     const int W = W_;
@@ -497,7 +551,7 @@ uint32_t Engine::search_both(uint32_t s, uint32_t t, double w) {
             Node &nv = nodes[v];
             if (nv.stamp[side] >= closed)
                 return;
-            const double gv = gu + len[d] * (1.0 + hw * (su + double(nv.social)));
+            const double gv = gu + step_cost<kCell>(len[d], hw, su, double(nv.social));
             if (nv.stamp[side] == open && gv >= nv.g[side])
                 return;
             nv.g[side] = gv;
@@ -534,7 +588,7 @@ bool Engine::plan(uint32_t s, uint32_t t, double w, afm_path_t *path) {
     // Bidirectional when a social cost weakens the heuristic; with w = 0 the
     // octile heuristic is nearly exact and one side expands fewer cells.
     if (w > 0 && fifo_buckets(w, true) <= kMaxBuckets) {
-        const uint32_t m = search_both(s, t, w);
+        const uint32_t m = reading_ == AFM_PLAN_COST_CELL ? search_both<true>(s, t, w) : search_both<false>(s, t, w);
         if (m == kNone)
             return false;
         for (uint32_t v = m; v != s; v = uint32_t(int(v) - off[nodes_[v].parent[0]]))
@@ -557,7 +611,7 @@ bool Engine::plan(uint32_t s, uint32_t t, double w, afm_path_t *path) {
     double *xy = static_cast<double *>(std::malloc(nodes.size() * 2 * sizeof(double)));
     if (!xy)
         throw std::bad_alloc();
-    double length = 0, social = 0;
+    double length = 0, social = 0, entered = 0;
     for (size_t i = 0; i < nodes.size(); ++i) {
         node_xy(nodes[i], &xy[2 * i], &xy[2 * i + 1]);
         if (i == 0)
@@ -567,12 +621,13 @@ bool Engine::plan(uint32_t s, uint32_t t, double w, afm_path_t *path) {
         const double l = (dx != 0 && dy != 0) ? res_ * kSqrt2 : res_;
         length += l;
         social += l * 0.5 * (double(nodes_[a].social) + double(nodes_[b].social));
+        entered += double(nodes_[b].social);
     }
     path->xy = xy;
     path->n = nodes.size();
     path->length = length;
     path->social = social;
-    path->cost = length + w * social;
+    path->cost = length + w * (reading_ == AFM_PLAN_COST_CELL ? entered : social);
     return true;
 }
 
@@ -590,7 +645,8 @@ void Engine::costs(uint32_t s, const uint32_t *targets, size_t n, double w, doub
         begin();
     const uint32_t closed = 2 * gen_ + 1;
     for (size_t i = 0; i < n; ++i)
-        out[i] = nodes_[targets[i]].stamp[0] == closed ? nodes_[targets[i]].g[0] : std::numeric_limits<double>::infinity();
+        out[i] = nodes_[targets[i]].stamp[0] == closed ? nodes_[targets[i]].g[0] + end_correction(s, targets[i], w)
+                                                       : std::numeric_limits<double>::infinity();
 }
 
 

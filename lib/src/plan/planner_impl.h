@@ -37,6 +37,11 @@ class Engine {
     // Replaces the social cost (NULL: zero). Throws without changing it.
     void set_social(const afm_grid_t *social);
 
+    // How a step's social cost is charged: AFM_PLAN_COST_LINE or
+    // AFM_PLAN_COST_CELL (afm/plan.h). Throws AFM_EINVAL on another value.
+    void set_reading(int reading);
+    int reading() const { return reading_; }
+
     // The node of a map-frame point; throws AFM_ERANGE (outside) or
     // AFM_EINVAL (blocked), naming `what` ("start", "goal", "target 3").
     uint32_t node_of(const double xy[2], const char *what) const;
@@ -76,13 +81,21 @@ class Engine {
         float g; // only orders equal f (deeper first); never part of a cost
         uint32_t node;
     };
+    // The dearest step at weight w in the current reading: a diagonal
+    // between two cells of the largest g_S (it sizes the bucket ring).
+    double dearest_step(double w) const;
+    // What the cell reading's path cost adds to the symmetric cost the
+    // search minimises between s and t: (w/2)·(g_S(t) − g_S(s)); 0 for the
+    // line reading.
+    double end_correction(uint32_t s, uint32_t t, double w) const;
     void begin();
     size_t fifo_buckets(double w, bool heuristic) const;
     // Bidirectional A* from s and t at once; returns the meeting node, or
     // kNone when t cannot be reached. Only for the bucket-queue case.
-    uint32_t search_both(uint32_t s, uint32_t t, double w);
+    // kCell: the cell reading's symmetric stand-in for the step cost.
+    template <bool kCell> uint32_t search_both(uint32_t s, uint32_t t, double w);
     void search(uint32_t s, uint32_t t, bool heuristic, const uint8_t *target_mask, size_t n_targets, double w);
-    template <bool kHeuristic, typename Queue>
+    template <bool kHeuristic, bool kCell, typename Queue>
     void run(Queue &q, double hscale, uint32_t s, uint32_t t, const uint8_t *target_mask, size_t n_targets,
              double w);
     void node_xy(uint32_t node, double *x, double *y) const;
@@ -100,6 +113,7 @@ class Engine {
     std::vector<Item> heap_;
     uint32_t gen_ = 0;
     size_t expanded_ = 0;
+    int reading_ = AFM_PLAN_COST_LINE;
 };
 
 } // namespace plan
