@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # afmd under faults (issue #17 item 5). make test runs the short version;
 # make faults the long one (FAULT_KILLS=100):
-#   1. SIGKILL at random moments: afmd replays the committed log in real
-#      time, snapshotting every 100 ms, and is killed FAULT_KILLS times
+#   1. SIGKILL at random moments: afmd replays logs of three rooms in turn
+#      in real time, snapshotting every 100 ms, and is killed FAULT_KILLS times
 #      (default 5), during integration, snapshots and its own start; every
 #      restart must restore the last snapshot or find none, never refuse one;
 #      a last clean run restores it and afm-map reads what it leaves.
@@ -35,12 +35,18 @@ if [ "${AFM_FAULTS_STAGE:-}" != full-disk ]; then
   "$bin/afmctl" -q synth-log --kind office --seed 4 --size 4.5 --stops 2 --out "$tmp/other.lcmlog" >/dev/null
   "$bin/afmctl" -q synth-log --kind office --seed 5 --size 4.5 --stops 2 --out "$tmp/third.lcmlog" >/dev/null
   # --- 1. SIGKILLs ---------------------------------------------------------
-  # Under SAN=1 a scan takes seconds: the kills then land earlier in the work.
+  # The runs replay three rooms in turn, so that every run changes the map
+  # and snapshots after each scan it integrates (the same log again would
+  # change nothing, and afmd snapshots only a changed map). Under SAN=1 a
+  # scan takes seconds: the kills then land earlier in the work.
+  walks=("$log" "$tmp/walk-b.lcmlog" "$tmp/walk-c.lcmlog")
+  "$bin/afmctl" -q synth-log --kind office --seed 6 --size 4.5 --stops 5 --out "${walks[1]}" >/dev/null
+  "$bin/afmctl" -q synth-log --kind living --seed 6 --size 4.5 --stops 5 --out "${walks[2]}" >/dev/null
   span_ms=${FAULT_SPAN_MS:-4000}
   with_snapshot=0 mid_snapshot=0
   RANDOM=${FAULT_SEED:-17}
   for i in $(seq 1 "$kills"); do
-    afmd --lcm-url "file://$log?speed=1" 2> "$tmp/run-$i.log" &
+    afmd --lcm-url "file://${walks[i % 3]}?speed=1" 2> "$tmp/run-$i.log" &
     pid=$!
     sleep "$(awk -v r=$((RANDOM % span_ms + 1)) 'BEGIN { printf "%.3f", r / 1000 }')"
     kill -9 "$pid" 2>/dev/null || true
